@@ -2,7 +2,6 @@ use std::path::PathBuf;
 
 fn main() {
     generate_fmi2_header();
-    build_master_logger_shim();
 }
 
 /// C header of the exported fmi2* functions, generated from the Rust signatures.
@@ -41,14 +40,4 @@ fn generate_fmi2_header() {
         }
         Err(e) => panic!("cbindgen could not generate the FMI header: {e}"),
     }
-}
-
-/// The FMU calls its logger as a C variadic function, which Rust cannot define; a
-/// tiny C shim formats the message and forwards it to a Rust sink (crate::master).
-fn build_master_logger_shim() {
-    println!("cargo:rerun-if-changed=src/master/logger_shim.c");
-    cc::Build::new()
-        .file("src/master/logger_shim.c")
-        .warnings(true)
-        .compile("kafo_master_logger");
 }

@@ -5,10 +5,10 @@ use std::ffi::CString;
 use std::ptr;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use kafo::fmi2::exports::*;
-use kafo::fmi2::types::*;
-use kafo::fmu::kafo_orthosis::KafoOrthosis;
-use kafo::fmu::slave::FmuModel;
+use kafo_fmu::fmi2::exports::*;
+use kafo_fmu::fmi2::types::*;
+use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
+use kafo_fmu::fmu::slave::FmuModel;
 
 fn do_step(c: &mut Criterion) {
     let guid = CString::new(KafoOrthosis::model_description().1.as_str()).unwrap();

@@ -7,13 +7,13 @@ use std::ffi::CString;
 use std::ptr;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use kafo::fmi2::exports::*;
-use kafo::fmi2::types::*;
-use kafo::fmu::load_sharing::LoadSharing;
-use kafo::fmu::slave::FmuModel;
-use kafo::model::gait::GaitTrajectory;
-use kafo::model::mechanics::inverse_dynamics::joint_torques;
-use kafo::model::mechanics::segments::BodyParameters;
+use kafo_fmu::fmi2::exports::*;
+use kafo_fmu::fmi2::types::*;
+use kafo_fmu::fmu::load_sharing::LoadSharing;
+use kafo_fmu::fmu::slave::FmuModel;
+use kafo_fmu::model::gait::GaitTrajectory;
+use kafo_fmu::model::mechanics::inverse_dynamics::joint_torques;
+use kafo_fmu::model::mechanics::segments::BodyParameters;
 
 const CYCLE: f64 = 0.987;
 const STEPS: usize = 987;

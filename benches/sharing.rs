@@ -3,7 +3,7 @@
 //! updating.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use kafo::model::sharing::{
+use kafo_fmu::model::sharing::{
     structured::StructuredSolver, ClarabelSolver, ScaledProblem, SharingProblem, SharingWeights,
 };
 use std::hint::black_box;

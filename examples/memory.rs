@@ -4,10 +4,10 @@
 use std::ffi::CString;
 use std::ptr;
 
-use kafo::fmi2::exports::*;
-use kafo::fmi2::types::*;
-use kafo::fmu::kafo_orthosis::KafoOrthosis;
-use kafo::fmu::slave::FmuModel;
+use kafo_fmu::fmi2::exports::*;
+use kafo_fmu::fmi2::types::*;
+use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
+use kafo_fmu::fmu::slave::FmuModel;
 
 /// Resident set size in KiB (Linux /proc/self/statm).
 fn rss_kib() -> u64 {

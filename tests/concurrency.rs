@@ -8,10 +8,10 @@ mod common;
 use std::sync::Barrier;
 use std::thread;
 
-use kafo::fmu::kafo_orthosis::KafoOrthosis;
-use kafo::fmu::slave::FmuModel;
-use kafo::fmu::variables::{Access, Causality};
-use kafo::master::{Fmu, Instance};
+use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
+use kafo_fmu::fmu::slave::FmuModel;
+use kafo_fmu::fmu::variables::{Access, Causality};
+use kafo_master::{Fmu, Instance};
 
 const H: f64 = 1e-3;
 const CYCLE: f64 = 0.987;

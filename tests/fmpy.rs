@@ -5,8 +5,8 @@ mod common;
 
 use std::process::Command;
 
-use kafo::master::{simulate, Fmu, SimulationOptions, Value};
-use kafo::model::patient::PRESETS;
+use kafo_fmu::model::patient::PRESETS;
+use kafo_master::{simulate, Fmu, SimulationOptions, Value};
 
 #[test]
 fn fmpy_validate_reports_no_problems() {

@@ -14,16 +14,16 @@ use std::ptr;
 
 use sha2::{Digest, Sha256};
 
-use kafo::fmi2::types::*;
-use kafo::fmu::kafo_orthosis::KafoOrthosis;
-use kafo::fmu::load_sharing::LoadSharing;
-use kafo::fmu::slave::FmuModel;
-use kafo::fmu::state::{seal, unseal, FORMAT_VERSION, MAGIC};
-use kafo::fmu::variables::Access;
-use kafo::master::{Fmu, FmuState, Instance, MasterError, Status};
-use kafo::model::gait::GaitTrajectory;
-use kafo::model::mechanics::inverse_dynamics::joint_torques;
-use kafo::model::mechanics::segments::BodyParameters;
+use kafo_fmu::fmi2::types::*;
+use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
+use kafo_fmu::fmu::load_sharing::LoadSharing;
+use kafo_fmu::fmu::slave::FmuModel;
+use kafo_fmu::fmu::state_codec::{seal, unseal, FORMAT_VERSION, MAGIC};
+use kafo_fmu::fmu::variables::Access;
+use kafo_fmu::model::gait::GaitTrajectory;
+use kafo_fmu::model::mechanics::inverse_dynamics::joint_torques;
+use kafo_fmu::model::mechanics::segments::BodyParameters;
+use kafo_master::{Fmu, FmuState, Instance, MasterError, Status};
 
 const H: f64 = 1e-3;
 const CYCLE: f64 = 0.987;
@@ -385,16 +385,21 @@ fn bad_bytes_are_refused(model: Model) {
         ("flipped checksum", flip(good.len() - 1), "checksum"),
         ("other model", foreign.clone(), "GUID"),
         (
-            "version 2",
+            "next version",
             with_version(&good, &guid, FORMAT_VERSION + 1),
-            "format version 2 is not supported",
+            "format version 3 is not supported",
+        ),
+        (
+            "version 1 (the hand-written codec before serde)",
+            with_version(&good, &guid, 1),
+            "format version 1 is not supported",
         ),
         (
             "payload short",
             reseal(&good, &guid, |p| {
                 p.pop();
             }),
-            "truncated state",
+            "invalid state: model state",
         ),
         (
             "payload long",
@@ -404,12 +409,17 @@ fn bad_bytes_are_refused(model: Model) {
         (
             "bad state-machine code",
             reseal(&good, &guid, |p| p[0] = 9),
-            "state-machine state 9",
+            "invalid state: FMI layer",
+        ),
+        (
+            "fatal state-machine state",
+            reseal(&good, &guid, |p| p[0] = 8),
+            "fatal state",
         ),
         (
             "bad boolean",
-            // The byte after the state code, start time and stop-time flag+value is the
-            // terminate flag.
+            // Postcard: the state's variant (1 byte), start time (8), stop time's Some tag
+            // and value (1 + 8), then the terminate flag.
             reseal(&good, &guid, |p| p[1 + 8 + 1 + 8] = 7),
             "0 or 1",
         ),

@@ -8,9 +8,9 @@
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-use kafo::model::gait::fit::{fit_gait_from_dir, generate_rust_source, GaitFit};
-use kafo::model::gait::winter::RAW_MARKERS_FILE;
-use kafo::model::gait::{FourierSeries, GaitTrajectory, COORDINATE_NAMES};
+use kafo_fmu::model::gait::fit::{fit_gait_from_dir, generate_rust_source, GaitFit};
+use kafo_fmu::model::gait::winter::RAW_MARKERS_FILE;
+use kafo_fmu::model::gait::{FourierSeries, GaitTrajectory, COORDINATE_NAMES};
 
 const DEG: f64 = 180.0 / PI;
 

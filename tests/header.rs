@@ -34,7 +34,7 @@ fn syntax_check(header_dir: &Path) -> std::process::Output {
 }
 
 fn generated() -> (PathBuf, String) {
-    let path = PathBuf::from(kafo::GENERATED_HEADER);
+    let path = PathBuf::from(kafo_fmu::GENERATED_HEADER);
     let text = std::fs::read_to_string(&path).expect("generated header");
     (path, text)
 }

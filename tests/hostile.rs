@@ -20,8 +20,8 @@ mod common;
 use std::ffi::c_char;
 use std::ptr;
 
-use kafo::fmi2::types::*;
-use kafo::master::{Causality, Fmu, Instance, ScalarVariable, VarType, Variability};
+use kafo_fmu::fmi2::types::*;
+use kafo_master::{Causality, Fmu, Instance, ScalarVariable, VarType, Variability};
 
 /// The stop time of every experiment here; the step size.
 const STOP: f64 = 1.0;
@@ -85,7 +85,7 @@ fn instance_in(fmu: &Fmu, state: St) -> Instance {
     let mut inst = fmu
         .instantiate("hostile", false, false)
         .expect("instantiate");
-    let ok = |r: kafo::master::Result<kafo::master::Status>, what: &str| {
+    let ok = |r: kafo_master::Result<kafo_master::Status>, what: &str| {
         r.unwrap_or_else(|e| panic!("{}: driving to {state:?}, {what}: {e}", model(fmu)));
     };
     if state != Instantiated {
@@ -260,7 +260,7 @@ fn serialized_state(fmu: &Fmu) -> Vec<u8> {
 #[test]
 fn the_table_covers_every_exported_function_but_the_two_stateless_ones() {
     let names: Vec<&str> = TABLE.iter().map(|r| r.0).collect();
-    for n in kafo::master::library::FMI2_CS_FUNCTIONS.iter().copied() {
+    for n in kafo_master::library::FMI2_CS_FUNCTIONS.iter().copied() {
         if n == "fmi2GetTypesPlatform" || n == "fmi2GetVersion" || n == "fmi2Instantiate" {
             continue;
         }
@@ -268,7 +268,7 @@ fn the_table_covers_every_exported_function_but_the_two_stateless_ones() {
     }
     assert_eq!(
         names.len(),
-        kafo::master::library::FMI2_CS_FUNCTIONS.len() - 3
+        kafo_master::library::FMI2_CS_FUNCTIONS.len() - 3
     );
 }
 
@@ -464,7 +464,7 @@ fn a_null_instance_is_refused_by_every_function() {
             ];
             assert_eq!(
                 results.len(),
-                kafo::master::library::FMI2_CS_FUNCTIONS.len() - 4
+                kafo_master::library::FMI2_CS_FUNCTIONS.len() - 4
             );
             for (name, st) in results {
                 assert_eq!(st, fmi2Error, "{}: fmi2{name}(NULL)", model(&fmu));
@@ -628,7 +628,7 @@ fn get_status(inst: &mut Instance, ty: VarType, vr: u32) -> fmi2Status {
 fn set_status(inst: &mut Instance, var: &ScalarVariable) -> fmi2Status {
     let vr = [var.value_reference];
     let start = var.start.clone();
-    use kafo::master::Value as V;
+    use kafo_master::Value as V;
     match var.var_type {
         VarType::Real => inst.raw_set_real(
             &vr,
@@ -1104,7 +1104,7 @@ fn unknown_logging_category_is_a_warning_that_changes_nothing() {
     for fmu in fmus() {
         let mut inst = instance_in(&fmu, StepComplete);
         let err = inst.set_debug_logging(true, &["noSuchCategory"]).unwrap();
-        assert_eq!(err, kafo::master::Status::Warning);
+        assert_eq!(err, kafo_master::Status::Warning);
         let log = messages(&inst);
         assert!(
             log.contains("unknown log category 'noSuchCategory'"),
@@ -1128,7 +1128,7 @@ fn unknown_logging_category_is_a_warning_that_changes_nothing() {
         let refs: Vec<&str> = cats.iter().map(|s| s.as_str()).collect();
         assert_eq!(
             inst.set_debug_logging(true, &refs).unwrap(),
-            kafo::master::Status::Ok
+            kafo_master::Status::Ok
         );
     }
 }

@@ -1,8 +1,8 @@
 //! Inverse dynamics of Winter's trial (SPEC §4): physical landmarks at 56.7 kg, and the
 //! CLI table. The same checks run as unit tests in `src/model/mechanics`.
 
-use kafo::model::gait::GaitTrajectory;
-use kafo::model::mechanics::{
+use kafo_fmu::model::gait::GaitTrajectory;
+use kafo_fmu::model::mechanics::{
     inverse_dynamics_csv, joint_torques, BodyParameters, JointTorques, GRAVITY, WINTER_BODY_MASS,
 };
 

@@ -4,8 +4,8 @@
 
 mod common;
 
-use kafo::fmi2::types::*;
-use kafo::master::{simulate, Fmu, SimulationOptions, SimulationResult, Value};
+use kafo_fmu::fmi2::types::*;
+use kafo_master::{simulate, Fmu, SimulationOptions, SimulationResult, Value};
 
 const CYCLE: f64 = 0.987;
 
@@ -136,7 +136,9 @@ fn human_outputs_do_not_depend_on_the_communication_step() {
 #[test]
 fn joint_torque_balance_holds_in_every_feasible_frame() {
     let r = run(1e-3, CYCLE, &[]);
-    let d = kafo::model::human::moment_arm_rows(&kafo::model::muscle::params::MuscleSet::gait2d());
+    let d = kafo_fmu::model::human::moment_arm_rows(
+        &kafo_fmu::model::muscle::params::MuscleSet::gait2d(),
+    );
     for k in 0..r.time.len() {
         if r.column("sharing.residual").unwrap()[k] > 1e-6 {
             continue;

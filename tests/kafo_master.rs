@@ -3,11 +3,11 @@
 
 mod common;
 
-use kafo::fmi2::types::*;
-use kafo::fmu::kafo_orthosis::KafoOrthosis;
-use kafo::fmu::slave::{FmuModel, ModelSlave, Slave, StepOutcome};
-use kafo::fmu::variables::SetContext;
-use kafo::master::{simulate, Fmu, SimulationOptions, Value};
+use kafo_fmu::fmi2::types::*;
+use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
+use kafo_fmu::fmu::slave::{FmuModel, ModelSlave, Slave, StepOutcome};
+use kafo_fmu::fmu::variables::SetContext;
+use kafo_master::{simulate, Fmu, SimulationOptions, Value};
 
 const CYCLE: f64 = 0.987;
 
@@ -19,7 +19,7 @@ fn outputs() -> Vec<String> {
     KafoOrthosis::table()
         .variables
         .iter()
-        .filter(|v| v.causality == kafo::fmu::variables::Causality::Output)
+        .filter(|v| v.causality == kafo_fmu::fmu::variables::Causality::Output)
         .map(|v| v.name.clone())
         .collect()
 }
@@ -138,7 +138,7 @@ fn knee_angle_does_not_depend_on_the_communication_step() {
         );
     }
     let mise =
-        |r: &kafo::master::SimulationResult| *r.column("metrics.mise").unwrap().last().unwrap();
+        |r: &kafo_master::SimulationResult| *r.column("metrics.mise").unwrap().last().unwrap();
     assert!((mise(&h1) - mise(&h20)).abs() < 1e-9);
 }
 
@@ -164,7 +164,7 @@ fn two_instances_in_one_process_do_not_interfere() {
         inst.set_real_by_name("controller.ki", ki).unwrap();
         inst.exit_initialization_mode().unwrap();
     }
-    let angle = |r: &kafo::master::SimulationResult| r.column("knee.angle").unwrap().to_vec();
+    let angle = |r: &kafo_master::SimulationResult| r.column("knee.angle").unwrap().to_vec();
     let (want_a, want_b) = (angle(&alone_a), angle(&alone_b));
     for k in 0..987 {
         let t = k as f64 * 1e-3;
@@ -181,7 +181,7 @@ fn two_instances_in_one_process_do_not_interfere() {
     }
 }
 
-fn messages(inst: &kafo::master::Instance) -> String {
+fn messages(inst: &kafo_master::Instance) -> String {
     inst.take_log()
         .iter()
         .map(|r| r.message.clone())
@@ -267,10 +267,10 @@ fn illegal_calls_return_error_and_log_the_reason() {
     assert_eq!(inst.raw_set_real(&[kp], &[1.0]), fmi2Error);
     assert!(messages(&inst).contains("cannot be set after initialization"));
     for bad in [
-        |i: &mut kafo::master::Instance| i.raw_do_step(0.0, 0.0, fmi2True),
-        |i: &mut kafo::master::Instance| i.raw_do_step(0.0, -1e-3, fmi2True),
-        |i: &mut kafo::master::Instance| i.raw_do_step(0.5, 1e-3, fmi2True),
-        |i: &mut kafo::master::Instance| i.raw_do_step(f64::NAN, 1e-3, fmi2True),
+        |i: &mut kafo_master::Instance| i.raw_do_step(0.0, 0.0, fmi2True),
+        |i: &mut kafo_master::Instance| i.raw_do_step(0.0, -1e-3, fmi2True),
+        |i: &mut kafo_master::Instance| i.raw_do_step(0.5, 1e-3, fmi2True),
+        |i: &mut kafo_master::Instance| i.raw_do_step(f64::NAN, 1e-3, fmi2True),
     ] {
         let mut i = f.instantiate("y", false, false).unwrap();
         i.enter_initialization_mode().unwrap();
@@ -337,6 +337,6 @@ fn debug_logging_categories() {
     assert!(i.take_log().iter().any(|r| r.category == "logEvents"));
     // An unknown category: a warning with the known ones, nothing changed.
     let e = i.set_debug_logging(true, &["logNoSuchThing"]);
-    assert!(matches!(e, Ok(kafo::master::Status::Warning)));
+    assert!(matches!(e, Ok(kafo_master::Status::Warning)));
     assert!(messages(&i).contains("unknown log category 'logNoSuchThing'"));
 }

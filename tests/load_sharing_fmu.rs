@@ -7,16 +7,16 @@ mod common;
 use std::collections::HashMap;
 use std::process::Command;
 
-use kafo::fmi2::types::*;
-use kafo::fmu::load_sharing::{LoadSharing, RESIDUAL_WARNING_THRESHOLD};
-use kafo::fmu::slave::{FmuModel, ModelSlave, Slave, StepOutcome};
-use kafo::fmu::variables::{Access, Causality, SetContext};
-use kafo::master::{simulate, Fmu, Instance, SimulationOptions, Status, Value};
-use kafo::model::gait::GaitTrajectory;
-use kafo::model::mechanics::inverse_dynamics::joint_torques;
-use kafo::model::mechanics::segments::BodyParameters;
-use kafo::model::muscle::params::GAIT2D_MUSCLES;
-use kafo::model::passive::PassiveMoments;
+use kafo_fmu::fmi2::types::*;
+use kafo_fmu::fmu::load_sharing::{LoadSharing, RESIDUAL_WARNING_THRESHOLD};
+use kafo_fmu::fmu::slave::{FmuModel, ModelSlave, Slave, StepOutcome};
+use kafo_fmu::fmu::variables::{Access, Causality, SetContext};
+use kafo_fmu::model::gait::GaitTrajectory;
+use kafo_fmu::model::mechanics::inverse_dynamics::joint_torques;
+use kafo_fmu::model::mechanics::segments::BodyParameters;
+use kafo_fmu::model::muscle::params::GAIT2D_MUSCLES;
+use kafo_fmu::model::passive::PassiveMoments;
+use kafo_master::{simulate, Fmu, Instance, SimulationOptions, Status, Value};
 
 const CYCLE: f64 = 0.987;
 const H: f64 = 1e-3;
@@ -290,7 +290,7 @@ fn gait_cycle_balances_and_equals_the_in_process_model_to_the_last_bit() {
     let clarabel = run
         .rows
         .iter()
-        .filter(|r| r.integer[1] == kafo::fmu::load_sharing::SOLVER_CLARABEL)
+        .filter(|r| r.integer[1] == kafo_fmu::fmu::load_sharing::SOLVER_CLARABEL)
         .count();
     let warnings: u32 = run.statuses.iter().map(|&s| u32::from(s)).sum();
     let peak_residual = run

@@ -1,10 +1,10 @@
 //! The committed modelDescription files are exactly what the variable tables generate, and
 //! the GUID is a function of the content.
 
-use kafo::fmu::kafo_orthosis::{KafoOrthosis, INFO};
-use kafo::fmu::model_description::{content_guid, render};
-use kafo::fmu::registry;
-use kafo::fmu::slave::FmuModel;
+use kafo_fmu::fmu::kafo_orthosis::{KafoOrthosis, INFO};
+use kafo_fmu::fmu::model_description::{content_guid, render};
+use kafo_fmu::fmu::registry;
+use kafo_fmu::fmu::slave::FmuModel;
 
 #[test]
 fn committed_model_descriptions_match_the_tables() {

@@ -1,8 +1,10 @@
 //! Integration tests of the SPEC §5 muscle model and the SPEC §6 step 1 max-force tracker.
 
-use kafo::model::muscle::force_velocity::ForceVelocity;
-use kafo::model::muscle::max_force::MaxForceTracker;
-use kafo::model::muscle::params::{HillParams, MuscleSet, AIS_C_WEAKNESS, B_R_PAPER, MUSCLE_COUNT};
+use kafo_fmu::model::muscle::force_velocity::ForceVelocity;
+use kafo_fmu::model::muscle::max_force::MaxForceTracker;
+use kafo_fmu::model::muscle::params::{
+    HillParams, MuscleSet, AIS_C_WEAKNESS, B_R_PAPER, MUSCLE_COUNT,
+};
 use std::f64::consts::PI;
 
 /// Gait-like sinusoids at 1 Hz: hip 20° ± 15°, knee 30° ± 30°, ankle 0 ± 15° (rad).
@@ -202,7 +204,7 @@ fn state_round_trip_reproduces_the_future() {
 
 // ---- Passive joint moments (SPEC §5) ----
 
-use kafo::model::passive::PassiveMoments;
+use kafo_fmu::model::passive::PassiveMoments;
 
 fn passive_deg(hip: f64, knee: f64, ankle: f64) -> [f64; 3] {
     PassiveMoments::default().moments([hip, knee, ankle].map(f64::to_radians), [0.0; 3])

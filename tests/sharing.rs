@@ -2,7 +2,7 @@
 //! certificates, exactness of the reserve formulation, continuity.
 #![allow(clippy::needless_range_loop)]
 
-use kafo::model::sharing::{
+use kafo_fmu::model::sharing::{
     clarabel_solver::ClarabelSolver, kkt, structured::StructuredSolver, LoadSharer, ScaledProblem,
     SharingProblem, SharingSolution, SharingStatus, SharingWeights, SolverChoice, SolverKind,
     MOMENT_ARMS,

@@ -3,22 +3,24 @@
 //! under valgrind memcheck (tests/run-all.sh does, with leak checking), and a plain test
 //! otherwise.
 //!
-//! The FMUs are loaded straight from target/release/libkafo.so (one library for both, as
+//! The FMUs are loaded straight from target/release/libkafo_fmu.so (one library for both, as
 //! in the archives) and kept loaded until the process exits: the library's process-wide
 //! tables (variable tables, model descriptions, built once on first use) are then "still
 //! reachable", and every definite or indirect leak valgrind reports is a real one. (A master
 //! that dlcloses the library loses those tables, about 250 KB per load, not per instance.)
 
-use kafo::fmi2::types::*;
+use kafo_fmu::fmi2::types::*;
 use std::sync::Mutex;
 
-use kafo::fmu::slave::FmuModel;
-use kafo::master::{Causality, Fmu, VarType};
+mod common;
+
+use kafo_fmu::fmu::slave::FmuModel;
+use kafo_master::{Causality, Fmu, VarType};
 
 static KEEP_LOADED: Mutex<Vec<Fmu>> = Mutex::new(Vec::new());
 
 fn load(xml: &str) -> Fmu {
-    let library = kafo::fmu::package::default_shared_library().expect("libkafo.so");
+    let library = common::host_library();
     let resources = std::env::temp_dir();
     let fmu = Fmu::from_parts(library, xml, resources).expect("load");
     KEEP_LOADED.lock().unwrap().push(fmu.clone());
@@ -81,8 +83,8 @@ fn cycle(fmu: &Fmu) {
 
 #[test]
 fn valgrind_full_cycle_of_both_fmus() {
-    use kafo::fmu::kafo_orthosis::KafoOrthosis;
-    use kafo::fmu::load_sharing::LoadSharing;
+    use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
+    use kafo_fmu::fmu::load_sharing::LoadSharing;
     cycle(&load(&KafoOrthosis::model_description().0));
     cycle(&load(&LoadSharing::model_description().0));
 }

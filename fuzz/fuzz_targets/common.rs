@@ -3,9 +3,9 @@
 use std::ffi::CString;
 use std::ptr;
 
-use kafo::fmi2::exports::*;
-use kafo::fmi2::types::*;
-use kafo::fmu::registry;
+use kafo_fmu::fmi2::exports::*;
+use kafo_fmu::fmi2::types::*;
+use kafo_fmu::fmu::registry;
 
 pub fn callbacks() -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {

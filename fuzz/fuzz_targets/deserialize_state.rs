@@ -4,8 +4,8 @@
 
 use libfuzzer_sys::fuzz_target;
 
-use kafo::fmi2::exports::*;
-use kafo::fmi2::types::*;
+use kafo_fmu::fmi2::exports::*;
+use kafo_fmu::fmi2::types::*;
 
 #[path = "common.rs"]
 mod common;

@@ -8,7 +8,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
 use super::instance::{c_str, Instance, MAGIC};
-use super::state::{self, State};
+use super::state_machine::{self as state, State};
 use super::types::*;
 use super::uri::file_uri_to_path;
 use crate::fmu;

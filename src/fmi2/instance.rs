@@ -4,8 +4,8 @@
 use std::ffi::{c_char, CStr, CString};
 use std::path::PathBuf;
 
-use super::fmu_state::Snapshot;
-use super::state::{self, State};
+use super::snapshot::Snapshot;
+use super::state_machine::{self as state, State};
 use super::types::*;
 use crate::fmu::model_description::LOG_CATEGORIES;
 use crate::fmu::slave::{SavedModel, Slave, StepOutcome};

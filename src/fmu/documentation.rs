@@ -25,7 +25,8 @@ pub fn render<M>(
     text: &ModelText,
 ) -> String {
     let mut rows = String::new();
-    for (vr, v) in table.variables.iter().enumerate() {
+    for v in &table.variables {
+        let vr = v.value_reference;
         let (ty, unit, start) = match &v.access {
             Access::Real { get, unit, .. } => (
                 "Real",

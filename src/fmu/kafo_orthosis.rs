@@ -2,14 +2,15 @@
 
 use std::sync::OnceLock;
 
+use serde::{Deserialize, Serialize};
+
 use super::documentation::ModelText;
 use super::model_description::{self, DefaultExperiment, FmuInfo};
 use super::slave::{FmuModel, StepOutcome};
-use super::state::{StateReader, StateWriter};
 use super::variables::{
     Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
 };
-use crate::model::kafo::{KafoModel, MAX_CYCLE_DURATION};
+use crate::model::kafo::{KafoModel, KafoState, MAX_CYCLE_DURATION};
 use crate::model::sharing::SolverChoice;
 
 /// The FMU's model plus what the FMU layer adds: start/stop time, initialization flag.
@@ -69,6 +70,7 @@ collocation. Results agree to better than 1e-9 rad between communication steps o
 type M = KafoOrthosis;
 
 fn real(
+    vr: u32,
     name: &'static str,
     description: &'static str,
     unit: Option<&'static str>,
@@ -76,6 +78,7 @@ fn real(
     set: Option<fn(&mut M, usize, f64)>,
 ) -> RealSpec<M> {
     RealSpec {
+        vr,
         name,
         description,
         unit,
@@ -101,6 +104,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                0,
                 "controller.kp",
                 "Proportional gain k_p of the PI controller",
                 Some("V/rad"),
@@ -115,6 +119,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                1,
                 "controller.ki",
                 "Integral gain k_i of the PI controller",
                 Some("V/(rad.s)"),
@@ -129,6 +134,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                2,
                 "motor.gain",
                 "Motor gain K of P(s) = K/(s(tau s + 1)), > 0",
                 Some("rad/(V.s)"),
@@ -143,6 +149,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                3,
                 "motor.time_constant",
                 "Motor time constant tau of P(s), > 0",
                 Some("s"),
@@ -154,6 +161,7 @@ fn build_table() -> VariableTable<M> {
         ),
     );
     t.boolean(
+        4,
         "motor.use_voltage_limit",
         "Limit the motor voltage to +-motor.voltage_max (with clamping anti-windup)",
         C::Parameter,
@@ -165,6 +173,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                5,
                 "motor.voltage_max",
                 "Voltage limit when motor.use_voltage_limit, > 0",
                 Some("V"),
@@ -179,6 +188,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                6,
                 "cost.beta",
                 "Weight beta of muscle power against tracking error in J",
                 Some("1"),
@@ -189,11 +199,12 @@ fn build_table() -> VariableTable<M> {
             Some(1.0),
         ),
     );
-    par(&mut t, bounded(real("cost.e_ref", "Normalizer e_ref of the tracking term of J; 0 = RMS of the reference knee angle about its mean", Some("rad"), |m, _| m.model.params.e_ref, Some(|m, _, v| m.model.params.e_ref = v)), Some(0.0), None));
+    par(&mut t, bounded(real(7, "cost.e_ref", "Normalizer e_ref of the tracking term of J; 0 = RMS of the reference knee angle about its mean", Some("rad"), |m, _| m.model.params.e_ref, Some(|m, _, v| m.model.params.e_ref = v)), Some(0.0), None));
     par(
         &mut t,
         bounded(
             real(
+                8,
                 "gait.duration",
                 "Duration t_f of one gait cycle (Winter's stride: 0.987 s), in (0, 100] s",
                 Some("s"),
@@ -205,6 +216,7 @@ fn build_table() -> VariableTable<M> {
         ),
     );
     t.boolean(
+        9,
         "gait.use_external_reference",
         "Track the input knee.angle_ref_in instead of the embedded gait",
         C::Parameter,
@@ -216,6 +228,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                10,
                 "patient.body_mass",
                 "Body mass of the patient, > 0 (human model)",
                 Some("kg"),
@@ -230,7 +243,7 @@ fn build_table() -> VariableTable<M> {
         C::Parameter,
         V::Fixed,
         bounded(
-            real("patient.weakness", "Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus", Some("1"), |m, i| m.model.params.weakness[i], Some(|m, i, v| m.model.params.weakness[i] = v)),
+            real(11, "patient.weakness", "Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus", Some("1"), |m, i| m.model.params.weakness[i], Some(|m, i, v| m.model.params.weakness[i] = v)),
             Some(0.0),
             Some(1.0),
         ),
@@ -240,6 +253,7 @@ fn build_table() -> VariableTable<M> {
     par(
         &mut t,
         real(
+            19,
             "knee.angle_start_offset",
             "Initial knee angle minus the reference at the start time",
             Some("rad"),
@@ -250,6 +264,7 @@ fn build_table() -> VariableTable<M> {
     par(
         &mut t,
         real(
+            20,
             "knee.velocity_start_offset",
             "Initial knee velocity minus the reference velocity at the start time",
             Some("rad/s"),
@@ -257,9 +272,10 @@ fn build_table() -> VariableTable<M> {
             Some(|m, _, v| m.model.params.knee_velocity_start_offset = v),
         ),
     );
-    par(&mut t, bounded(real("cost.p_ref", "Normalizer P_ref of the muscle-power term of J; 0 = RMS muscle power of one cycle following the reference exactly", Some("W"), |m, _| m.model.params.p_ref, Some(|m, _, v| m.model.params.p_ref = v)), Some(0.0), None));
-    t.boolean("controller.periodic_start", "Start on the periodic orbit of the loop (already walking) instead of on the reference with the integrator at 0; needs motor.use_voltage_limit = false", C::Parameter, V::Fixed, |m, _| m.model.params.periodic_start, Some(|m, _, v| m.model.params.periodic_start = v));
+    par(&mut t, bounded(real(21, "cost.p_ref", "Normalizer P_ref of the muscle-power term of J; 0 = RMS muscle power of one cycle following the reference exactly", Some("W"), |m, _| m.model.params.p_ref, Some(|m, _, v| m.model.params.p_ref = v)), Some(0.0), None));
+    t.boolean(22, "controller.periodic_start", "Start on the periodic orbit of the loop (already walking) instead of on the reference with the integrator at 0; needs motor.use_voltage_limit = false", C::Parameter, V::Fixed, |m, _| m.model.params.periodic_start, Some(|m, _, v| m.model.params.periodic_start = v));
     t.boolean(
+        23,
         "human.enabled",
         "Couple the human model (inverse dynamics, muscles, load sharing) into each step",
         C::Parameter,
@@ -272,6 +288,7 @@ fn build_table() -> VariableTable<M> {
         V::Fixed,
         bounded(
             real(
+                24,
                 "orthosis.max_torque",
                 "Maximal orthosis torque T*_o at hip, knee, ankle",
                 Some("N.m"),
@@ -288,6 +305,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                27,
                 "passive.scale",
                 "Factor on the passive joint moments (SCI patients: > 1)",
                 Some("1"),
@@ -302,6 +320,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                28,
                 "sharing.weight_muscle",
                 "Weight omega_mt of muscle power in the load-sharing cost, > 0",
                 Some("1"),
@@ -316,6 +335,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                29,
                 "sharing.weight_orthosis",
                 "Weight omega_o of orthosis power in the load-sharing cost, > 0",
                 Some("1"),
@@ -327,6 +347,7 @@ fn build_table() -> VariableTable<M> {
         ),
     );
     t.integer(
+        30,
         "sharing.solver",
         "Load-sharing solver: 1 = structured exact solver with clarabel fallback, 2 = clarabel",
         C::Parameter,
@@ -348,6 +369,7 @@ fn build_table() -> VariableTable<M> {
         C::CalculatedParameter,
         V::Fixed,
         real(
+            31,
             "cost.p_ref_used",
             "P_ref actually used in J",
             Some("W"),
@@ -361,6 +383,7 @@ fn build_table() -> VariableTable<M> {
         C::CalculatedParameter,
         V::Fixed,
         real(
+            32,
             "cost.e_ref_used",
             "e_ref actually used in J",
             Some("rad"),
@@ -377,6 +400,7 @@ fn build_table() -> VariableTable<M> {
     input(
         &mut t,
         real(
+            33,
             "knee.angle_ref_in",
             "External knee reference (used when gait.use_external_reference), knee flexion +",
             Some("rad"),
@@ -387,6 +411,7 @@ fn build_table() -> VariableTable<M> {
     input(
         &mut t,
         real(
+            34,
             "motor.voltage_disturbance",
             "Voltage added to the controller output before the limit",
             Some("V"),
@@ -403,6 +428,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            35,
             "gait.phase",
             "Phase s = frac(t/t_f) of the gait cycle, 0 = right toe-off",
             Some("1"),
@@ -414,6 +440,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            36,
             "hip.angle",
             "Hip flexion angle (follows the gait reference)",
             Some("rad"),
@@ -425,6 +452,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            37,
             "ankle.angle",
             "Ankle dorsiflexion angle (follows the gait reference)",
             Some("rad"),
@@ -436,6 +464,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            38,
             "knee.angle_ref",
             "Knee reference theta_ref, knee flexion +",
             Some("rad"),
@@ -447,6 +476,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            39,
             "knee.velocity_ref",
             "Knee reference velocity (0 with an external reference)",
             Some("rad/s"),
@@ -458,6 +488,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            40,
             "knee.angle",
             "Knee angle theta_k = orthosis motor angle",
             Some("rad"),
@@ -469,6 +500,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            41,
             "knee.velocity",
             "Knee angular velocity",
             Some("rad/s"),
@@ -480,6 +512,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            42,
             "knee.acceleration",
             "Knee angular acceleration",
             Some("rad/s2"),
@@ -491,6 +524,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            43,
             "knee.error",
             "Tracking error e = theta_ref - theta_k",
             Some("rad"),
@@ -502,6 +536,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            44,
             "motor.voltage",
             "Motor voltage V (after the limit)",
             Some("V"),
@@ -513,6 +548,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            45,
             "metrics.mise",
             "Running MISE (1/t_f) * integral of e^2 from the start time; equals MISE at t = t_f",
             Some("rad2"),
@@ -524,6 +560,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            46,
             "metrics.cost",
             "Running cost J = metrics.cost_muscle + metrics.cost_tracking",
             Some("s"),
@@ -535,6 +572,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            47,
             "metrics.cost_muscle",
             "Muscle term of J: beta * integral of (P_m/P_ref)^2",
             Some("s"),
@@ -546,6 +584,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            48,
             "metrics.cost_tracking",
             "Tracking term of J: (1-beta) * integral of (e/e_ref)^2",
             Some("s"),
@@ -560,6 +599,7 @@ fn build_table() -> VariableTable<M> {
     arr(
         &mut t,
         real(
+            49,
             "joint.torque",
             "Net joint torque (hip, knee, ankle) by inverse dynamics at the actual knee kinematics",
             Some("N.m"),
@@ -571,6 +611,7 @@ fn build_table() -> VariableTable<M> {
     arr(
         &mut t,
         real(
+            52,
             "passive.torque",
             "Passive joint moment (hip, knee, ankle)",
             Some("N.m"),
@@ -582,6 +623,7 @@ fn build_table() -> VariableTable<M> {
     arr(
         &mut t,
         real(
+            55,
             "orthosis.torque",
             "Orthosis torque (hip, knee, ankle) from the load sharing",
             Some("N.m"),
@@ -593,6 +635,7 @@ fn build_table() -> VariableTable<M> {
     arr(
         &mut t,
         real(
+            58,
             "muscle.activation",
             "Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)",
             Some("1"),
@@ -604,6 +647,7 @@ fn build_table() -> VariableTable<M> {
     arr(
         &mut t,
         real(
+            66,
             "muscle.force",
             "Muscle force F_j = a_j f*_j",
             Some("N"),
@@ -615,6 +659,7 @@ fn build_table() -> VariableTable<M> {
     arr(
         &mut t,
         real(
+            74,
             "muscle.power",
             "Muscle power P_m = sum of -F_j v_ce,j (positive = concentric)",
             Some("W"),
@@ -626,6 +671,7 @@ fn build_table() -> VariableTable<M> {
     arr(
         &mut t,
         real(
+            75,
             "orthosis.power",
             "Orthosis power = sum of orthosis torque times joint velocity",
             Some("W"),
@@ -637,6 +683,7 @@ fn build_table() -> VariableTable<M> {
     arr(
         &mut t,
         real(
+            76,
             "sharing.residual",
             "Norm of the reserve torques the muscles and orthosis cannot supply (0 when feasible)",
             Some("N.m"),
@@ -715,25 +762,39 @@ impl FmuModel for KafoOrthosis {
         self.model.time()
     }
 
-    fn encode_state(&self, w: &mut StateWriter) {
+    type Saved = SavedKafoOrthosis;
+
+    fn save(&self) -> SavedKafoOrthosis {
         let KafoOrthosis {
             model,
             start_time,
             stop_time,
             initialized,
         } = self;
-        w.f64(*start_time);
-        w.opt_f64(*stop_time);
-        w.bool(*initialized);
-        model.encode_state(w);
+        SavedKafoOrthosis {
+            start_time: *start_time,
+            stop_time: *stop_time,
+            initialized: *initialized,
+            model: model.save(),
+        }
     }
 
-    fn decode_state(&mut self, r: &mut StateReader) -> Result<(), String> {
-        self.start_time = r.f64("start time")?;
-        self.stop_time = r.opt_f64("stop time")?;
-        self.initialized = r.bool("initialized flag")?;
-        self.model.decode_state(r)
+    fn restore(&mut self, saved: SavedKafoOrthosis) -> Result<(), String> {
+        self.start_time = saved.start_time;
+        self.stop_time = saved.stop_time;
+        self.initialized = saved.initialized;
+        self.model.restore(saved.model);
+        Ok(())
     }
+}
+
+/// A serialized KafoOrthosis state: the FMU-level fields and the model's.
+#[derive(Serialize, Deserialize)]
+pub struct SavedKafoOrthosis {
+    start_time: f64,
+    stop_time: Option<f64>,
+    initialized: bool,
+    model: KafoState,
 }
 
 #[cfg(test)]

@@ -6,10 +6,11 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
+use serde::{Deserialize, Serialize};
+
 use super::documentation::ModelText;
 use super::model_description::{self, DefaultExperiment, FmuInfo};
 use super::slave::{FmuModel, StepOutcome};
-use super::state::{StateReader, StateWriter};
 use super::variables::{
     Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
 };
@@ -28,7 +29,7 @@ const JOINT_NAMES: [&str; 3] = ["hip", "knee", "ankle"];
 
 /// Parameters of the block: the human/orthosis parameters as the user sees them, plus the
 /// switch for the passive moments.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LoadSharingParameters {
     pub human: HumanParameters,
     /// Subtract M_passive from the net torque (SPEC §5: T = T_net − M_passive).
@@ -118,7 +119,7 @@ impl LoadSharingParameters {
 }
 
 /// The continuous inputs, held over a communication step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct JointInputs {
     /// θ (hip, knee, ankle), rad.
     pub angle: [f64; 3],
@@ -129,7 +130,7 @@ pub struct JointInputs {
 }
 
 /// The FMU's model: parameters, inputs, the human model once built, and the last frame.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct LoadSharing {
     pub params: LoadSharingParameters,
     pub inputs: JointInputs,
@@ -239,6 +240,7 @@ knee. Set <code>muscle.b_r</code> = 0.52 to reproduce the printed value.</p>"#,
 type M = LoadSharing;
 
 fn real(
+    vr: u32,
     name: &'static str,
     description: &'static str,
     unit: Option<&'static str>,
@@ -246,6 +248,7 @@ fn real(
     set: Option<fn(&mut M, usize, f64)>,
 ) -> RealSpec<M> {
     RealSpec {
+        vr,
         name,
         description,
         unit,
@@ -281,6 +284,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                0,
                 "patient.weakness",
                 "Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)",
                 Some("1"),
@@ -296,6 +300,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                8,
                 "sharing.weight_muscle",
                 "Weight w_mt of the muscle power term of the sharing cost, >= 0",
                 Some("1"),
@@ -311,6 +316,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                9,
                 "sharing.weight_orthosis",
                 "Weight w_o of the orthosis power term of the sharing cost, >= 0 (not both weights 0)",
                 Some("1"),
@@ -323,6 +329,7 @@ fn build_table() -> VariableTable<M> {
         0,
     );
     t.integer(
+        10,
         "sharing.solver",
         "QP solver: 1 = structured exact solver, KKT-certified, clarabel fallback (default); 2 = clarabel only (reference)",
         C::Parameter,
@@ -344,6 +351,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                11,
                 "orthosis.max_torque",
                 "Maximal orthosis torque T*_o per joint (1 hip, 2 knee, 3 ankle), >= 0; 0 = no actuator at that joint",
                 Some("N.m"),
@@ -356,6 +364,7 @@ fn build_table() -> VariableTable<M> {
         3,
     );
     t.boolean(
+        14,
         "passive.enabled",
         "Subtract the passive joint moments from joint.torque (T = T_net - M_passive); false: the muscles and orthosis share T_net",
         C::Parameter,
@@ -367,6 +376,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                15,
                 "passive.scale",
                 "passive_scale: factor on the passive moments (elastic and damping), >= 0 (SCI patients: > 1)",
                 Some("1"),
@@ -382,6 +392,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                16,
                 "passive.damping",
                 "Viscous damping c_k of the passive moments per joint (1 hip, 2 knee, 3 ankle), >= 0",
                 Some("N.m.s/rad"),
@@ -397,6 +408,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                19,
                 "muscle.max_force",
                 "Maximal isometric force F_max per muscle (SPEC order), > 0",
                 Some("N"),
@@ -412,6 +424,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                27,
                 "muscle.optimal_fiber_length",
                 "Optimal contractile-element length l_ce,opt per muscle, > 0",
                 Some("m"),
@@ -427,6 +440,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                35,
                 "muscle.width",
                 "Width of the force-length Gaussian per muscle, > 0",
                 Some("1"),
@@ -442,6 +456,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                43,
                 "muscle.tendon_slack_length",
                 "Tendon slack length l_ts per muscle, > 0",
                 Some("m"),
@@ -457,6 +472,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                51,
                 "muscle.reference_length",
                 "Muscle-tendon length L0 at all joint angles 0 (l_mt = L0 - sum_k d_k theta_k), > 0",
                 Some("m"),
@@ -471,6 +487,7 @@ fn build_table() -> VariableTable<M> {
     par(
         &mut t,
         real(
+            59,
             "muscle.moment_arm_hip",
             "Hip moment arm d_hip per muscle (hip flexor +)",
             Some("m"),
@@ -482,6 +499,7 @@ fn build_table() -> VariableTable<M> {
     par(
         &mut t,
         real(
+            67,
             "muscle.moment_arm_knee",
             "Knee moment arm d_knee per muscle (knee flexor +)",
             Some("m"),
@@ -493,6 +511,7 @@ fn build_table() -> VariableTable<M> {
     par(
         &mut t,
         real(
+            75,
             "muscle.moment_arm_ankle",
             "Ankle moment arm d_ankle per muscle (dorsiflexor +)",
             Some("m"),
@@ -505,6 +524,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                83,
                 "muscle.tendon_strain",
                 "Tendon strain eps0 at F_max (k_t = F_max/(eps0 l_ts)^2), > 0 (paper: 3-5 %)",
                 Some("1"),
@@ -520,6 +540,7 @@ fn build_table() -> VariableTable<M> {
         &mut t,
         bounded(
             real(
+                84,
                 "muscle.b_r",
                 "Hill constant B_r of the force-velocity relation, > 0; 5.2 (van Soest & Bobbert 1993, default); the paper prints 0.52",
                 Some("1/s"),
@@ -538,6 +559,7 @@ fn build_table() -> VariableTable<M> {
     input(
         &mut t,
         real(
+            85,
             "joint.angle",
             "Joint angle theta (1 hip flexion +, 2 knee flexion +, 3 ankle dorsiflexion +) at the communication point, held over the step",
             Some("rad"),
@@ -548,6 +570,7 @@ fn build_table() -> VariableTable<M> {
     input(
         &mut t,
         real(
+            88,
             "joint.velocity",
             "Joint angular velocity; also extrapolates the angle path theta_in + theta'_in (t - t_c) within a step",
             Some("rad/s"),
@@ -558,6 +581,7 @@ fn build_table() -> VariableTable<M> {
     input(
         &mut t,
         real(
+            91,
             "joint.torque",
             "NET joint torque demand T_net (e.g. inverse dynamics; flexor/dorsiflexor +); the passive moment is subtracted inside when passive.enabled",
             Some("N.m"),
@@ -575,6 +599,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            94,
             "muscle.activation",
             "Activation a_j in [0, 1], relative to f*_j (F_j = a_j f*_j)",
             Some("1"),
@@ -587,6 +612,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            102,
             "muscle.force",
             "Muscle force F_j = a_j f*_j",
             Some("N"),
@@ -599,6 +625,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            110,
             "muscle.max_force_available",
             "f*_j: the force of muscle j with its contraction dynamics at a = p_j along the motion (the most it can give now)",
             Some("N"),
@@ -611,6 +638,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            118,
             "muscle.fiber_velocity",
             "Contractile-element velocity v_ce,j of the f* trajectory (lengthening +)",
             Some("m/s"),
@@ -623,6 +651,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            126,
             "orthosis.torque",
             "Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle)",
             Some("N.m"),
@@ -635,6 +664,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            129,
             "muscle.power",
             "Muscle power P_m = sum_j -F_j v_ce,j (positive = concentric)",
             Some("W"),
@@ -647,6 +677,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            130,
             "orthosis.power",
             "Orthosis power P_o = sum_k T_o,k theta'_k (positive = motor)",
             Some("W"),
@@ -659,6 +690,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            131,
             "sharing.reserve_torque",
             "Reserve torque r_k per joint: the part of the demand neither muscles nor orthosis can give",
             Some("N.m"),
@@ -671,6 +703,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            134,
             "sharing.residual",
             "Residual |r| (Euclidean norm of the reserve torques); above 1e-6 N.m the demand is not met",
             Some("N.m"),
@@ -683,6 +716,7 @@ fn build_table() -> VariableTable<M> {
     out(
         &mut t,
         real(
+            135,
             "passive.torque",
             "Passive joint moment M_passive per joint (0 when passive.enabled is false)",
             Some("N.m"),
@@ -693,6 +727,7 @@ fn build_table() -> VariableTable<M> {
         Some(ANGLES_AND_VELOCITIES.to_vec()),
     );
     t.integer(
+        138,
         "sharing.iterations",
         "Iterations of the solver that answered the last frame (Newton steps or interior-point iterations)",
         C::Output,
@@ -702,6 +737,7 @@ fn build_table() -> VariableTable<M> {
         None,
     );
     t.integer(
+        139,
         "sharing.solver_used",
         "Solver that answered the last frame: 1 structured, 2 clarabel (0 before the first frame)",
         C::Output,
@@ -869,71 +905,16 @@ impl FmuModel for LoadSharing {
         self.time
     }
 
-    fn encode_state(&self, w: &mut StateWriter) {
-        let LoadSharing {
-            params,
-            inputs,
-            human,
-            frame,
-            time,
-            start_time,
-            initialized,
-            reserve_episode,
-        } = self;
-        let LoadSharingParameters {
-            human: human_params,
-            passive_enabled,
-        } = params;
-        human_params.encode_state(w);
-        w.bool(*passive_enabled);
-        let JointInputs {
-            angle,
-            velocity,
-            torque,
-        } = inputs;
-        w.f64s(angle);
-        w.f64s(velocity);
-        w.f64s(torque);
-        w.bool(human.is_some());
-        if let Some(h) = human {
-            h.encode_state(w);
-        }
-        frame.encode_state(w);
-        w.f64s(&[*time, *start_time]);
-        w.bool(*initialized);
-        w.bool(*reserve_episode);
+    /// The whole block is plain data but for the human model, which saves what it
+    /// cannot derive (see `model::human`).
+    type Saved = LoadSharing;
+
+    fn save(&self) -> LoadSharing {
+        self.clone()
     }
 
-    fn decode_state(&mut self, r: &mut StateReader) -> Result<(), String> {
-        let human_params = HumanParameters::decode_state(r)?;
-        let passive_enabled = r.bool("passive.enabled")?;
-        let inputs = JointInputs {
-            angle: r.f64s("joint.angle")?,
-            velocity: r.f64s("joint.velocity")?,
-            torque: r.f64s("joint.torque")?,
-        };
-        let human = if r.bool("human flag")? {
-            Some(HumanModel::decode_state(r)?)
-        } else {
-            None
-        };
-        let frame = HumanFrame::decode_state(r)?;
-        let [time, start_time] = r.f64s("time")?;
-        let initialized = r.bool("initialized flag")?;
-        let reserve_episode = r.bool("reserve episode flag")?;
-        *self = LoadSharing {
-            params: LoadSharingParameters {
-                human: human_params,
-                passive_enabled,
-            },
-            inputs,
-            human,
-            frame,
-            time,
-            start_time,
-            initialized,
-            reserve_episode,
-        };
+    fn restore(&mut self, saved: LoadSharing) -> Result<(), String> {
+        *self = saved;
         Ok(())
     }
 }

@@ -3,9 +3,8 @@ pub mod documentation;
 pub mod kafo_orthosis;
 pub mod load_sharing;
 pub mod model_description;
-pub mod package;
 pub mod slave;
-pub mod state;
+pub mod state_codec;
 pub mod units;
 pub mod variables;
 

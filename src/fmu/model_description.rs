@@ -178,14 +178,14 @@ pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &
     );
 
     x.start("ModelVariables", &[]);
-    for (vr, v) in table.variables.iter().enumerate() {
+    for (i, v) in table.variables.iter().enumerate() {
         x.event(Event::Comment(quick_xml::events::BytesText::new(&format!(
             " index {} ",
-            vr + 1
+            i + 1
         ))));
         let mut attrs = vec![
             ("name", v.name.clone()),
-            ("valueReference", vr.to_string()),
+            ("valueReference", v.value_reference.to_string()),
             ("description", v.description.clone()),
             ("causality", v.causality.as_str().into()),
             ("variability", v.variability.as_str().into()),

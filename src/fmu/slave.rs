@@ -6,7 +6,10 @@ use std::path::Path;
 
 use super::documentation::ModelText;
 use super::model_description::FmuInfo;
-use super::state::{StateReader, StateWriter};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+use super::state_codec::{decode_model, encode_value};
 use super::variables::{Access, Causality, SetContext, VariableError, VariableTable};
 
 /// Result of a model step, mapped by the FMI layer to fmi2OK/Warning/Discard/Error.
@@ -39,13 +42,14 @@ pub trait FmuModel: Clone + Send + 'static {
     /// Advance from the master's time `t` by `h` (> 0, already checked).
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome;
     fn time(&self) -> f64;
-    /// Writes everything that affects future outputs (parameters included, so that a
-    /// state decoded into a fresh instance reproduces the run); see [`super::state`].
-    fn encode_state(&self, w: &mut StateWriter);
-    /// Overwrites `self` (a clone of a freshly instantiated model) with a state written by
-    /// [`FmuModel::encode_state`]. On error `self` may be partly overwritten: callers
-    /// decode into a scratch copy.
-    fn decode_state(&mut self, r: &mut StateReader) -> Result<(), String>;
+    /// What a serialized FMU state carries: everything that affects future outputs
+    /// (parameters included, so that a state decoded into a fresh instance reproduces the
+    /// run); written with serde by [`super::state_codec`].
+    type Saved: Serialize + DeserializeOwned;
+    fn save(&self) -> Self::Saved;
+    /// Overwrites `self` (a clone of a freshly instantiated model) with a saved state. On
+    /// error `self` may be partly overwritten: callers restore into a scratch copy.
+    fn restore(&mut self, saved: Self::Saved) -> Result<(), String>;
 }
 
 /// An opaque snapshot of a model (for fmi2GetFMUstate): a clone of the [`FmuModel`].
@@ -99,10 +103,10 @@ pub trait Slave: Send {
     /// Restores a snapshot of [`Slave::save_state`]; fails, changing nothing, if it is
     /// another model's.
     fn restore_state(&mut self, saved: &SavedModel) -> Result<(), String>;
-    /// The snapshot as portable payload bytes.
-    fn encode_state(&self, saved: &SavedModel, w: &mut StateWriter) -> Result<(), String>;
+    /// Appends the snapshot as portable payload bytes.
+    fn encode_state(&self, saved: &SavedModel, out: &mut Vec<u8>) -> Result<(), String>;
     /// A snapshot from payload bytes (every byte must be used); the instance is unchanged.
-    fn decode_state(&self, r: &mut StateReader) -> Result<SavedModel, String>;
+    fn decode_state(&self, bytes: &[u8]) -> Result<SavedModel, String>;
 }
 
 const FOREIGN: &str = "the FMU state belongs to another model";
@@ -251,14 +255,13 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
         self.model.clone_from(m);
         Ok(())
     }
-    fn encode_state(&self, saved: &SavedModel, w: &mut StateWriter) -> Result<(), String> {
-        saved.downcast_ref::<M>().ok_or(FOREIGN)?.encode_state(w);
-        Ok(())
+    fn encode_state(&self, saved: &SavedModel, out: &mut Vec<u8>) -> Result<(), String> {
+        encode_value(&saved.downcast_ref::<M>().ok_or(FOREIGN)?.save(), out)
     }
-    fn decode_state(&self, r: &mut StateReader) -> Result<SavedModel, String> {
+    fn decode_state(&self, bytes: &[u8]) -> Result<SavedModel, String> {
+        let saved = decode_model::<M::Saved>(bytes)?;
         let mut m = self.fresh.clone();
-        m.decode_state(r)?;
-        r.finish()?;
+        m.restore(saved)?;
         Ok(Box::new(m))
     }
 }

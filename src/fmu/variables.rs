@@ -1,7 +1,11 @@
 //! The one variable table per FMU: names, value references, causality and the accessors
 //! the getters/setters use. modelDescription.xml is generated from the same table.
 //!
-//! Value references are the variables' positions in the table (unique across types).
+//! Value references are explicit in each table entry (an array's elements take
+//! consecutive references from its first), never positions: adding a variable renumbers
+//! nothing. `VariableTable::new` refuses two variables with one reference, and
+//! tests/value_references.rs holds every released reference to its committed value
+//! (modelDescription/<model>.vr).
 
 use std::fmt;
 
@@ -113,6 +117,8 @@ impl<M> Access<M> {
 
 pub struct Variable<M> {
     pub name: String,
+    /// The fixed value reference (unique across types within the FMU).
+    pub value_reference: u32,
     pub description: String,
     pub causality: Causality,
     pub variability: Variability,
@@ -152,22 +158,54 @@ impl fmt::Display for VariableError {
 }
 
 pub struct VariableTable<M> {
+    /// In declaration order (the order of modelDescription.xml).
     pub variables: Vec<Variable<M>>,
+    /// Position in `variables` of each value reference (dense: references are small).
+    by_reference: Vec<Option<usize>>,
 }
 
 impl<M> VariableTable<M> {
+    /// The table, or the names of two variables that share a value reference.
+    pub fn new(variables: Vec<Variable<M>>) -> Result<Self, String> {
+        let len = variables
+            .iter()
+            .map(|v| v.value_reference as usize + 1)
+            .max()
+            .unwrap_or(0);
+        let mut by_reference = vec![None; len];
+        for (i, v) in variables.iter().enumerate() {
+            let slot = &mut by_reference[v.value_reference as usize];
+            if let Some(j) = *slot {
+                let other: &Variable<M> = &variables[j];
+                return Err(format!(
+                    "'{}' and '{}' share the value reference {}",
+                    other.name, v.name, v.value_reference
+                ));
+            }
+            *slot = Some(i);
+        }
+        Ok(VariableTable {
+            variables,
+            by_reference,
+        })
+    }
+
     pub fn by_name(&self, name: &str) -> Option<(u32, &Variable<M>)> {
         self.variables
             .iter()
-            .enumerate()
-            .find(|(_, v)| v.name == name)
-            .map(|(i, v)| (i as u32, v))
+            .find(|v| v.name == name)
+            .map(|v| (v.value_reference, v))
+    }
+
+    /// The variable with value reference `vr`.
+    pub fn by_reference(&self, vr: u32) -> Option<&Variable<M>> {
+        let i = (*self.by_reference.get(vr as usize)?)?;
+        Some(&self.variables[i])
     }
 
     fn lookup(&self, vr: u32, wanted: BaseType) -> Result<&Variable<M>, VariableError> {
         let v = self
-            .variables
-            .get(vr as usize)
+            .by_reference(vr)
             .ok_or_else(|| VariableError(format!("unknown value reference {vr}")))?;
         let actual = v.access.base_type();
         if actual != wanted {
@@ -202,29 +240,33 @@ impl<M> VariableTable<M> {
     }
 
     pub fn get_real(&self, m: &M, vr: u32) -> Result<f64, VariableError> {
-        match &self.lookup(vr, BaseType::Real)?.access {
-            Access::Real { get, .. } => Ok(get(m, self.variables[vr as usize].index)),
+        let v = self.lookup(vr, BaseType::Real)?;
+        match &v.access {
+            Access::Real { get, .. } => Ok(get(m, v.index)),
             _ => unreachable!("lookup checked the type"),
         }
     }
 
     pub fn get_integer(&self, m: &M, vr: u32) -> Result<i32, VariableError> {
-        match &self.lookup(vr, BaseType::Integer)?.access {
-            Access::Integer { get, .. } => Ok(get(m, self.variables[vr as usize].index)),
+        let v = self.lookup(vr, BaseType::Integer)?;
+        match &v.access {
+            Access::Integer { get, .. } => Ok(get(m, v.index)),
             _ => unreachable!("lookup checked the type"),
         }
     }
 
     pub fn get_boolean(&self, m: &M, vr: u32) -> Result<bool, VariableError> {
-        match &self.lookup(vr, BaseType::Boolean)?.access {
-            Access::Boolean { get, .. } => Ok(get(m, self.variables[vr as usize].index)),
+        let v = self.lookup(vr, BaseType::Boolean)?;
+        match &v.access {
+            Access::Boolean { get, .. } => Ok(get(m, v.index)),
             _ => unreachable!("lookup checked the type"),
         }
     }
 
     pub fn get_string(&self, m: &M, vr: u32) -> Result<String, VariableError> {
-        match &self.lookup(vr, BaseType::String)?.access {
-            Access::String { get, .. } => Ok(get(m, self.variables[vr as usize].index)),
+        let v = self.lookup(vr, BaseType::String)?;
+        match &v.access {
+            Access::String { get, .. } => Ok(get(m, v.index)),
             _ => unreachable!("lookup checked the type"),
         }
     }
@@ -253,10 +295,10 @@ impl<M> VariableTable<M> {
     }
 
     pub fn set_real(&self, m: &mut M, vr: u32, value: f64) {
-        if let Some(Access::Real { set: Some(set), .. }) =
-            self.variables.get(vr as usize).map(|v| &v.access)
-        {
-            set(m, self.variables[vr as usize].index, value);
+        if let Some(v) = self.by_reference(vr) {
+            if let Access::Real { set: Some(set), .. } = &v.access {
+                set(m, v.index, value);
+            }
         }
     }
 
@@ -275,10 +317,10 @@ impl<M> VariableTable<M> {
     }
 
     pub fn set_integer(&self, m: &mut M, vr: u32, value: i32) {
-        if let Some(Access::Integer { set: Some(set), .. }) =
-            self.variables.get(vr as usize).map(|v| &v.access)
-        {
-            set(m, self.variables[vr as usize].index, value);
+        if let Some(v) = self.by_reference(vr) {
+            if let Access::Integer { set: Some(set), .. } = &v.access {
+                set(m, v.index, value);
+            }
         }
     }
 
@@ -288,10 +330,10 @@ impl<M> VariableTable<M> {
     }
 
     pub fn set_boolean(&self, m: &mut M, vr: u32, value: bool) {
-        if let Some(Access::Boolean { set: Some(set), .. }) =
-            self.variables.get(vr as usize).map(|v| &v.access)
-        {
-            set(m, self.variables[vr as usize].index, value);
+        if let Some(v) = self.by_reference(vr) {
+            if let Access::Boolean { set: Some(set), .. } = &v.access {
+                set(m, v.index, value);
+            }
         }
     }
 
@@ -301,10 +343,10 @@ impl<M> VariableTable<M> {
     }
 
     pub fn set_string(&self, m: &mut M, vr: u32, value: &str) {
-        if let Some(Access::String { set: Some(set), .. }) =
-            self.variables.get(vr as usize).map(|v| &v.access)
-        {
-            set(m, self.variables[vr as usize].index, value);
+        if let Some(v) = self.by_reference(vr) {
+            if let Access::String { set: Some(set), .. } = &v.access {
+                set(m, v.index, value);
+            }
         }
     }
 }
@@ -324,6 +366,8 @@ impl<M> Default for TableBuilder<M> {
 
 /// A Real variable under construction.
 pub struct RealSpec<M> {
+    /// The value reference (of the first element, for an array).
+    pub vr: u32,
     pub name: &'static str,
     pub description: &'static str,
     pub unit: Option<&'static str>,
@@ -337,6 +381,7 @@ pub struct RealSpec<M> {
 impl<M> TableBuilder<M> {
     fn push(
         &mut self,
+        value_reference: u32,
         name: String,
         description: &str,
         causality: Causality,
@@ -347,6 +392,7 @@ impl<M> TableBuilder<M> {
     ) {
         self.variables.push(Variable {
             name,
+            value_reference,
             description: description.to_string(),
             causality,
             variability,
@@ -365,6 +411,7 @@ impl<M> TableBuilder<M> {
         count: usize,
         depends_on: Option<Vec<&'static str>>,
     ) -> &mut Self {
+        // Element i of an array gets the reference spec.vr + i.
         let names: Vec<(String, usize)> = if count == 0 {
             vec![(spec.name.to_string(), 0)]
         } else {
@@ -381,6 +428,7 @@ impl<M> TableBuilder<M> {
                 max: spec.max,
             };
             self.push(
+                spec.vr + index as u32,
                 name,
                 spec.description,
                 causality,
@@ -395,6 +443,7 @@ impl<M> TableBuilder<M> {
 
     pub fn boolean(
         &mut self,
+        vr: u32,
         name: &'static str,
         description: &'static str,
         causality: Causality,
@@ -403,6 +452,7 @@ impl<M> TableBuilder<M> {
         set: Option<fn(&mut M, usize, bool)>,
     ) -> &mut Self {
         self.push(
+            vr,
             name.to_string(),
             description,
             causality,
@@ -416,6 +466,7 @@ impl<M> TableBuilder<M> {
 
     pub fn integer(
         &mut self,
+        vr: u32,
         name: &'static str,
         description: &'static str,
         causality: Causality,
@@ -431,6 +482,7 @@ impl<M> TableBuilder<M> {
             max: range.1,
         };
         self.push(
+            vr,
             name.to_string(),
             description,
             causality,
@@ -444,6 +496,7 @@ impl<M> TableBuilder<M> {
 
     pub fn string(
         &mut self,
+        vr: u32,
         name: &'static str,
         description: &'static str,
         causality: Causality,
@@ -452,6 +505,7 @@ impl<M> TableBuilder<M> {
         set: Option<fn(&mut M, usize, &str)>,
     ) -> &mut Self {
         self.push(
+            vr,
             name.to_string(),
             description,
             causality,
@@ -463,9 +517,12 @@ impl<M> TableBuilder<M> {
         self
     }
 
+    /// The table; panics on a duplicate value reference (a programming error that
+    /// tests/value_references.rs catches for every FMU).
     pub fn build(self) -> VariableTable<M> {
-        VariableTable {
-            variables: self.variables,
+        match VariableTable::new(self.variables) {
+            Ok(t) => t,
+            Err(e) => panic!("variable table: {e}"),
         }
     }
 }

@@ -1,8 +1,10 @@
 //! PI controller of the orthosis knee (SPEC §7): C(s) = k_p + k_i / s on e = θ_ref − θ_k,
 //! with an optional symmetric voltage limit and conditional-integration anti-windup.
 
+use serde::{Deserialize, Serialize};
+
 /// Gains and limit of the PI controller.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PiController {
     /// Proportional gain k_p [V/rad].
     pub kp: f64,

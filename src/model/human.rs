@@ -5,17 +5,18 @@
 //! Used by both FMUs: `LoadSharing` (kinematics and torques from outside) and
 //! `KafoOrthosis` (torques from inverse dynamics at the closed-loop knee).
 
+use serde::{Deserialize, Serialize};
+
 use super::muscle::max_force::{FullState, MaxForceTracker};
-use super::muscle::params::{HillParams, MuscleParams, MuscleSet, MUSCLE_COUNT};
+use super::muscle::params::{MuscleSet, MUSCLE_COUNT};
 use super::muscle::path::{moment_arm_matrix, MomentArmMatrix};
 use super::passive::PassiveMoments;
 use super::sharing::{
     LoadSharer, SharingProblem, SharingWeights, SolverChoice, SolverKind, StructuredSolver,
 };
-use crate::fmu::state::{StateReader, StateWriter};
 
 /// Everything that defines a patient's muscles and the orthosis for the sharing.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HumanParameters {
     pub muscles: MuscleSet,
     /// p_j ∈ [0, 1] (1 innervated, 0 denervated), SPEC §2 muscle order.
@@ -41,7 +42,7 @@ impl Default for HumanParameters {
 }
 
 /// The result of one frame (SI units, SPEC §2 signs; positive power = concentric/motor).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct HumanFrame {
     /// Net joint torque T_net [N·m].
     pub net_torque: [f64; 3],
@@ -68,7 +69,8 @@ pub struct HumanFrame {
 }
 
 /// Contraction-dynamics state plus the sharing solver of one patient.
-#[derive(Debug)]
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(try_from = "SavedHuman", into = "SavedHuman")]
 pub struct HumanModel {
     params: HumanParameters,
     moment_arms: MomentArmMatrix,
@@ -195,261 +197,58 @@ pub fn moment_arm_rows(muscles: &MuscleSet) -> [[f64; MUSCLE_COUNT]; 3] {
     std::array::from_fn(|k| std::array::from_fn(|j| d[(k, j)]))
 }
 
-// ---------------------------------------------------------------- FMU state encoding
-// The byte format is crate::fmu::state's; the fields are listed by exhaustive
-// destructuring, so a new field fails to compile until it is saved too.
-
-/// `SolverChoice` as a state byte.
-pub fn solver_choice_code(c: SolverChoice) -> u8 {
-    match c {
-        SolverChoice::Structured => 1,
-        SolverChoice::Clarabel => 2,
-    }
+/// What a saved human model carries (FMU state): parameters, contraction state (l_ce, f*,
+/// v_ce), the sharer's carried state and the last frame. The rest (moment arms, muscle
+/// dynamics, paths, clarabel workspace) is derived from the parameters again.
+#[derive(Clone, Serialize, Deserialize)]
+struct SavedHuman {
+    params: HumanParameters,
+    max_substep: f64,
+    contraction: FullState,
+    choice: SolverChoice,
+    structured: StructuredSolver,
+    warm: Option<[f64; 3]>,
+    fallbacks: u64,
+    frame: HumanFrame,
 }
 
-pub fn solver_choice_from_code(b: u8) -> Result<SolverChoice, String> {
-    match b {
-        1 => Ok(SolverChoice::Structured),
-        2 => Ok(SolverChoice::Clarabel),
-        _ => Err(format!("invalid state: solver choice {b}")),
-    }
-}
-
-pub fn encode_weights(weights: &SharingWeights, w: &mut StateWriter) {
-    let SharingWeights {
-        muscle,
-        orthosis,
-        fibre_velocity_floor,
-        joint_velocity_floor,
-        power_floor,
-        reserve_linear,
-        reserve_quadratic,
-    } = *weights;
-    w.f64s(&[
-        muscle,
-        orthosis,
-        fibre_velocity_floor,
-        joint_velocity_floor,
-        power_floor,
-        reserve_linear,
-        reserve_quadratic,
-    ]);
-}
-
-pub fn decode_weights(r: &mut StateReader) -> Result<SharingWeights, String> {
-    let [muscle, orthosis, fibre_velocity_floor, joint_velocity_floor, power_floor, reserve_linear, reserve_quadratic] =
-        r.f64s("sharing weights")?;
-    Ok(SharingWeights {
-        muscle,
-        orthosis,
-        fibre_velocity_floor,
-        joint_velocity_floor,
-        power_floor,
-        reserve_linear,
-        reserve_quadratic,
-    })
-}
-
-impl HumanParameters {
-    pub fn encode_state(&self, w: &mut StateWriter) {
-        let HumanParameters {
-            muscles,
-            weakness,
-            passive,
-            orthosis_max_torque,
-            weights,
-            solver,
-        } = self;
-        let MuscleSet { muscles, hill } = muscles;
-        for m in muscles {
-            let MuscleParams {
-                name,
-                f_max,
-                l_ce_opt,
-                width,
-                l_ts,
-                l0,
-                moment_arms,
-            } = m;
-            w.str(name);
-            w.f64s(&[*f_max, *l_ce_opt, *width, *l_ts, *l0]);
-            w.f64s(moment_arms);
-        }
-        let HillParams {
-            eps0,
-            a_r,
-            b_r,
-            f_ac_gain,
-        } = hill;
-        w.f64s(&[*eps0, *a_r, *b_r, *f_ac_gain]);
-        w.f64s(weakness);
-        let PassiveMoments { scale, damping } = passive;
-        w.f64(*scale);
-        w.f64s(damping);
-        w.f64s(orthosis_max_torque);
-        encode_weights(weights, w);
-        w.u8(solver_choice_code(*solver));
-    }
-
-    pub fn decode_state(r: &mut StateReader) -> Result<Self, String> {
-        let mut p = HumanParameters::default();
-        for m in p.muscles.muscles.iter_mut() {
-            let name = r.str("muscle name")?;
-            if name != m.name {
-                return Err(format!(
-                    "invalid state: muscle '{name}' where '{}' was expected",
-                    m.name
-                ));
-            }
-            [m.f_max, m.l_ce_opt, m.width, m.l_ts, m.l0] = r.f64s("muscle parameters")?;
-            m.moment_arms = r.f64s("muscle moment arms")?;
-        }
-        let h = &mut p.muscles.hill;
-        [h.eps0, h.a_r, h.b_r, h.f_ac_gain] = r.f64s("Hill constants")?;
-        p.weakness = r.f64s("weakness")?;
-        p.passive.scale = r.f64("passive scale")?;
-        p.passive.damping = r.f64s("passive damping")?;
-        p.orthosis_max_torque = r.f64s("orthosis max torque")?;
-        p.weights = decode_weights(r)?;
-        p.solver = solver_choice_from_code(r.u8("solver choice")?)?;
-        Ok(p)
-    }
-}
-
-impl HumanFrame {
-    pub fn encode_state(&self, w: &mut StateWriter) {
-        let HumanFrame {
-            net_torque,
-            passive_torque,
-            active_torque,
-            max_force,
-            fiber_velocity,
-            activation,
-            muscle_force,
-            orthosis_torque,
-            reserve_torque,
-            residual,
-            muscle_power,
-            orthosis_power,
-            iterations,
-            solver,
-        } = self;
-        w.f64s(net_torque);
-        w.f64s(passive_torque);
-        w.f64s(active_torque);
-        w.f64s(max_force);
-        w.f64s(fiber_velocity);
-        w.f64s(activation);
-        w.f64s(muscle_force);
-        w.f64s(orthosis_torque);
-        w.f64s(reserve_torque);
-        w.f64s(&[*residual, *muscle_power, *orthosis_power]);
-        w.u64(u64::from(*iterations));
-        w.u8(match solver {
-            None => 0,
-            Some(SolverKind::Structured) => 1,
-            Some(SolverKind::Clarabel) => 2,
-        });
-    }
-
-    pub fn decode_state(r: &mut StateReader) -> Result<Self, String> {
-        let net_torque = r.f64s("frame")?;
-        let passive_torque = r.f64s("frame")?;
-        let active_torque = r.f64s("frame")?;
-        let max_force = r.f64s("frame")?;
-        let fiber_velocity = r.f64s("frame")?;
-        let activation = r.f64s("frame")?;
-        let muscle_force = r.f64s("frame")?;
-        let orthosis_torque = r.f64s("frame")?;
-        let reserve_torque = r.f64s("frame")?;
-        let [residual, muscle_power, orthosis_power] = r.f64s("frame")?;
-        let iterations = r.u32_from_u64("frame iterations")?;
-        let solver = match r.u8("frame solver")? {
-            0 => None,
-            1 => Some(SolverKind::Structured),
-            2 => Some(SolverKind::Clarabel),
-            b => return Err(format!("invalid state: frame solver {b}")),
-        };
-        Ok(HumanFrame {
-            net_torque,
-            passive_torque,
-            active_torque,
-            max_force,
-            fiber_velocity,
-            activation,
-            muscle_force,
-            orthosis_torque,
-            reserve_torque,
-            residual,
-            muscle_power,
-            orthosis_power,
-            iterations,
-            solver,
-        })
-    }
-}
-
-impl HumanModel {
-    /// Parameters, contraction state (l_ce, f*, v_ce), the sharer's carried state and the
-    /// last frame; the rest (moment arms, muscle dynamics, paths, clarabel workspace) is
-    /// derived from the parameters when decoding.
-    pub fn encode_state(&self, w: &mut StateWriter) {
+impl From<HumanModel> for SavedHuman {
+    fn from(h: HumanModel) -> Self {
         let HumanModel {
             params,
             moment_arms: _,
             tracker,
             sharer,
             frame,
-        } = self;
-        params.encode_state(w);
-        let FullState { l_ce, force, v_ce } = tracker.full_state();
-        w.f64(tracker.max_substep());
-        w.f64s(&l_ce);
-        w.f64s(&force);
-        w.f64s(&v_ce);
-        w.u8(solver_choice_code(sharer.choice()));
-        let StructuredSolver {
-            max_iter,
-            certify_tol,
-        } = sharer.structured();
-        w.u64(u64::from(max_iter));
-        w.f64(certify_tol);
+        } = h;
         let (warm, fallbacks) = sharer.carried_state();
-        w.bool(warm.is_some());
-        if let Some(l) = warm {
-            w.f64s(&l);
+        SavedHuman {
+            params,
+            max_substep: tracker.max_substep(),
+            contraction: tracker.full_state(),
+            choice: sharer.choice(),
+            structured: sharer.structured(),
+            warm,
+            fallbacks,
+            frame,
         }
-        w.u64(fallbacks);
-        frame.encode_state(w);
     }
+}
 
-    pub fn decode_state(r: &mut StateReader) -> Result<Self, String> {
-        let params = HumanParameters::decode_state(r)?;
-        let max_substep = r.f64("muscle substep")?;
-        let l_ce = r.f64s("muscle l_ce")?;
-        let force = r.f64s("muscle f*")?;
-        let v_ce = r.f64s("muscle v_ce")?;
-        let choice = solver_choice_from_code(r.u8("sharer choice")?)?;
-        let structured = StructuredSolver {
-            max_iter: r.u32_from_u64("structured max_iter")?,
-            certify_tol: r.f64("structured certify_tol")?,
-        };
-        let warm = if r.bool("warm start flag")? {
-            Some(r.f64s("warm start")?)
-        } else {
-            None
-        };
-        let fallbacks = r.u64("fallbacks")?;
-        let frame = HumanFrame::decode_state(r)?;
-        let mut h = HumanModel::new(params, [0.0; 3])
+impl TryFrom<SavedHuman> for HumanModel {
+    type Error = String;
+
+    fn try_from(s: SavedHuman) -> Result<Self, String> {
+        let mut h = HumanModel::new(s.params, [0.0; 3])
             .map_err(|e| format!("invalid state: human model: {e}"))?;
-        if max_substep.to_bits() != h.tracker.max_substep().to_bits() {
-            h.tracker = h.tracker.clone().with_max_substep(max_substep);
+        if s.max_substep.to_bits() != h.tracker.max_substep().to_bits() {
+            h.tracker = h.tracker.clone().with_max_substep(s.max_substep);
         }
-        h.tracker.set_full_state(FullState { l_ce, force, v_ce });
-        h.sharer.set_choice(choice);
-        h.sharer.set_carried_state(structured, warm, fallbacks);
-        h.frame = frame;
+        h.tracker.set_full_state(s.contraction);
+        h.sharer.set_choice(s.choice);
+        h.sharer
+            .set_carried_state(s.structured, s.warm, s.fallbacks);
+        h.frame = s.frame;
         Ok(h)
     }
 }

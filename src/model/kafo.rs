@@ -1,14 +1,13 @@
 //! The `KafoOrthosis` model (SPEC §7–§8): gait reference → PI controller → knee motor →
 //! knee angle, with the running metrics. Plain Rust: the FMU layer maps its variables.
 
+use serde::{Deserialize, Serialize};
+
 use std::sync::Arc;
 
 use super::controller::PiController;
 use super::gait::{CoordinateSample, GaitTrajectory};
-use super::human::{
-    decode_weights, encode_weights, solver_choice_code, solver_choice_from_code, HumanFrame,
-    HumanModel, HumanParameters,
-};
+use super::human::{HumanFrame, HumanModel, HumanParameters};
 use super::knee_loop::{KneeLoop, LoopState, Reference};
 use super::mechanics::inverse_dynamics::joint_torques;
 use super::mechanics::segments::BodyParameters;
@@ -16,7 +15,6 @@ use super::metrics::{self, CostWeights};
 use super::motor::Motor;
 use super::passive::PassiveMoments;
 use super::sharing::{SharingWeights, SolverChoice};
-use crate::fmu::state::{StateReader, StateWriter};
 
 /// Grid of the human model [s]: contraction dynamics, inverse dynamics and sharing are
 /// evaluated at t0 + k·HUMAN_STEP and at every communication point, so results do not
@@ -34,7 +32,7 @@ pub const RESIDUAL_THRESHOLD: f64 = 1e-6;
 pub const AIS_C_WEAKNESS: [f64; 8] = [1.0, 0.2, 1.0, 0.2, 0.2, 0.2, 0.2, 0.2];
 
 /// Everything fixed during a run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct KafoParameters {
     pub kp: f64,
     pub ki: f64,
@@ -198,7 +196,7 @@ impl KafoParameters {
 }
 
 /// Values the environment sets between steps (held over a step).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct KafoInputs {
     /// θ_ref from outside [rad], used when `use_external_reference`.
     pub knee_angle_ref_in: f64,
@@ -207,7 +205,7 @@ pub struct KafoInputs {
 }
 
 /// Everything the model reports at the current time.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct KafoOutputs {
     pub phase: f64,
     pub hip_angle_ref: f64,
@@ -713,233 +711,32 @@ impl Hermite {
     }
 }
 
-// ---------------------------------------------------------------- FMU state encoding
+// ---------------------------------------------------------------- FMU state
 
-impl KafoParameters {
-    pub fn encode_state(&self, w: &mut StateWriter) {
-        let KafoParameters {
-            kp,
-            ki,
-            use_voltage_limit,
-            voltage_max,
-            motor,
-            beta,
-            e_ref,
-            p_ref,
-            human_enabled,
-            orthosis_max_torque,
-            passive_scale,
-            sharing_weights,
-            solver,
-            cycle_duration,
-            body_mass,
-            weakness,
-            use_external_reference,
-            knee_angle_start_offset,
-            knee_velocity_start_offset,
-            periodic_start,
-        } = self;
-        let Motor {
-            gain,
-            time_constant,
-        } = motor;
-        w.f64s(&[
-            *kp,
-            *ki,
-            *voltage_max,
-            *gain,
-            *time_constant,
-            *beta,
-            *e_ref,
-            *p_ref,
-        ]);
-        w.f64s(orthosis_max_torque);
-        w.f64(*passive_scale);
-        encode_weights(sharing_weights, w);
-        w.u8(solver_choice_code(*solver));
-        w.f64s(&[*cycle_duration, *body_mass]);
-        w.f64s(weakness);
-        w.f64s(&[*knee_angle_start_offset, *knee_velocity_start_offset]);
-        for b in [
-            use_voltage_limit,
-            human_enabled,
-            use_external_reference,
-            periodic_start,
-        ] {
-            w.bool(*b);
-        }
-    }
-
-    pub fn decode_state(r: &mut StateReader) -> Result<Self, String> {
-        let [kp, ki, voltage_max, gain, time_constant, beta, e_ref, p_ref] =
-            r.f64s("parameters")?;
-        let orthosis_max_torque = r.f64s("orthosis max torque")?;
-        let passive_scale = r.f64("passive scale")?;
-        let sharing_weights = decode_weights(r)?;
-        let solver = solver_choice_from_code(r.u8("solver")?)?;
-        let [cycle_duration, body_mass] = r.f64s("parameters")?;
-        let weakness = r.f64s("weakness")?;
-        let [knee_angle_start_offset, knee_velocity_start_offset] = r.f64s("start offsets")?;
-        let use_voltage_limit = r.bool("use_voltage_limit")?;
-        let human_enabled = r.bool("human_enabled")?;
-        let use_external_reference = r.bool("use_external_reference")?;
-        let periodic_start = r.bool("periodic_start")?;
-        Ok(KafoParameters {
-            kp,
-            ki,
-            use_voltage_limit,
-            voltage_max,
-            motor: Motor {
-                gain,
-                time_constant,
-            },
-            beta,
-            e_ref,
-            p_ref,
-            human_enabled,
-            orthosis_max_torque,
-            passive_scale,
-            sharing_weights,
-            solver,
-            cycle_duration,
-            body_mass,
-            weakness,
-            use_external_reference,
-            knee_angle_start_offset,
-            knee_velocity_start_offset,
-            periodic_start,
-        })
-    }
-}
-
-fn encode_loop(l: &KneeLoop, w: &mut StateWriter) {
-    let PiController {
-        kp,
-        ki,
-        voltage_limit,
-    } = l.controller;
-    w.f64s(&[kp, ki]);
-    w.opt_f64(voltage_limit);
-    let Motor {
-        gain,
-        time_constant,
-    } = l.motor;
-    w.f64s(&[gain, time_constant]);
-    let LoopState {
-        integral,
-        angle,
-        velocity,
-    } = l.state;
-    w.f64s(&[
-        integral,
-        angle,
-        velocity,
-        l.squared_error_integral,
-        l.max_substep(),
-    ]);
-}
-
-fn decode_loop(r: &mut StateReader) -> Result<KneeLoop, String> {
-    let [kp, ki] = r.f64s("controller gains")?;
-    let voltage_limit = r.opt_f64("voltage limit")?;
-    let [gain, time_constant] = r.f64s("motor")?;
-    let [integral, angle, velocity, squared_error_integral, max_substep] = r.f64s("loop state")?;
-    let mut l = KneeLoop::with_max_substep(
-        PiController {
-            kp,
-            ki,
-            voltage_limit,
-        },
-        Motor {
-            gain,
-            time_constant,
-        },
-        LoopState {
-            integral,
-            angle,
-            velocity,
-        },
-        max_substep,
-    );
-    l.squared_error_integral = squared_error_integral;
-    Ok(l)
-}
-
-impl KafoOutputs {
-    fn encode_state(&self, w: &mut StateWriter) {
-        let KafoOutputs {
-            phase,
-            hip_angle_ref,
-            knee_angle_ref,
-            ankle_angle_ref,
-            knee_velocity_ref,
-            knee_angle,
-            knee_velocity,
-            knee_acceleration,
-            knee_error,
-            motor_voltage,
-            squared_error_integral,
-            mise,
-            cost,
-            cost_tracking,
-            cost_muscle,
-            e_ref,
-            p_ref,
-            human,
-        } = self;
-        w.f64s(&[
-            *phase,
-            *hip_angle_ref,
-            *knee_angle_ref,
-            *ankle_angle_ref,
-            *knee_velocity_ref,
-            *knee_angle,
-            *knee_velocity,
-            *knee_acceleration,
-            *knee_error,
-            *motor_voltage,
-            *squared_error_integral,
-            *mise,
-            *cost,
-            *cost_tracking,
-            *cost_muscle,
-            *e_ref,
-            *p_ref,
-        ]);
-        human.encode_state(w);
-    }
-
-    fn decode_state(r: &mut StateReader) -> Result<Self, String> {
-        let [phase, hip_angle_ref, knee_angle_ref, ankle_angle_ref, knee_velocity_ref, knee_angle, knee_velocity, knee_acceleration, knee_error, motor_voltage, squared_error_integral, mise, cost, cost_tracking, cost_muscle, e_ref, p_ref] =
-            r.f64s("outputs")?;
-        Ok(KafoOutputs {
-            phase,
-            hip_angle_ref,
-            knee_angle_ref,
-            ankle_angle_ref,
-            knee_velocity_ref,
-            knee_angle,
-            knee_velocity,
-            knee_acceleration,
-            knee_error,
-            motor_voltage,
-            squared_error_integral,
-            mise,
-            cost,
-            cost_tracking,
-            cost_muscle,
-            e_ref,
-            p_ref,
-            human: HumanFrame::decode_state(r)?,
-        })
-    }
+/// Everything of a [`KafoModel`] a saved FMU state carries: all but the gait trajectory,
+/// which is the embedded Winter stride in every instance (kept from the model restored
+/// into) and the body segments (derived from the mass). The outputs are saved as they
+/// are, not recomputed, so that a state taken after a failed step reads back the same.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KafoState {
+    params: KafoParameters,
+    inputs: KafoInputs,
+    time: f64,
+    start_time: f64,
+    knee_loop: KneeLoop,
+    human: Option<HumanModel>,
+    body_mass: f64,
+    squared_power_integral: f64,
+    p_ref: f64,
+    infeasible: bool,
+    human_error: Option<String>,
+    start_error: Option<String>,
+    outputs: KafoOutputs,
 }
 
 impl KafoModel {
-    /// Everything but the gait trajectory, which is the embedded Winter stride in every
-    /// instance (kept from the model decoded into). The outputs are saved as they are,
-    /// not recomputed, so that a state taken after a failed step reads back the same.
-    pub fn encode_state(&self, w: &mut StateWriter) {
+    /// The state to save; fields listed exhaustively so a new one must be saved too.
+    pub fn save(&self) -> KafoState {
         let KafoModel {
             params,
             inputs,
@@ -956,64 +753,40 @@ impl KafoModel {
             start_error,
             outputs,
         } = self;
-        params.encode_state(w);
-        let KafoInputs {
-            knee_angle_ref_in,
-            voltage_disturbance,
-        } = inputs;
-        w.f64s(&[
-            *knee_angle_ref_in,
-            *voltage_disturbance,
-            *time,
-            *start_time,
-            body.mass,
-            *squared_power_integral,
-            *p_ref,
-        ]);
-        encode_loop(knee_loop, w);
-        w.bool(human.is_some());
-        if let Some(h) = human {
-            h.encode_state(w);
+        KafoState {
+            params: params.clone(),
+            inputs: *inputs,
+            time: *time,
+            start_time: *start_time,
+            knee_loop: knee_loop.clone(),
+            human: human.clone(),
+            body_mass: body.mass,
+            squared_power_integral: *squared_power_integral,
+            p_ref: *p_ref,
+            infeasible: *infeasible,
+            human_error: human_error.clone(),
+            start_error: start_error.clone(),
+            outputs: *outputs,
         }
-        w.bool(*infeasible);
-        w.opt_str(human_error.as_deref());
-        w.opt_str(start_error.as_deref());
-        outputs.encode_state(w);
     }
 
-    pub fn decode_state(&mut self, r: &mut StateReader) -> Result<(), String> {
-        let params = KafoParameters::decode_state(r)?;
-        let [knee_angle_ref_in, voltage_disturbance, time, start_time, mass, squared_power_integral, p_ref] =
-            r.f64s("model state")?;
-        let knee_loop = decode_loop(r)?;
-        let human = if r.bool("human flag")? {
-            Some(HumanModel::decode_state(r)?)
-        } else {
-            None
-        };
-        let infeasible = r.bool("infeasible flag")?;
-        let human_error = r.opt_str("human error")?;
-        let start_error = r.opt_str("start error")?;
-        let outputs = KafoOutputs::decode_state(r)?;
+    /// Back to a saved state; the gait trajectory stays this model's.
+    pub fn restore(&mut self, s: KafoState) {
         *self = KafoModel {
-            params,
-            inputs: KafoInputs {
-                knee_angle_ref_in,
-                voltage_disturbance,
-            },
+            params: s.params,
+            inputs: s.inputs,
             gait: Arc::clone(&self.gait),
-            time,
-            start_time,
-            knee_loop,
-            human,
-            body: BodyParameters::new(mass),
-            squared_power_integral,
-            p_ref,
-            infeasible,
-            human_error,
-            start_error,
-            outputs,
+            time: s.time,
+            start_time: s.start_time,
+            knee_loop: s.knee_loop,
+            human: s.human,
+            body: BodyParameters::new(s.body_mass),
+            squared_power_integral: s.squared_power_integral,
+            p_ref: s.p_ref,
+            infeasible: s.infeasible,
+            human_error: s.human_error,
+            start_error: s.start_error,
+            outputs: s.outputs,
         };
-        Ok(())
     }
 }

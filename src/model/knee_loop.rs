@@ -22,6 +22,8 @@
 
 #![allow(clippy::needless_range_loop)] // index loops read like the collocation formulas
 
+use serde::{Deserialize, Serialize};
+
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use super::controller::{PiController, Saturation};
@@ -53,7 +55,7 @@ const GL_A: [[f64; 3]; 3] = [
 const GL_B: [f64; 3] = [5.0 / 18.0, 4.0 / 9.0, 5.0 / 18.0];
 
 /// State of the loop: integral of the error, knee angle, knee angular velocity.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LoopState {
     /// z = ∫ e dt [rad·s].
     pub integral: f64,
@@ -248,7 +250,8 @@ impl Reference<'_> {
 }
 
 /// The closed loop with its integrator caches.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(from = "SavedKneeLoop", into = "SavedKneeLoop")]
 pub struct KneeLoop {
     pub controller: PiController,
     pub motor: Motor,
@@ -259,6 +262,47 @@ pub struct KneeLoop {
     linear: Branch,
     saturated: Branch,
     cache: [Option<Discretization>; 2],
+}
+
+/// What a saved loop carries (FMU state); the branch matrices and discretization caches
+/// are derived from it again.
+#[derive(Clone, Serialize, Deserialize)]
+struct SavedKneeLoop {
+    controller: PiController,
+    motor: Motor,
+    state: LoopState,
+    squared_error_integral: f64,
+    max_substep: f64,
+}
+
+impl From<KneeLoop> for SavedKneeLoop {
+    fn from(l: KneeLoop) -> Self {
+        let KneeLoop {
+            controller,
+            motor,
+            state,
+            squared_error_integral,
+            max_substep,
+            linear: _,
+            saturated: _,
+            cache: _,
+        } = l;
+        SavedKneeLoop {
+            controller,
+            motor,
+            state,
+            squared_error_integral,
+            max_substep,
+        }
+    }
+}
+
+impl From<SavedKneeLoop> for KneeLoop {
+    fn from(s: SavedKneeLoop) -> Self {
+        let mut l = KneeLoop::with_max_substep(s.controller, s.motor, s.state, s.max_substep);
+        l.squared_error_integral = s.squared_error_integral;
+        l
+    }
 }
 
 /// What one communication step did, for logging.

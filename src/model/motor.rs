@@ -2,8 +2,10 @@
 //!
 //! In the time domain: θ̇ = ω, τ ω̇ + ω = K V. K in rad/(V·s), τ in s.
 
+use serde::{Deserialize, Serialize};
+
 /// Parameters of the first-order-lag-plus-integrator motor.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Motor {
     /// K, steady-state speed per volt [rad/(V·s)].
     pub gain: f64,

@@ -30,6 +30,8 @@
 //!
 //! `scale` (the SPEC's `passive_scale`) multiplies elastic and damping parts alike.
 
+use serde::{Deserialize, Serialize};
+
 /// Knee stop exponent rate used, per degree.
 pub const KNEE_STOP_RATE: f64 = 0.150;
 /// The rate as printed in the SPEC's transcription, per degree (rejected, see module docs).
@@ -56,7 +58,7 @@ pub fn riener_edrich_deg(angles_deg: [f64; 3], knee_stop_rate: f64) -> [f64; 3] 
 }
 
 /// Passive joint moments: scaled Riener & Edrich elasticity plus viscous damping.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PassiveMoments {
     /// `passive_scale`: 1 for the Riener & Edrich subjects, > 1 for stiffer SCI joints.
     pub scale: f64,

@@ -3,47 +3,46 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::sync::OnceLock;
 
-/// Python with fmpy: $KAFO_PYTHON, else the project's .venv (tests/run-all.sh makes it).
-/// Missing fmpy fails the test: a test that silently skips checks nothing.
-pub fn python() -> PathBuf {
-    let candidate = std::env::var_os("KAFO_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python"));
-    let ok = Command::new(&candidate)
-        .args(["-c", "import fmpy"])
-        .status()
-        .is_ok_and(|s| s.success());
+mod python;
+#[allow(unused_imports)]
+pub use python::*;
+
+/// The FMU binary of this build: target/<profile>/libkafo_fmu.so, beside the test
+/// executables' deps/ folder (the test command builds it first).
+pub fn host_library() -> PathBuf {
+    let exe = std::env::current_exe().expect("test executable");
+    let profile_dir = exe
+        .parent()
+        .and_then(Path::parent)
+        .expect("target/<profile>/deps/<test>");
+    let lib = profile_dir.join("libkafo_fmu.so");
     assert!(
-        ok,
-        "no Python with fmpy at {} — run the tests with `bash tests/run-all.sh`, which installs it, or set KAFO_PYTHON",
-        candidate.display()
+        lib.is_file(),
+        "{} not built (run `cargo build --release --workspace` first, as tests/run-all.sh does)",
+        lib.display()
     );
-    candidate
+    lib
 }
 
-/// The folder with the official fmi2Functions.h, from the installed fmpy package.
-pub fn fmi2_headers() -> PathBuf {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let out = Command::new(python())
-            .args([
-                "-c",
-                "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
-            ])
-            .output()
-            .expect("run python");
-        let dir = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
-        assert!(
-            dir.join("fmi2Functions.h").is_file(),
-            "fmi2Functions.h not in {}",
-            dir.display()
-        );
-        dir
-    })
-    .clone()
+/// Packages every FMU of the registry around `library` into `dir`, as `kafo build` does.
+pub fn package_fmus(library: &Path, dir: &Path) {
+    let binaries = [(
+        kafo_master::package::Platform::Linux64,
+        library.to_path_buf(),
+    )];
+    for entry in kafo_fmu::fmu::registry() {
+        let documentation = (entry.documentation)();
+        let contents = kafo_master::package::FmuContents {
+            model_identifier: entry.model_identifier,
+            model_description: (entry.model_description)(),
+            documentation: &documentation,
+            binaries: &binaries,
+            resources: &[],
+        };
+        kafo_master::package::write_fmu(&contents, dir).expect("write FMU");
+    }
 }
 
 /// Builds every FMU of the crate once per test binary into a private folder and returns it.
@@ -53,11 +52,7 @@ pub fn fmu_dir() -> PathBuf {
         let exe = std::env::current_exe().expect("test executable");
         let name = exe.file_stem().unwrap().to_string_lossy().into_owned();
         let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fmus-{name}"));
-        let library =
-            kafo::fmu::package::default_shared_library().expect("libkafo.so next to the tests");
-        for entry in kafo::fmu::registry() {
-            kafo::fmu::package::write_fmu(&entry, &library, &dir).expect("write FMU");
-        }
+        package_fmus(&host_library(), &dir);
         dir
     })
     .clone()

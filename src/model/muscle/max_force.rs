@@ -20,6 +20,8 @@
 //! caller steps 1 vs 4 ms and 5 vs 20 ms ≤ 4·10⁻¹⁰; off-grid 1.3 vs 5.2 ms ≤ 5·10⁻⁵;
 //! default 1 ms substeps against 10 µs substeps: f* ≤ 7·10⁻⁵, v_ce ≤ 1.3·10⁻³.
 
+use serde::{Deserialize, Serialize};
+
 use super::contraction::{MuscleDynamics, StageLengths, TR_BDF2_GAMMA};
 use super::params::{MuscleSet, MUSCLE_COUNT};
 use super::path::MusclePath;
@@ -44,7 +46,7 @@ pub struct MaxForceTracker {
 }
 
 /// What [`MaxForceTracker::full_state`] saves.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FullState {
     pub l_ce: [f64; MUSCLE_COUNT],
     pub force: [f64; MUSCLE_COUNT],

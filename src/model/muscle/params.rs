@@ -1,6 +1,8 @@
 //! SPEC §5 parameter table: the eight muscle groups of van den Bogert's gait2d set
 //! (Ackermann & van den Bogert 2010) and the Hill-model constants shared by all of them.
 
+use serde::{Deserialize, Serialize};
+
 use super::path::MusclePath;
 
 /// Number of muscle groups. Order is always the paper's (SPEC §2).
@@ -35,7 +37,7 @@ pub const AIS_C_WEAKNESS: [f64; MUSCLE_COUNT] = [1.0, 0.2, 1.0, 0.2, 0.2, 0.2, 0
 /// 1.3 optimal lengths per second, so in swing (knee ≈ 6 rad/s) the fast muscles would be
 /// unable to follow the motion at all. The printed value is most likely a decimal slip;
 /// both are accepted.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct HillParams {
     /// Tendon strain at F_max, ε0 (paper: 3–5 %).
     pub eps0: f64,
@@ -59,9 +61,8 @@ impl Default for HillParams {
 }
 
 /// One muscle group's row of the SPEC §5 table.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MuscleParams {
-    pub name: &'static str,
     /// Maximal isometric force F_max in N.
     pub f_max: f64,
     /// Optimal contractile-element length l_ce,opt in m.
@@ -86,8 +87,10 @@ impl MuscleParams {
     }
 }
 
+/// A table row; the name labels it (the muscle order, and so the names, are SPEC §2's:
+/// [`MUSCLE_NAMES`]).
 const fn row(
-    name: &'static str,
+    _name: &'static str,
     f_max: f64,
     l_ce_opt: f64,
     width: f64,
@@ -96,7 +99,6 @@ const fn row(
     moment_arms: [f64; 3],
 ) -> MuscleParams {
     MuscleParams {
-        name,
         f_max,
         l_ce_opt,
         width,
@@ -121,7 +123,7 @@ pub const GAIT2D_MUSCLES: [MuscleParams; MUSCLE_COUNT] = [
 ];
 
 /// The eight muscle groups with their shared Hill constants.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MuscleSet {
     pub muscles: [MuscleParams; MUSCLE_COUNT],
     pub hill: HillParams,
@@ -146,13 +148,6 @@ impl Default for MuscleSet {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn table_order_matches_names() {
-        for (m, name) in GAIT2D_MUSCLES.iter().zip(MUSCLE_NAMES) {
-            assert_eq!(m.name, name);
-        }
-    }
 
     #[test]
     fn max_shortening_velocity_of_both_b_r_choices() {

@@ -13,6 +13,8 @@
 // Small dense index arithmetic over fixed-size arrays reads best with indices.
 #![allow(clippy::needless_range_loop)]
 
+use serde::{Deserialize, Serialize};
+
 pub mod clarabel_solver;
 pub mod kkt;
 pub mod problem;
@@ -27,7 +29,7 @@ pub use problem::{
 pub use structured::StructuredSolver;
 
 /// Which solver [`LoadSharer`] uses first.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum SolverChoice {
     /// Structured solver, clarabel as certified fallback (the default).
     #[default]

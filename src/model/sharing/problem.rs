@@ -35,6 +35,8 @@
 //!   are O(1). `w1`, `w2` are given in these scaled units.
 //! * **Multipliers** `λ_k` are in scaled units (cost/(ω_max P²) per `T_s`).
 
+use serde::{Deserialize, Serialize};
+
 /// Number of muscle groups (SPEC §2 order).
 pub const N_MUSCLES: usize = 8;
 /// Number of joints (hip, knee, ankle).
@@ -71,7 +73,7 @@ pub struct SharingProblem {
 }
 
 /// Weights of the load-sharing cost (see the module documentation).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SharingWeights {
     /// ω_mt, weight of the muscle power term.
     pub muscle: f64,
@@ -104,7 +106,7 @@ impl Default for SharingWeights {
 }
 
 /// Which solver produced a solution.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum SolverKind {
     /// The structured dual semismooth-Newton solver.
     Structured,

@@ -20,11 +20,13 @@
 //! [`super::kkt`]; if that fails the caller gets
 //! [`SharingError::CannotCertify`] and falls back to clarabel.
 
+use serde::{Deserialize, Serialize};
+
 use super::kkt::{self, KktCertificate};
 use super::problem::{ScaledProblem, SharingError, N_JOINTS, N_VARS};
 
 /// Settings of the structured solver.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StructuredSolver {
     /// Newton iteration limit.
     pub max_iter: u32,

@@ -1,16 +1,17 @@
 //! The studies of SPEC §8 (src/study/) on the built KafoOrthosis FMU: tuning, final time,
 //! and their command lines.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::process::{Command, Output};
 
-use kafo::master::Fmu;
-use kafo::model::patient::PRESETS;
 use kafo::study::{
     self, CycleRunner, FinalTimeOptions, FinalTimeResult, StudyPatient, TuneOptions,
     NOMINAL_DURATION,
 };
+use kafo_fmu::model::patient::PRESETS;
+use kafo_master::Fmu;
 
 fn fmu() -> Fmu {
     Fmu::open(common::kafo_fmu()).expect("open KafoOrthosis.fmu")

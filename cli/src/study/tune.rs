@@ -26,7 +26,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-use crate::fmi2::types::fmi2Discard;
+use kafo_master::types::fmi2Discard;
 
 use super::{CycleMetrics, CycleRunner, Fmu, StudyError, StudyPatient, StudyResult};
 

@@ -19,10 +19,10 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::master::{self, Fmu, SimulationOptions, SimulationResult, Value};
-use crate::model::human::moment_arm_rows;
-use crate::model::muscle::params::{MuscleSet, MUSCLE_COUNT};
-use crate::model::patient::Patient;
+use kafo_fmu::model::human::moment_arm_rows;
+use kafo_fmu::model::muscle::params::{MuscleSet, MUSCLE_COUNT};
+use kafo_fmu::model::patient::Patient;
+use kafo_master::{self as master, Fmu, SimulationOptions, SimulationResult, Value};
 
 use super::svg_plot::{Plot, Series, PALETTE};
 use super::{

@@ -7,12 +7,14 @@ pub mod archive;
 pub mod instance;
 pub mod library;
 pub mod model_description;
+pub mod package;
 pub mod simulate;
 pub mod value;
 
 use std::fmt;
 
-use crate::fmi2::types::{fmi2Status, status_name};
+pub use kafo_fmi2_types as types;
+use kafo_fmi2_types::{fmi2Status, status_name};
 
 pub use archive::{resource_uri, ExtractedFmu};
 pub use instance::{FmuState, Instance, LogRecord, Status};

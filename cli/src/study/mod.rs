@@ -16,9 +16,9 @@ pub mod tune;
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::master::{Fmu, MasterError};
-use crate::model::kafo::AIS_C_WEAKNESS;
-use crate::model::patient::Patient;
+use kafo_fmu::model::kafo::AIS_C_WEAKNESS;
+use kafo_fmu::model::patient::Patient;
+use kafo_master::{Fmu, MasterError};
 
 pub use final_time::{final_time, FinalTimeOptions, FinalTimeResult};
 pub use patient_file::{load_patient_file, parse_patient_json};
@@ -62,7 +62,7 @@ impl From<MasterError> for StudyError {
 
 pub type StudyResult<T> = Result<T, StudyError>;
 
-/// A patient as the studies use it: a preset of [`crate::model::patient`] or a file.
+/// A patient as the studies use it: a preset of [`kafo_fmu::model::patient`] or a file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StudyPatient {
     pub name: String,

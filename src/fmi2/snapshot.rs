@@ -1,7 +1,7 @@
 //! fmi2GetFMUstate and friends at the instance level: an FMU state is a boxed snapshot of
 //! the model (a clone, see [`crate::fmu::slave::Slave::save_state`]) plus the FMI layer's
 //! own state (state machine, start/stop time, terminate flag). The byte format of a
-//! serialized state is [`crate::fmu::state`]'s; no physics here.
+//! serialized state is [`crate::fmu::state_codec`]'s; no physics here.
 //!
 //! Every state an instance hands out stays in the instance's list until
 //! fmi2FreeFMUstate or fmi2FreeInstance, and a pointer is only used after it was found in
@@ -12,16 +12,18 @@
 use std::ffi::c_void;
 
 use super::instance::Instance;
-use super::state::State;
+use serde::{Deserialize, Serialize};
+
+use super::state_machine::State;
 use super::types::fmi2FMUstate;
 use crate::fmu::slave::SavedModel;
-use crate::fmu::state::{seal, unseal, StateReader, StateWriter};
+use crate::fmu::state_codec::{decode_value, encode_value, seal, unseal};
 
 /// Marks a live snapshot ("KAFOSNAP").
 pub const SNAPSHOT_MAGIC: u64 = 0x4b41_464f_534e_4150;
 
 /// The FMI layer's part of a state.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FmiLevel {
     pub state: State,
     pub start_time: f64,
@@ -35,34 +37,6 @@ pub struct Snapshot {
     guid: &'static str,
     fmi: FmiLevel,
     model: SavedModel,
-}
-
-fn state_code(s: State) -> u8 {
-    match s {
-        State::Instantiated => 0,
-        State::InitializationMode => 1,
-        State::StepComplete => 2,
-        State::StepInProgress => 3,
-        State::StepFailed => 4,
-        State::StepCanceled => 5,
-        State::Terminated => 6,
-        State::Error => 7,
-        State::Fatal => 8,
-    }
-}
-
-fn state_from_code(b: u8) -> Result<State, String> {
-    Ok(match b {
-        0 => State::Instantiated,
-        1 => State::InitializationMode,
-        2 => State::StepComplete,
-        3 => State::StepInProgress,
-        4 => State::StepFailed,
-        5 => State::StepCanceled,
-        6 => State::Terminated,
-        7 => State::Error,
-        _ => return Err(format!("invalid state: state-machine state {b}")),
-    })
 }
 
 fn address(s: &Snapshot) -> fmi2FMUstate {
@@ -159,13 +133,10 @@ impl Instance {
     /// The sealed bytes of one of this instance's states.
     pub fn serialize_fmu_state(&self, p: fmi2FMUstate) -> Result<Vec<u8>, String> {
         let s = &self.fmu_states[self.find_state(p)?];
-        let mut w = StateWriter::new();
-        w.u8(state_code(s.fmi.state));
-        w.f64(s.fmi.start_time);
-        w.opt_f64(s.fmi.stop_time);
-        w.bool(s.fmi.terminate_requested);
-        self.slave.encode_state(&s.model, &mut w)?;
-        Ok(seal(s.guid, w.bytes()))
+        let mut payload = Vec::new();
+        encode_value(&s.fmi, &mut payload)?;
+        self.slave.encode_state(&s.model, &mut payload)?;
+        Ok(seal(s.guid, &payload))
     }
 
     /// fmi2DeSerializeFMUstate: checks everything before anything is kept; `current`, if
@@ -176,14 +147,11 @@ impl Instance {
         current: fmi2FMUstate,
     ) -> Result<fmi2FMUstate, String> {
         let payload = unseal(bytes, self.slave.guid())?;
-        let mut r = StateReader::new(payload);
-        let fmi = FmiLevel {
-            state: state_from_code(r.u8("state-machine state")?)?,
-            start_time: r.f64("start time")?,
-            stop_time: r.opt_f64("stop time")?,
-            terminate_requested: r.bool("terminate flag")?,
-        };
-        let model = self.slave.decode_state(&mut r)?;
+        let (fmi, rest): (FmiLevel, _) = decode_value(payload, "FMI layer")?;
+        if fmi.state == State::Fatal {
+            return Err("invalid state: the state machine is in the fatal state".into());
+        }
+        let model = self.slave.decode_state(rest)?;
         let snapshot = Snapshot {
             magic: SNAPSHOT_MAGIC,
             guid: self.slave.guid(),

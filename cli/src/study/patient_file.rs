@@ -14,7 +14,7 @@
 //! 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus) are
 //! required; `body_mass` defaults to 57.75 kg, `orthosis_max_torque` to 100 N·m per joint
 //! and `beta` may be left out (then the command line must give it). Unknown keys are
-//! errors. The presets stay in [`crate::model::patient`].
+//! errors. The presets stay in [`kafo_fmu::model::patient`].
 
 use std::path::Path;
 

@@ -1,5 +1,5 @@
 //! Raw FMI 2.0 C types (fmi2TypesPlatform.h / fmi2FunctionTypes.h), shared by the
-//! exporter (`crate::fmi2`) and the importer (`crate::master`).
+//! exporter (`kafo-fmu`) and the importer (`kafo-master`).
 //!
 //! The names keep the standard's spelling so that the cbindgen header reads like the
 //! official one and a C compiler can compare the two.

@@ -4,7 +4,7 @@ use std::ffi::CStr;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use crate::fmi2::types::*;
+use kafo_fmi2_types::*;
 
 use super::archive::{resource_uri, ExtractedFmu};
 use super::model_description::ModelDescription;

@@ -7,7 +7,7 @@ use std::ptr;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use crate::fmi2::types::*;
+use kafo_fmi2_types::*;
 
 use super::library::{Fmi2Functions, Fmu, Loaded};
 use super::model_description::{ScalarVariable, VarType};

@@ -5,13 +5,14 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use kafo::fmu;
-use kafo::master::{self, Fmu, SimulationOptions, Value};
-use kafo::model::gait;
-use kafo::model::mechanics;
-use kafo::model::patient::PRESETS;
 use kafo::study::report::ReportOptions;
 use kafo::study::{self, FinalTimeOptions, StudyPatient, TuneOptions};
+use kafo_fmu::fmu;
+use kafo_fmu::model::gait;
+use kafo_fmu::model::mechanics;
+use kafo_fmu::model::patient::PRESETS;
+use kafo_master::package::{write_fmu, FmuContents, Platform};
+use kafo_master::{self as master, Fmu, SimulationOptions, Value};
 
 const USAGE: &str = "\
 kafo — reference FMI 2.0 FMUs of a stance-control knee-ankle-foot orthosis
@@ -169,11 +170,22 @@ fn build(args: &[String]) -> Result<Vec<PathBuf>, String> {
     let out_dir = PathBuf::from(o.get("out-dir").unwrap_or("fmu-out"));
     let library = match o.get("library") {
         Some(p) => PathBuf::from(p),
-        None => fmu::package::default_shared_library()?,
+        None => kafo::fmu_binary::host_library()?,
     };
+    let binaries = [(Platform::Linux64, library)];
     fmu::registry()
         .iter()
-        .map(|entry| fmu::package::write_fmu(entry, &library, &out_dir))
+        .map(|entry| {
+            let documentation = (entry.documentation)();
+            let contents = FmuContents {
+                model_identifier: entry.model_identifier,
+                model_description: (entry.model_description)(),
+                documentation: &documentation,
+                binaries: &binaries,
+                resources: &[],
+            };
+            write_fmu(&contents, &out_dir)
+        })
         .collect()
 }
 

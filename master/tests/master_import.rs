@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use kafo::fmi2::types::*;
-use kafo::master::{simulate, Fmu, MasterError, SimulationOptions, Status, Value};
+use kafo_master::types::*;
+use kafo_master::{simulate, Fmu, MasterError, SimulationOptions, Status, Value};
 
 const MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="testfmu" guid="{kafo-master-test-0001}">
@@ -28,6 +28,7 @@ const MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 </fmiModelDescription>
 "#;
 
+#[path = "../../tests/common/python.rs"]
 mod common;
 
 /// Directory with the official fmi2Functions.h (from the installed fmpy).
@@ -407,7 +408,7 @@ fn eight_threads_two_instances_each() {
 fn instances_are_send() {
     fn assert_send<T: Send>() {}
     fn assert_send_sync<T: Send + Sync>() {}
-    assert_send::<kafo::master::Instance>();
+    assert_send::<kafo_master::Instance>();
     assert_send_sync::<Fmu>();
 }
 

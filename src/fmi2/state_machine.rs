@@ -1,9 +1,11 @@
 //! The FMI 2.0 Co-Simulation state machine (standard §4.2.4): states and which functions
 //! each state allows.
 
+use serde::{Deserialize, Serialize};
+
 use std::fmt;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum State {
     Instantiated,
     InitializationMode,

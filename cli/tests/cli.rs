@@ -46,7 +46,7 @@ fn inverse_dynamics_writes_the_trial_frames() {
         assert_eq!(v.len(), 12);
         assert_eq!(v[0], (k + 1) as f64);
     }
-    assert_eq!(csv, kafo::model::mechanics::inverse_dynamics_csv(56.7));
+    assert_eq!(csv, kafo_fmu::model::mechanics::inverse_dynamics_csv(56.7));
 }
 
 #[test]
@@ -57,7 +57,9 @@ fn inverse_dynamics_default_mass_and_missing_out() {
     let csv = std::fs::read_to_string(&out).expect("csv written");
     assert_eq!(
         csv,
-        kafo::model::mechanics::inverse_dynamics_csv(kafo::model::mechanics::DEFAULT_BODY_MASS)
+        kafo_fmu::model::mechanics::inverse_dynamics_csv(
+            kafo_fmu::model::mechanics::DEFAULT_BODY_MASS
+        )
     );
 
     let o = kafo(&["inverse-dynamics"]);

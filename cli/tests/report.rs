@@ -2,15 +2,16 @@
 //! gains of the three presets, every file of the report written with its table rows, and
 //! examples/fmpy_three_patients.py (fmpy + matplotlib) agreeing with the Rust master.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::process::Command;
 use std::sync::OnceLock;
 
-use kafo::master::Fmu;
-use kafo::model::patient::PRESETS;
 use kafo::study::report::{self, Report, ReportOptions};
 use kafo::study::{FinalTimeOptions, StudyPatient, TuneOptions};
+use kafo_fmu::model::patient::PRESETS;
+use kafo_master::Fmu;
 
 /// Smaller searches than the main job's (7×7 grid, one local start, final time to 1 ms);
 /// the ordering below also holds with the main job's defaults (docs/reproduction.md).
@@ -171,8 +172,7 @@ fn muscle_knee_torque_and_orthosis_torque_balance_the_net_torque() {
 #[test]
 fn fmpy_example_matches_the_rust_master() {
     let out_dir = tempfile::tempdir().unwrap();
-    let script =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/fmpy_three_patients.py");
+    let script = common::workspace_root().join("examples/fmpy_three_patients.py");
     let out = Command::new(common::python())
         .arg(&script)
         .arg("--fmu")

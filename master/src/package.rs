@@ -1,0 +1,106 @@
+//! Writes `.fmu` archives: modelDescription.xml, one shared library per platform under
+//! binaries/<platform>/<modelIdentifier>.<ext>, documentation/index.html and resources/.
+//! The importer reads the same layout (crate::archive).
+
+use std::fs::{self, File};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, ZipWriter};
+
+/// A platform folder of the FMI 2.0 standard this project builds for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Platform {
+    Linux64,
+    Win64,
+}
+
+impl Platform {
+    /// The folder name under binaries/.
+    pub fn folder(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "linux64",
+            Platform::Win64 => "win64",
+        }
+    }
+
+    /// The shared-library file extension of the platform.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "so",
+            Platform::Win64 => "dll",
+        }
+    }
+}
+
+/// Everything one archive holds.
+pub struct FmuContents<'a> {
+    pub model_identifier: &'a str,
+    pub model_description: &'a str,
+    pub documentation: &'a str,
+    /// The compiled FMU binary per platform (one cdylib may serve several models).
+    pub binaries: &'a [(Platform, PathBuf)],
+    /// Files under resources/: (name inside resources/, bytes).
+    pub resources: &'a [(String, Vec<u8>)],
+}
+
+/// Builds `<out_dir>/<modelIdentifier>.fmu`, replacing an existing one atomically.
+pub fn write_fmu(contents: &FmuContents, out_dir: &Path) -> Result<PathBuf, String> {
+    if contents.binaries.is_empty() {
+        return Err(format!(
+            "no binary for {}: an FMU needs at least one platform",
+            contents.model_identifier
+        ));
+    }
+    let mut binaries = Vec::with_capacity(contents.binaries.len());
+    for (platform, path) in contents.binaries {
+        let bytes = fs::read(path)
+            .map_err(|e| format!("cannot read the FMU binary {}: {e}", path.display()))?;
+        binaries.push((*platform, bytes));
+    }
+    fs::create_dir_all(out_dir).map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let id = contents.model_identifier;
+    let path = out_dir.join(format!("{id}.fmu"));
+    let tmp = out_dir.join(format!(".{id}.fmu.partial"));
+    let file = File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+    let mut zip = ZipWriter::new(file);
+    let options = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    let mut files: Vec<(String, &[u8], u32)> = vec![
+        (
+            "modelDescription.xml".into(),
+            contents.model_description.as_bytes(),
+            0o644,
+        ),
+        (
+            "documentation/index.html".into(),
+            contents.documentation.as_bytes(),
+            0o644,
+        ),
+    ];
+    for (platform, bytes) in &binaries {
+        let name = format!(
+            "binaries/{}/{id}.{}",
+            platform.folder(),
+            platform.extension()
+        );
+        files.push((name, bytes, 0o755));
+    }
+    for (name, bytes) in contents.resources {
+        files.push((format!("resources/{name}"), bytes, 0o644));
+    }
+    let zerr = |e: zip::result::ZipError| format!("cannot write {}: {e}", tmp.display());
+    for (name, data, mode) in files {
+        zip.start_file(name, options.unix_permissions(mode))
+            .map_err(zerr)?;
+        zip.write_all(data)
+            .map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    }
+    zip.finish().map_err(zerr)?;
+    // Atomic replace, so a master never sees a half-written archive.
+    fs::rename(&tmp, &path)
+        .map_err(|e| format!("cannot move {} to {}: {e}", tmp.display(), path.display()))?;
+    Ok(path)
+}

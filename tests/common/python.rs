@@ -1,0 +1,57 @@
+//! The project's Python with fmpy, and the official FMI headers fmpy installs: shared by
+//! the tests of every workspace member (included by path).
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+/// The workspace root (the kafo-fmu package's folder), from any member's tests.
+pub fn workspace_root() -> PathBuf {
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    if here.join("fmi2-types").is_dir() {
+        here.to_path_buf()
+    } else {
+        here.parent().expect("a member folder").to_path_buf()
+    }
+}
+
+/// Python with fmpy: $KAFO_PYTHON, else the project's .venv (tests/run-all.sh makes it).
+/// Missing fmpy fails the test: a test that silently skips checks nothing.
+pub fn python() -> PathBuf {
+    let candidate = std::env::var_os("KAFO_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join(".venv/bin/python"));
+    let ok = Command::new(&candidate)
+        .args(["-c", "import fmpy"])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(
+        ok,
+        "no Python with fmpy at {} — run the tests with `bash tests/run-all.sh`, which installs it, or set KAFO_PYTHON",
+        candidate.display()
+    );
+    candidate
+}
+
+/// The folder with the official fmi2Functions.h, from the installed fmpy package.
+pub fn fmi2_headers() -> PathBuf {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let out = Command::new(python())
+            .args([
+                "-c",
+                "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
+            ])
+            .output()
+            .expect("run python");
+        let dir = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+        assert!(
+            dir.join("fmi2Functions.h").is_file(),
+            "fmi2Functions.h not in {}",
+            dir.display()
+        );
+        dir
+    })
+    .clone()
+}
