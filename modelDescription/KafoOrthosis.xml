@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="KafoOrthosis" guid="{68c0e7c2-38b0-7585-8594-25627385f1e7}" description="Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="KafoOrthosis" guid="{9740af30-8786-0c8a-cd94-52712a7fabf1}" description="Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="KafoOrthosis" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -147,8 +147,8 @@
       <Real unit="W" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="controller.periodic_start" valueReference="22" description="Start on the periodic orbit of the loop (already walking) instead of on the reference with the integrator at 0; needs motor.use_voltage_limit = false" causality="parameter" variability="fixed">
-      <Boolean start="false"/>
+    <ScalarVariable name="controller.periodic_start" valueReference="22" description="Start on the periodic orbit of the loop (a patient already walking; default) instead of on the reference with the integrator at 0 (a ~20 ms start transient)" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="human.enabled" valueReference="23" description="Couple the human model (inverse dynamics, muscles, load sharing) into each step" causality="parameter" variability="fixed">
@@ -365,6 +365,10 @@
     <!-- index 77 -->
     <ScalarVariable name="sharing.residual" valueReference="76" description="Norm of the reserve torques the muscles and orthosis cannot supply (0 when feasible)" causality="output" variability="continuous">
       <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="fmi.warning_status" valueReference="77" description="Return fmi2Warning from the fmi2DoStep that starts an infeasible load-sharing episode (default false: such a step returns fmi2OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on fmi2Warning)" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

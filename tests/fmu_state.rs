@@ -111,11 +111,18 @@ impl Driver {
 
     /// Instantiated, parameters set, initialized at t = 0 with stop time one cycle.
     fn initialized(&self, params: &[(&str, f64)]) -> Instance {
+        self.initialized_with(params, &[])
+    }
+
+    fn initialized_with(&self, params: &[(&str, f64)], booleans: &[(&str, bool)]) -> Instance {
         let mut i = self.fmu.instantiate("state", false, false).unwrap();
         i.setup_experiment(None, 0.0, Some(CYCLE)).unwrap();
         i.enter_initialization_mode().unwrap();
         for (n, v) in params {
             i.set_real_by_name(n, *v).unwrap();
+        }
+        for (n, v) in booleans {
+            i.set_boolean_by_name(n, *v).unwrap();
         }
         if self.model == Model::Sharing {
             let vrs = self.vrs(&i, &SHARING_INPUTS);
@@ -240,13 +247,14 @@ fn load_sharing_state_round_trips_bit_for_bit() {
 
 #[test]
 fn load_sharing_state_with_reserve_episode_round_trips() {
-    // Without muscles the knee demand exceeds the orthosis: warnings once per episode;
-    // the episode flag must be part of the state (statuses are compared too).
+    // Without muscles the knee demand exceeds the orthosis: with fmi.warning_status a
+    // warning once per episode; the episode flag must be part of the state (statuses are
+    // compared too).
     let d = Driver::new(Model::Sharing);
     let names: Vec<String> = (1..=8).map(|j| format!("patient.weakness[{j}]")).collect();
     let mut params: Vec<(&str, f64)> = names.iter().map(|n| (n.as_str(), 0.0)).collect();
     params.push(("orthosis.max_torque[2]", 5.0));
-    let mut a = d.initialized(&params);
+    let mut a = d.initialized_with(&params, &[("fmi.warning_status", true)]);
     let warm_up = d.run(&mut a, 0, 400);
     assert!(
         warm_up.iter().any(|r| r.0 == 1),

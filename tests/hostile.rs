@@ -1224,7 +1224,10 @@ fn an_unstable_controller_is_discarded_with_finite_outputs() {
     inst.setup_experiment(None, 0.0, Some(10.0)).unwrap();
     inst.enter_initialization_mode().unwrap();
     // PI loop tau s^3 + s^2 + K kp s + K ki: unstable when kp < tau ki; here it grows like
-    // e^(1000 t) until the model refuses it.
+    // e^(1000 t) until the model refuses it. (An unstable loop has no periodic orbit to
+    // start on: start on the reference.)
+    inst.set_boolean_by_name("controller.periodic_start", false)
+        .unwrap();
     for (name, v) in [
         ("controller.kp", 0.0),
         ("controller.ki", 1e6),

@@ -160,9 +160,10 @@ fn joint_torque_balance_holds_in_every_feasible_frame() {
     }
 }
 
-#[test]
-fn infeasible_demand_is_a_warning_once_per_episode() {
-    // Weak orthosis and fully denervated muscles: much of the gait is infeasible.
+/// One cycle of a patient whose demand is often infeasible (weak orthosis, fully
+/// denervated muscles); returns (episodes by the residual output, fmi2Warning returns,
+/// logStatusWarning messages about the demand).
+fn infeasible_cycle(warning_status: bool) -> (usize, usize, usize) {
     let fmu = Fmu::open(common::kafo_fmu()).unwrap();
     let mut i = fmu.instantiate("x", false, false).unwrap();
     i.setup_experiment(None, 0.0, Some(CYCLE)).unwrap();
@@ -175,13 +176,17 @@ fn infeasible_demand_is_a_warning_once_per_episode() {
         i.set_real_by_name(&format!("orthosis.max_torque[{k}]"), 5.0)
             .unwrap();
     }
+    i.set_boolean_by_name("fmi.warning_status", warning_status)
+        .unwrap();
     i.exit_initialization_mode().unwrap();
+    i.take_log();
     let residual = i.value_reference("sharing.residual").unwrap();
     let (mut warnings, mut episodes, mut inside) = (0, 0, false);
     for k in 0..987 {
         let status = i.raw_do_step(k as f64 * 1e-3, 1e-3, fmi2True);
+        let expected = if warning_status { fmi2Warning } else { fmi2OK };
         assert!(
-            status == fmi2OK || status == fmi2Warning,
+            status == fmi2OK || status == expected,
             "step {k}: {}",
             status_name(status)
         );
@@ -194,10 +199,35 @@ fn infeasible_demand_is_a_warning_once_per_episode() {
         inside = now;
         warnings += usize::from(status == fmi2Warning);
     }
-    assert!(episodes > 0);
-    assert_eq!(warnings, episodes, "one warning per infeasible episode");
-    assert!(i
+    let logged = i
         .take_log()
         .iter()
-        .any(|r| r.message.contains("exceeds muscles and orthosis")));
+        .filter(|r| {
+            r.status == fmi2Warning
+                && r.category == "logStatusWarning"
+                && r.message.contains("exceeds muscles and orthosis")
+        })
+        .count();
+    (episodes, warnings, logged)
+}
+
+#[test]
+fn infeasible_demand_returns_ok_and_logs_once_per_episode() {
+    // SPEC §9: a condition the outputs report; masters such as OMSimulator abort on
+    // fmi2Warning from fmi2DoStep.
+    let (episodes, warnings, logged) = infeasible_cycle(false);
+    assert!(episodes > 0);
+    assert_eq!(warnings, 0, "no fmi2Warning by default");
+    assert_eq!(
+        logged, episodes,
+        "one logged warning per infeasible episode"
+    );
+}
+
+#[test]
+fn fmi_warning_status_restores_one_warning_per_episode() {
+    let (episodes, warnings, logged) = infeasible_cycle(true);
+    assert!(episodes > 0);
+    assert_eq!(warnings, episodes, "one fmi2Warning per infeasible episode");
+    assert_eq!(logged, episodes);
 }

@@ -8,10 +8,11 @@ use std::collections::HashMap;
 use std::process::Command;
 
 use kafo_fmu::fmi2::types::*;
-use kafo_fmu::fmu::load_sharing::{LoadSharing, RESIDUAL_WARNING_THRESHOLD};
+use kafo_fmu::fmu::load_sharing::LoadSharing;
 use kafo_fmu::fmu::slave::{FmuModel, ModelSlave, Slave, StepOutcome};
 use kafo_fmu::fmu::variables::{Access, Causality, SetContext};
 use kafo_fmu::model::gait::GaitTrajectory;
+use kafo_fmu::model::human::RESIDUAL_THRESHOLD;
 use kafo_fmu::model::mechanics::inverse_dynamics::joint_torques;
 use kafo_fmu::model::mechanics::segments::BodyParameters;
 use kafo_fmu::model::muscle::params::GAIT2D_MUSCLES;
@@ -253,7 +254,7 @@ fn check_balance_and_bounds(run: &Run, orthosis_max: [f64; 3]) {
 fn reserve_rows(run: &Run) -> usize {
     run.rows
         .iter()
-        .filter(|r| run.get(r, "sharing.residual") > RESIDUAL_WARNING_THRESHOLD)
+        .filter(|r| run.get(r, "sharing.residual") > RESIDUAL_THRESHOLD)
         .count()
 }
 
@@ -410,9 +411,15 @@ fn messages(inst: &Instance) -> Vec<String> {
 }
 
 fn initialized(fmu: &Fmu) -> Instance {
+    initialized_with(fmu, false)
+}
+
+fn initialized_with(fmu: &Fmu, warning_status: bool) -> Instance {
     let mut i = fmu.instantiate("x", false, false).unwrap();
     i.setup_experiment(None, 0.0, None).unwrap();
     i.enter_initialization_mode().unwrap();
+    i.set_boolean_by_name("fmi.warning_status", warning_status)
+        .unwrap();
     let g = gait_inputs()[400];
     for (n, v) in INPUT_NAMES.iter().zip(g.values()) {
         i.set_real_by_name(n, v).unwrap();
@@ -422,9 +429,19 @@ fn initialized(fmu: &Fmu) -> Instance {
 }
 
 #[test]
-fn infeasible_demand_warns_once_per_episode_and_reports_the_residual() {
+fn infeasible_demand_is_logged_once_per_episode_and_returns_ok() {
+    infeasible_episodes(false);
+}
+
+#[test]
+fn fmi_warning_status_restores_one_warning_per_episode() {
+    infeasible_episodes(true);
+}
+
+fn infeasible_episodes(warning_status: bool) {
     let fmu = Fmu::open(common::load_sharing_fmu()).unwrap();
-    let mut i = initialized(&fmu);
+    let mut i = initialized_with(&fmu, warning_status);
+    let first_status = if warning_status { fmi2Warning } else { fmi2OK };
     let knee = i.value_reference("joint.torque[2]").unwrap();
     let normal = i.get_real_by_name("joint.torque[2]").unwrap();
     let mut t = 0.0;
@@ -434,14 +451,18 @@ fn infeasible_demand_warns_once_per_episode_and_reports_the_residual() {
         s
     };
     assert_eq!(step(&mut i), fmi2OK);
-    assert!(i.get_real_by_name("sharing.residual").unwrap() <= RESIDUAL_WARNING_THRESHOLD);
+    assert!(i.get_real_by_name("sharing.residual").unwrap() <= RESIDUAL_THRESHOLD);
     i.take_log();
     for episode in 0..2 {
         assert_eq!(i.raw_set_real(&[knee], &[1e5]), fmi2OK);
-        assert_eq!(step(&mut i), fmi2Warning, "episode {episode}");
-        let log = messages(&i);
+        assert_eq!(step(&mut i), first_status, "episode {episode}");
+        let log = i.take_log();
         assert_eq!(log.len(), 1, "{log:?}");
-        assert!(log[0].contains("cannot be met"), "{log:?}");
+        assert!(log[0].message.contains("cannot be met"), "{log:?}");
+        assert_eq!(
+            (log[0].status, log[0].category.as_str()),
+            (fmi2Warning, "logStatusWarning")
+        );
         for _ in 0..5 {
             assert_eq!(step(&mut i), fmi2OK);
             let residual = i.get_real_by_name("sharing.residual").unwrap();
@@ -453,7 +474,7 @@ fn infeasible_demand_warns_once_per_episode_and_reports_the_residual() {
         assert!(messages(&i).is_empty());
         assert_eq!(i.raw_set_real(&[knee], &[normal]), fmi2OK);
         assert_eq!(step(&mut i), fmi2OK);
-        assert!(i.get_real_by_name("sharing.residual").unwrap() <= RESIDUAL_WARNING_THRESHOLD);
+        assert!(i.get_real_by_name("sharing.residual").unwrap() <= RESIDUAL_THRESHOLD);
     }
     i.terminate().unwrap();
 }

@@ -257,7 +257,10 @@ impl Instance {
             None => self.pre_step = Some(self.slave.save_state()),
         }
         let mut outcome = self.slave.do_step(t, h);
-        if matches!(outcome, StepOutcome::Ok | StepOutcome::Warning(_)) {
+        if matches!(
+            outcome,
+            StepOutcome::Ok | StepOutcome::Condition(_) | StepOutcome::Warning(_)
+        ) {
             if let Some((name, value)) = self.slave.non_finite_output() {
                 outcome = StepOutcome::Discard(format!(
                     "numerical fault: output '{name}' would be {value} after the step from {t} to {}",
@@ -267,6 +270,10 @@ impl Instance {
         }
         match outcome {
             StepOutcome::Ok => fmi2OK,
+            StepOutcome::Condition(msg) => {
+                self.log(fmi2Warning, "logStatusWarning", &format!("{F}: {msg}"));
+                fmi2OK
+            }
             StepOutcome::Warning(msg) => {
                 self.log_status(fmi2Warning, &format!("{F}: {msg}"));
                 fmi2Warning

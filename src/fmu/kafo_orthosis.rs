@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::documentation::ModelText;
 use super::model_description::{self, DefaultExperiment, FmuInfo};
-use super::slave::{FmuModel, StepOutcome};
+use super::slave::{condition_outcome, FmuModel, StepOutcome};
 use super::variables::{
     Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
 };
@@ -20,6 +20,8 @@ pub struct KafoOrthosis {
     start_time: f64,
     stop_time: Option<f64>,
     initialized: bool,
+    /// `fmi.warning_status`: infeasible episodes as fmi2Warning instead of fmi2OK.
+    warning_status: bool,
 }
 
 pub const INFO: FmuInfo = FmuInfo {
@@ -273,7 +275,7 @@ fn build_table() -> VariableTable<M> {
         ),
     );
     par(&mut t, bounded(real(21, "cost.p_ref", "Normalizer P_ref of the muscle-power term of J; 0 = RMS muscle power of one cycle following the reference exactly", Some("W"), |m, _| m.model.params.p_ref, Some(|m, _, v| m.model.params.p_ref = v)), Some(0.0), None));
-    t.boolean(22, "controller.periodic_start", "Start on the periodic orbit of the loop (already walking) instead of on the reference with the integrator at 0; needs motor.use_voltage_limit = false", C::Parameter, V::Fixed, |m, _| m.model.params.periodic_start, Some(|m, _, v| m.model.params.periodic_start = v));
+    t.boolean(22, "controller.periodic_start", "Start on the periodic orbit of the loop (a patient already walking; default) instead of on the reference with the integrator at 0 (a ~20 ms start transient)", C::Parameter, V::Fixed, |m, _| m.model.params.periodic_start, Some(|m, _, v| m.model.params.periodic_start = v));
     t.boolean(
         23,
         "human.enabled",
@@ -692,6 +694,15 @@ fn build_table() -> VariableTable<M> {
         ),
         0,
     );
+    t.boolean(
+        77,
+        "fmi.warning_status",
+        "Return fmi2Warning from the fmi2DoStep that starts an infeasible load-sharing episode (default false: such a step returns fmi2OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on fmi2Warning)",
+        C::Parameter,
+        V::Fixed,
+        |m, _| m.warning_status,
+        Some(|m, _, v| m.warning_status = v),
+    );
     t.build()
 }
 
@@ -715,6 +726,7 @@ impl FmuModel for KafoOrthosis {
             start_time: 0.0,
             stop_time: None,
             initialized: false,
+            warning_status: false,
         }
     }
 
@@ -750,10 +762,7 @@ impl FmuModel for KafoOrthosis {
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
         self.model.set_time(t);
         match self.model.step(h) {
-            Ok(report) => match report.infeasible {
-                Some(msg) => StepOutcome::Warning(msg),
-                None => StepOutcome::Ok,
-            },
+            Ok(report) => condition_outcome(report.infeasible, self.warning_status),
             Err(msg) => StepOutcome::Discard(msg),
         }
     }
@@ -770,11 +779,13 @@ impl FmuModel for KafoOrthosis {
             start_time,
             stop_time,
             initialized,
+            warning_status,
         } = self;
         SavedKafoOrthosis {
             start_time: *start_time,
             stop_time: *stop_time,
             initialized: *initialized,
+            warning_status: *warning_status,
             model: model.save(),
         }
     }
@@ -783,6 +794,7 @@ impl FmuModel for KafoOrthosis {
         self.start_time = saved.start_time;
         self.stop_time = saved.stop_time;
         self.initialized = saved.initialized;
+        self.warning_status = saved.warning_status;
         self.model.restore(saved.model);
         Ok(())
     }
@@ -794,6 +806,7 @@ pub struct SavedKafoOrthosis {
     start_time: f64,
     stop_time: Option<f64>,
     initialized: bool,
+    warning_status: bool,
     model: KafoState,
 }
 

@@ -10,16 +10,14 @@ use serde::{Deserialize, Serialize};
 
 use super::documentation::ModelText;
 use super::model_description::{self, DefaultExperiment, FmuInfo};
-use super::slave::{FmuModel, StepOutcome};
+use super::slave::{condition_outcome, FmuModel, StepOutcome};
 use super::variables::{
     Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
 };
-use crate::model::human::{HumanFrame, HumanModel, HumanParameters};
+use crate::model::human::{
+    HumanFrame, HumanModel, HumanParameters, InfeasibleEpisode, RESIDUAL_THRESHOLD,
+};
 use crate::model::sharing::{SolverChoice, SolverKind};
-
-/// A reserve torque norm above this (N·m) means the demand was not met: the step that
-/// starts such an episode returns fmi2Warning.
-pub const RESIDUAL_WARNING_THRESHOLD: f64 = 1e-6;
 
 /// `sharing.solver` values.
 pub const SOLVER_STRUCTURED: i32 = 1;
@@ -140,8 +138,10 @@ pub struct LoadSharing {
     time: f64,
     start_time: f64,
     initialized: bool,
-    /// Inside a run of steps whose residual exceeds [`RESIDUAL_WARNING_THRESHOLD`].
-    reserve_episode: bool,
+    /// Inside a run of steps whose residual exceeds [`RESIDUAL_THRESHOLD`].
+    reserve_episode: InfeasibleEpisode,
+    /// `fmi.warning_status`: infeasible episodes as fmi2Warning instead of fmi2OK.
+    warning_status: bool,
 }
 
 pub const INFO: FmuInfo = FmuInfo {
@@ -750,6 +750,15 @@ fn build_table() -> VariableTable<M> {
         },
         None,
     );
+    t.boolean(
+        140,
+        "fmi.warning_status",
+        "Return fmi2Warning from the fmi2DoStep that starts an infeasible load-sharing episode (default false: such a step returns fmi2OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on fmi2Warning)",
+        C::Parameter,
+        V::Fixed,
+        |m, _| m.warning_status,
+        Some(|m, _, v| m.warning_status = v),
+    );
     t.build()
 }
 
@@ -794,23 +803,15 @@ impl LoadSharing {
             r[1],
             JOINT_NAMES[2],
             r[2],
-            RESIDUAL_WARNING_THRESHOLD
+            RESIDUAL_THRESHOLD
         )
     }
 
     /// Updates the episode flag; `Some(message)` when a new episode starts.
     fn check_reserve(&mut self) -> Option<String> {
-        if self.frame.residual > RESIDUAL_WARNING_THRESHOLD {
-            if self.reserve_episode {
-                None
-            } else {
-                self.reserve_episode = true;
-                Some(self.reserve_message())
-            }
-        } else {
-            self.reserve_episode = false;
-            None
-        }
+        self.reserve_episode
+            .update(self.frame.residual)
+            .then(|| self.reserve_message())
     }
 }
 
@@ -837,7 +838,8 @@ impl FmuModel for LoadSharing {
             time: 0.0,
             start_time: 0.0,
             initialized: false,
-            reserve_episode: false,
+            reserve_episode: InfeasibleEpisode::default(),
+            warning_status: false,
         }
     }
 
@@ -874,7 +876,7 @@ impl FmuModel for LoadSharing {
 
     fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
         self.time = self.start_time;
-        self.reserve_episode = false;
+        self.reserve_episode = InfeasibleEpisode::default();
         self.build()?;
         self.initialized = true;
         Ok(self.check_reserve().into_iter().collect())
@@ -895,10 +897,7 @@ impl FmuModel for LoadSharing {
             return StepOutcome::Discard(format!("at t = {}: {e}", t + h));
         }
         self.time = t + h;
-        match self.check_reserve() {
-            Some(msg) => StepOutcome::Warning(msg),
-            None => StepOutcome::Ok,
-        }
+        condition_outcome(self.check_reserve(), self.warning_status)
     }
 
     fn time(&self) -> f64 {
@@ -962,7 +961,7 @@ mod tests {
             assert_eq!(s.do_step(k as f64 * 1e-3, 1e-3), StepOutcome::Ok);
         }
         assert!((s.time() - 0.01).abs() < 1e-15);
-        assert!(s.get_real(vr("sharing.residual")).unwrap() <= RESIDUAL_WARNING_THRESHOLD);
+        assert!(s.get_real(vr("sharing.residual")).unwrap() <= RESIDUAL_THRESHOLD);
         assert!(s
             .set_reals(&[vr("muscle.b_r")], &[0.52], SetContext::StepComplete)
             .is_err());

@@ -16,6 +16,12 @@ use super::variables::{Access, Causality, SetContext, VariableError, VariableTab
 #[derive(Clone, Debug, PartialEq)]
 pub enum StepOutcome {
     Ok,
+    /// Completed; a modelling condition the outputs report (an infeasible load-sharing
+    /// demand, in `sharing.residual`). SPEC §9: logged (logStatusWarning), returned as
+    /// fmi2OK, because some masters (OMSimulator) abort on fmi2Warning from fmi2DoStep.
+    Condition(String),
+    /// Completed with a warning: fmi2Warning (a model's `fmi.warning_status` turns
+    /// conditions into this for masters that want them).
     Warning(String),
     Discard(String),
     Error(String),
@@ -263,5 +269,15 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
         let mut m = self.fresh.clone();
         m.restore(saved)?;
         Ok(Box::new(m))
+    }
+}
+
+/// A step's modelling condition as its outcome: a [`StepOutcome::Condition`] (fmi2OK), or
+/// fmi2Warning when the model's `fmi.warning_status` parameter asks for it.
+pub fn condition_outcome(message: Option<String>, warning_status: bool) -> StepOutcome {
+    match message {
+        None => StepOutcome::Ok,
+        Some(m) if warning_status => StepOutcome::Warning(m),
+        Some(m) => StepOutcome::Condition(m),
     }
 }

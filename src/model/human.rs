@@ -68,6 +68,31 @@ pub struct HumanFrame {
     pub solver: Option<SolverKind>,
 }
 
+/// Reserve torque above which a frame counts as infeasible [N·m] (both FMUs).
+pub const RESIDUAL_THRESHOLD: f64 = 1e-6;
+
+/// A run of consecutive infeasible frames, so that the FMUs report each episode once
+/// (SPEC §9) and `sharing.residual` reports it throughout.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct InfeasibleEpisode {
+    active: bool,
+}
+
+impl InfeasibleEpisode {
+    /// Takes the next frame's residual; true when that frame starts a new episode.
+    pub fn update(&mut self, residual: f64) -> bool {
+        let infeasible = residual > RESIDUAL_THRESHOLD;
+        let starts = infeasible && !self.active;
+        self.active = infeasible;
+        starts
+    }
+
+    /// Inside an episode.
+    pub fn active(&self) -> bool {
+        self.active
+    }
+}
+
 /// Contraction-dynamics state plus the sharing solver of one patient.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(try_from = "SavedHuman", into = "SavedHuman")]

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use super::controller::PiController;
 use super::gait::{CoordinateSample, GaitTrajectory};
-use super::human::{HumanFrame, HumanModel, HumanParameters};
+use super::human::{HumanFrame, HumanModel, HumanParameters, InfeasibleEpisode};
 use super::knee_loop::{KneeLoop, LoopState, Reference};
 use super::mechanics::inverse_dynamics::joint_torques;
 use super::mechanics::segments::BodyParameters;
@@ -24,9 +24,6 @@ pub const HUMAN_STEP: f64 = 1e-3;
 /// Longest gait cycle [s]. Initialization runs one cycle (P_ref, periodic start), so the
 /// bound also bounds the time fmi2ExitInitializationMode takes (≈ 0.3 s at 100 s).
 pub const MAX_CYCLE_DURATION: f64 = 100.0;
-
-/// Reserve torque above which a frame counts as infeasible [N·m].
-pub const RESIDUAL_THRESHOLD: f64 = 1e-6;
 
 /// The AIS C patient of SPEC §5 (1 = innervated, 0 = fully denervated), muscle order §2.
 pub const AIS_C_WEAKNESS: [f64; 8] = [1.0, 0.2, 1.0, 0.2, 0.2, 0.2, 0.2, 0.2];
@@ -65,8 +62,8 @@ pub struct KafoParameters {
     pub knee_angle_start_offset: f64,
     /// θ̇_k(0) − θ̇_ref(0) [rad/s].
     pub knee_velocity_start_offset: f64,
-    /// Start on the periodic orbit of the loop (a patient already walking) instead of on
-    /// the reference with the integrator at 0 (SPEC §7's default).
+    /// Start on the periodic orbit of the loop (a patient already walking; SPEC §7's
+    /// default) instead of on the reference with the integrator at 0.
     pub periodic_start: bool,
 }
 
@@ -93,7 +90,7 @@ impl Default for KafoParameters {
             use_external_reference: false,
             knee_angle_start_offset: 0.0,
             knee_velocity_start_offset: 0.0,
-            periodic_start: false,
+            periodic_start: true,
         }
     }
 }
@@ -255,7 +252,7 @@ pub struct KafoModel {
     /// P_ref in use (from the parameter or the reference run at initialization).
     p_ref: f64,
     /// Inside an infeasible episode (residual above the threshold).
-    infeasible: bool,
+    infeasible: InfeasibleEpisode,
     /// Why the human model could not be set up at the last restart.
     human_error: Option<String>,
     /// Why the periodic start could not be computed at the last restart.
@@ -284,7 +281,7 @@ impl KafoModel {
             human: None,
             squared_power_integral: 0.0,
             p_ref: 1.0,
-            infeasible: false,
+            infeasible: InfeasibleEpisode::default(),
             human_error: None,
             start_error: None,
             outputs: KafoOutputs::default(),
@@ -351,7 +348,7 @@ impl KafoModel {
         }
         self.body = BodyParameters::new(self.params.body_mass);
         self.squared_power_integral = 0.0;
-        self.infeasible = false;
+        self.infeasible = InfeasibleEpisode::default();
         self.human = None;
         self.human_error = None;
         if self.params.human_enabled && self.params.validate().is_ok() {
@@ -546,14 +543,12 @@ impl KafoModel {
         )?;
         let p = frame.muscle_power;
         self.squared_power_integral += 0.5 * (b - a) * (p_before * p_before + p * p);
-        let infeasible = frame.residual > RESIDUAL_THRESHOLD;
-        if infeasible && !self.infeasible && report.infeasible.is_none() {
+        if self.infeasible.update(frame.residual) && report.infeasible.is_none() {
             report.infeasible = Some(format!(
                 "at t = {b:.6} s the torque demand exceeds muscles and orthosis: reserve torques (hip, knee, ankle) = ({:.3}, {:.3}, {:.3}) N·m; reported as sharing.residual until it is feasible again",
                 frame.reserve_torque[0], frame.reserve_torque[1], frame.reserve_torque[2]
             ));
         }
-        self.infeasible = infeasible;
         Ok(())
     }
 
@@ -728,7 +723,7 @@ pub struct KafoState {
     body_mass: f64,
     squared_power_integral: f64,
     p_ref: f64,
-    infeasible: bool,
+    infeasible: InfeasibleEpisode,
     human_error: Option<String>,
     start_error: Option<String>,
     outputs: KafoOutputs,

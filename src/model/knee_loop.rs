@@ -500,9 +500,7 @@ impl KneeLoop {
         disturbance: f64,
     ) -> Result<LoopState, String> {
         if self.controller.voltage_limit.is_some() {
-            return Err(
-                "the periodic start needs the linear loop (motor.use_voltage_limit = false)".into(),
-            );
+            return self.periodic_state_limited(t0, period, reference, disturbance);
         }
         let run = |x0: LoopState, forced: bool| -> Result<Vector3<f64>, String> {
             let mut l =
@@ -534,6 +532,48 @@ impl KneeLoop {
             .filter(|x| x.iter().all(|v| v.is_finite()))
             .ok_or("the loop has no periodic steady state for these gains (k_p = 0?)")?;
         Ok(LoopState::from_vector(&x))
+    }
+
+    /// With the voltage limit the loop is piecewise linear: start from the linear loop's
+    /// orbit (exact when the limit is never reached on it) and iterate x ← x(t0 + T) until
+    /// one period changes the state by less than 1e-12 (relative). The stable loop
+    /// contracts towards its orbit, at worst by e^(−0.36 T) per period at k_p = 0.1.
+    /// Without integral action z does not feed back and is reset each period.
+    fn periodic_state_limited(
+        &self,
+        t0: f64,
+        period: f64,
+        reference: &Reference,
+        disturbance: f64,
+    ) -> Result<LoopState, String> {
+        const MAX_PERIODS: usize = 400;
+        let linear = PiController {
+            voltage_limit: None,
+            ..self.controller
+        };
+        let mut x = KneeLoop::with_max_substep(linear, self.motor, self.state, self.max_substep)
+            .periodic_state(t0, period, reference, disturbance)?;
+        for _ in 0..MAX_PERIODS {
+            let mut l =
+                KneeLoop::with_max_substep(self.controller, self.motor, x, self.max_substep);
+            l.step(t0, period, reference, disturbance)?;
+            let mut next = l.state;
+            if self.controller.ki == 0.0 {
+                next.integral = 0.0;
+            }
+            let change = (next.to_vector() - x.to_vector()).amax();
+            let scale = 1.0 + next.to_vector().amax();
+            x = next;
+            if !change.is_finite() {
+                break;
+            }
+            if change <= 1e-12 * scale {
+                return Ok(x);
+            }
+        }
+        Err(format!(
+            "no periodic orbit found with the voltage limit within {MAX_PERIODS} periods"
+        ))
     }
 }
 
@@ -644,6 +684,49 @@ mod tests {
                 x0.angle
             );
             assert!((l.state.velocity - x0.velocity).abs() < 1e-7);
+        }
+    }
+
+    #[test]
+    fn periodic_state_with_the_voltage_limit_repeats_and_saturates() {
+        let period = 0.987;
+        let r = |t: f64| 0.6 + 0.4 * (2.0 * std::f64::consts::PI * t / period).sin();
+        for (kp, ki, limit) in [(40.0, 45.0, 0.5), (15.0, 20.0, 1e3), (5.0, 0.0, 0.5)] {
+            let pi = PiController {
+                kp,
+                ki,
+                voltage_limit: Some(limit),
+            };
+            let l = KneeLoop::new(pi, Motor::default(), LoopState::default_zero());
+            let x0 = l
+                .periodic_state(0.0, period, &Reference::Function(&r), 0.0)
+                .unwrap();
+            let mut l = KneeLoop::new(pi, Motor::default(), x0);
+            let mut peak: f64 = 0.0;
+            for k in 0..987 {
+                let t = k as f64 * 1e-3;
+                l.step(t, 1e-3, &Reference::Function(&r), 0.0).unwrap();
+                peak = peak.max(l.voltage(r(t + 1e-3), 0.0).abs());
+            }
+            assert!((l.state.angle - x0.angle).abs() < 1e-9, "kp {kp}");
+            assert!((l.state.velocity - x0.velocity).abs() < 1e-8, "kp {kp}");
+            if limit < 10.0 {
+                // The 0.5 V limit is reached on this orbit (the linear one needs 0.72 V).
+                assert!(peak >= limit - 1e-9, "kp {kp}: peak {peak}");
+            } else {
+                // Never reached: the same orbit as the linear loop.
+                let lin = KneeLoop::new(
+                    PiController {
+                        voltage_limit: None,
+                        ..pi
+                    },
+                    Motor::default(),
+                    LoopState::default_zero(),
+                )
+                .periodic_state(0.0, period, &Reference::Function(&r), 0.0)
+                .unwrap();
+                assert!((lin.angle - x0.angle).abs() < 1e-12);
+            }
         }
     }
 
