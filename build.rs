@@ -10,7 +10,6 @@ fn main() {
 /// keep their official definitions.
 fn generate_fmi2_header() {
     println!("cargo:rerun-if-changed=src/fmi2/exports.rs");
-    println!("cargo:rerun-if-changed=src/fmi2/types.rs");
     let crate_dir =
         PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
     let out =

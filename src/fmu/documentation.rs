@@ -1,7 +1,7 @@
 //! documentation/index.html of an FMU: what the model is, its equations and its variables
 //! (the table is rendered from the same variable table as modelDescription.xml).
 
-use super::model_description::{type_name, FmuInfo};
+use super::model_description::FmuInfo;
 use super::variables::{Access, VariableTable};
 
 fn escape(s: &str) -> String {
@@ -11,10 +11,17 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The model-specific part: what it is and its equations, as HTML fragments.
+/// The model-specific part of the documentation. The equations are the physics modules'
+/// own `EQUATIONS` texts (e.g. `model::metrics::EQUATIONS`), so that the shipped
+/// documentation says what the code next to them computes; tests/documentation.rs checks
+/// them against the FMUs' outputs.
 pub struct ModelText {
+    /// What the FMU is (an HTML fragment).
     pub summary: &'static str,
-    pub equations: &'static str,
+    /// (heading, plain-text equations) blocks from src/model.
+    pub equations: &'static [(&'static str, &'static str)],
+    /// FMU-level notes: time stepping, statuses, choices (an HTML fragment).
+    pub notes: &'static str,
 }
 
 pub fn render<M>(
@@ -48,7 +55,6 @@ pub fn render<M>(
                 ("String", "", v.has_start().then(|| get(defaults, v.index)))
             }
         };
-        let _ = type_name;
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{vr}</td><td>{ty}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&v.name),
@@ -59,6 +65,17 @@ pub fn render<M>(
             escape(&v.description)
         ));
     }
+    let equations: String = text
+        .equations
+        .iter()
+        .map(|(heading, block)| {
+            format!(
+                "<h3>{}</h3>\n<pre>\n{}</pre>\n",
+                escape(heading),
+                escape(block)
+            )
+        })
+        .collect();
     format!(
         r#"<!DOCTYPE html>
 <html lang="en">
@@ -84,6 +101,7 @@ dorsiflexion +; joint torques positive in the direction of the positive angle. P
 gait cycle is right toe-off.</p>
 <h2>Equations</h2>
 {equations}
+{notes}
 <h2>Variables</h2>
 <table>
 <tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
@@ -97,6 +115,7 @@ gait cycle is right toe-off.</p>
         guid = escape(guid),
         version = env!("CARGO_PKG_VERSION"),
         summary = text.summary,
-        equations = text.equations,
+        equations = equations,
+        notes = text.notes,
     )
 }

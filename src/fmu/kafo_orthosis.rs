@@ -43,30 +43,47 @@ pub const TEXT: ModelText = ModelText {
 HosseinNia, Romero, Vinagre, Alonso and Tejado, "Controller design for a stance-control
 knee-ankle-foot orthosis based on optimization techniques" (BIODEVICES 2012). The knee
 reference is Winter's normal-gait stride (Appendix A, toe-off to toe-off, 0.987 s) as a
-periodic Fourier series per joint angle; <code>gait.duration</code> rescales it in time.
+periodic Fourier series per coordinate; <code>gait.duration</code> rescales it in time.
 The orthosis motor drives the knee under a PI controller; hip and ankle follow the
 reference. Alternatively the knee reference can come from the input
-<code>knee.angle_ref_in</code>.</p>"#,
-    equations: r#"<pre>
-phase            s = frac(t / t_f),  t_f = gait.duration
-reference        theta_ref(t) = q_knee(s),  d/dt = q'(s)/t_f,  d2/dt2 = q''(s)/t_f^2
-                 q(s) = a0 + sum_n [a_n cos(2 pi n s) + b_n sin(2 pi n s)]
-error            e = theta_ref - theta_k
-controller       u = k_p e + k_i z + d,  z' = e      (d = motor.voltage_disturbance)
-voltage limit    V = clamp(u, -V_max, V_max); while saturated z' = 0 (clamping anti-windup)
-motor            P(s) = theta/V = K / (s (tau s + 1)):  theta' = omega,  tau omega' + omega = K V
-start            theta_k(t0) = theta_ref(t0) + knee.angle_start_offset, z(t0) = 0,
-                 omega(t0) = theta_ref'(t0) + knee.velocity_start_offset
-MISE (running)   metrics.mise = (1/t_f) * integral_{t0}^{t} e^2 dt   (= MISE at t = t0 + t_f)
-cost (running)   metrics.cost = (1 - beta) * integral (e/e_ref)^2 dt
-                 (tracking term of J = integral [beta (P_m/P_ref)^2 + (1-beta)(e/e_ref)^2] dt;
-                  e_ref = RMS of the reference knee angle about its mean unless cost.e_ref > 0)
-</pre>
-<p>Integration: the loop is linear on each branch of the voltage limit and is integrated
-with 3-stage Gauss-Legendre collocation (order 6) on internal substeps of at most 1 ms,
-with branch switches located by bisection; the integral of e^2 is carried by the same
-collocation. Results agree to better than 1e-9 rad between communication steps of 1 ms and
-20 ms. Inputs are held constant over a communication step.</p>"#,
+<code>knee.angle_ref_in</code>.</p>
+<p>With <code>human.enabled</code> (default) every step also computes the human side at the
+actual knee: net joint torques by inverse dynamics of a 7-segment planar body, passive joint
+moments, the contraction dynamics of eight Hill-type muscle groups at the patient's
+weakness factors, and the sharing of the remaining torque between the muscles and the
+orthosis by physiological static optimization (the same block as the LoadSharing FMU). The
+muscle power enters the cost J; MISE measures the tracking.</p>"#,
+    equations: &[
+        (
+            "Gait reference, PI controller and knee motor (SPEC §3, §7)",
+            crate::model::knee_loop::EQUATIONS,
+        ),
+        (
+            "Inverse dynamics (SPEC §4)",
+            crate::model::mechanics::EQUATIONS,
+        ),
+        (
+            "Passive moments (SPEC §5)",
+            crate::model::passive::EQUATIONS,
+        ),
+        ("Muscles (SPEC §5)", crate::model::muscle::EQUATIONS),
+        ("Load sharing (SPEC §6)", crate::model::sharing::EQUATIONS),
+        (
+            "MISE and cost J (SPEC §8)",
+            crate::model::metrics::EQUATIONS,
+        ),
+    ],
+    notes: r#"<p><strong>Time stepping.</strong> Inputs are held over a communication step.
+The human model is evaluated on the grid t0 + k·1 ms and at every communication point: the
+muscles follow the hip/ankle reference and a cubic Hermite path of the knee, and the frame
+at the end of each piece is shared. The loop integration makes results independent of the
+communication step (better than 1e-9 rad between 1 ms and 20 ms).</p>
+<p><strong>Status.</strong> fmi2DoStep returns fmi2OK while the demand is feasible and also
+when it is not (the reserve torques then carry the excess and <code>sharing.residual</code>
+reports it); the first step of each infeasible episode logs it once under
+logStatusWarning. <code>fmi.warning_status</code> = true makes that step return fmi2Warning
+instead. A step that cannot be completed (a numerical fault, an unstable loop) returns
+fmi2Discard and leaves the model as before the step.</p>"#,
 };
 
 type M = KafoOrthosis;

@@ -179,26 +179,15 @@ Edrich 1999 elastic moments with knee-stop rate 0.150/deg, plus viscous damping,
 T = T<sub>net</sub> &minus; M<sub>passive</sub>. They are reported in
 <code>passive.torque</code>. With <code>passive.enabled</code> = false, T = T<sub>net</sub>
 and <code>passive.torque</code> is 0.</p>"#,
-    equations: r#"<pre>
-passive moments  M_passive,k = scale * (M_RE,k(theta) - c_k theta'_k)     (0 if !passive.enabled)
-active demand    T_k = T_net,k - M_passive,k                              (k = hip, knee, ankle)
-muscle path      l_mt,j = L0_j - sum_k d_kj theta_k
-tendon           f_se = k_t (l_se - l_ts)^2 (l_se > l_ts), k_t = F_max / (eps0 l_ts)^2
-force-length     f_iso = exp(-((l_ce/l_opt - 1)/width)^2)
-force-velocity   van Soest &amp; Bobbert (1993), A_r = 0.41, B_r = muscle.b_r, f_ac = min(1, 3.33 a)
-contraction      dl_ce/dt = v_ce(a = p_j, l_mt, l_ce),  f*_j = f_se(l_mt - l_ce)   (TR-BDF2, 1 ms grid)
-
-QP per step (decision variables a in [0,1]^8, o in [-1,1]^3, reserve r in R^3; N·m, W):
-  min  w_mt sum_j (a_j f*_j v_ce,j)^2 + w_o sum_k (o_k T*_o,k theta'_k)^2
-     + w_max [ sum_j (a_j f*_j v_eps)^2 + sum_k (o_k T*_o,k thd_eps)^2 + eta^2 (sum a_j^2 + sum o_k^2) ]
-     + w_max P^2 [ w1 sum_k |r_k|/T_s + w2 sum_k (r_k/T_s)^2 ]
-  s.t. sum_j d_kj a_j f*_j + o_k T*_o,k + r_k = T_k
-  w_max = max(w_mt, w_o), v_eps = 0.005 m/s, thd_eps = 0.1 rad/s, eta = 0.01 W,
-  P = 1000 W, T_s = 100 N·m, w1 = w2 = 1e4.
-outputs          F_j = a_j f*_j,  T_o,k = o_k T*_o,k,  residual = |r| (Euclidean)
-                 P_m = sum_j -F_j v_ce,j (positive = concentric),  P_o = sum_k T_o,k theta'_k
-</pre>
-<p><strong>Regularization.</strong> The physiological cost's Hessian is only positive
+    equations: &[
+        (
+            "Passive moments (SPEC §5)",
+            crate::model::passive::EQUATIONS,
+        ),
+        ("Muscles (SPEC §5)", crate::model::muscle::EQUATIONS),
+        ("Load sharing (SPEC §6)", crate::model::sharing::EQUATIONS),
+    ],
+    notes: r#"<p><strong>Regularization.</strong> The physiological cost's Hessian is only positive
 semidefinite (v<sub>ce</sub> or &theta;&#775; can be 0). The regularization evaluates the power
 with a velocity floor (v_eps for fibres, thd_eps for joints) and adds a power floor eta per
 unit activation, so the Hessian is diagonal positive definite, the solution unique and
@@ -225,10 +214,10 @@ current state (outputs depend directly on the inputs; f* does not). At
 fmi2ExitInitializationMode the muscles start in static equilibrium (v<sub>ce</sub> = 0) at
 the input angles and one frame is shared, so every output is defined at the start time
 (and already in initialization mode once the parameters are valid).</p>
-<p><strong>Status.</strong> A step whose residual exceeds 1e-6 N·m returns fmi2Warning with
-a logged message once per episode; the following steps of the same episode return fmi2OK
-(the residual output keeps reporting it) until a step's residual is back below the
-threshold. A solver failure (e.g. inputs so large that the muscle forces overflow) returns
+<p><strong>Status.</strong> A step whose residual exceeds 1e-6 N·m returns fmi2OK and logs
+the episode once (logStatusWarning); the residual output keeps reporting it until a step's
+residual is back below the threshold. With <code>fmi.warning_status</code> = true the first
+step of each episode returns fmi2Warning instead. A solver failure (e.g. inputs so large that the muscle forces overflow) returns
 fmi2Discard with the reason. All parameters are checked at fmi2ExitInitializationMode,
 with a message naming the offending variable.</p>
 <p><strong>B<sub>r</sub>.</strong> The default 5.2 s<sup>&minus;1</sup> is van Soest and

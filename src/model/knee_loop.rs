@@ -22,6 +22,24 @@
 
 #![allow(clippy::needless_range_loop)] // index loops read like the collocation formulas
 
+/// The loop's equations as the shipped documentation states them.
+pub const EQUATIONS: &str = "\
+phase            s = frac(t / t_f),  t_f = gait.duration
+reference        theta_ref(t) = q_knee(s),  d/dt = q'(s)/t_f,  d2/dt2 = q''(s)/t_f^2
+                 q(s) = a0 + sum_n [a_n cos(2 pi n s) + b_n sin(2 pi n s)]  (Winter's stride)
+error            e = theta_ref - theta_k
+controller       u = k_p e + k_i z + d,  z' = e      (d = motor.voltage_disturbance)
+voltage limit    V = clamp(u, -V_max, V_max); while saturated z' = 0 (clamping anti-windup)
+motor            P(s) = theta/V = K / (s (tau s + 1)):  theta' = omega,  tau omega' + omega = K V
+start (default)  on the loop's periodic orbit: x(t0) = (I - Phi_T)^-1 psi for the linear loop
+                 (x = (z, theta, omega), Phi_T, psi from one period of the reference); with
+                 the voltage limit, x <- x(t0 + t_f) iterated from there until it repeats
+start (option)   controller.periodic_start = false: theta_k(t0) = theta_ref(t0) + angle offset,
+                 omega(t0) = theta_ref'(t0) + velocity offset, z(t0) = 0
+integration      3-stage Gauss-Legendre collocation (order 6) per linear branch on substeps
+                 <= 1 ms, branch switches located by bisection; integral e^2 carried alongside
+";
+
 use serde::{Deserialize, Serialize};
 
 use nalgebra::{Matrix3, SMatrix, Vector3};

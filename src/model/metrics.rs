@@ -7,6 +7,22 @@
 //! same patient following the reference exactly). Until the human model provides P_m, the
 //! cost carries the tracking term only.
 
+/// The definitions of MISE and J as the shipped documentation states them
+/// (documentation/index.html is generated from this; tests/documentation.rs checks the
+/// FMU's outputs against it).
+pub const EQUATIONS: &str = "\
+error            e = theta_ref - theta_k                                   [rad]
+MISE             MISE = (1/t_f) * integral_{t0}^{t0+t_f} e^2 dt             [rad^2]
+                 metrics.mise = (1/t_f) * integral_{t0}^{t} e^2 dt (running; = MISE at t = t0 + t_f)
+cost (eq. 13)    J = integral [beta (P_m/P_ref)^2 + (1 - beta) (e/e_ref)^2] dt   [s]
+                 metrics.cost_muscle   = beta * integral (P_m/P_ref)^2 dt   (trapezoid on the 1 ms grid)
+                 metrics.cost_tracking = (1 - beta) * integral (e/e_ref)^2 dt
+                 metrics.cost          = metrics.cost_muscle + metrics.cost_tracking
+normalizers      e_ref = cost.e_ref, or (0) the RMS of the reference knee angle about its mean
+                 P_ref = cost.p_ref, or (0) the RMS muscle power of one cycle of the same
+                         patient following the reference exactly (computed at initialization)
+";
+
 /// Running MISE at time t: (1/t_f) ∫₀ᵗ e² dt, equal to MISE at t = t_f.
 pub fn mise(squared_error_integral: f64, cycle_duration: f64) -> f64 {
     squared_error_integral / cycle_duration

@@ -30,6 +30,14 @@
 //!
 //! `scale` (the SPEC's `passive_scale`) multiplies elastic and damping parts alike.
 
+/// The passive moments as the shipped documentation states them.
+pub const EQUATIONS: &str = "\
+passive moments  M_passive,k = passive.scale * (M_RE,k(hip, knee, ankle) - c_k theta'_k)
+                 M_RE: Riener & Edrich (1999) double exponentials (angles in deg, N.m),
+                 knee hyperextension stop exp(2.220 - 0.150 k); c_k = 1 N.m.s/rad
+active demand    T_k = T_net,k - M_passive,k           (k = hip, knee, ankle)
+";
+
 use serde::{Deserialize, Serialize};
 
 /// Knee stop exponent rate used, per degree.

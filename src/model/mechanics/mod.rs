@@ -14,6 +14,19 @@
 //! | vertical force Σ mᵢ(aᵢ,y + g), double-support split, CoP, horizontal force toward the CoM (inverted pendulum) | [`ground_reaction`] |
 //! | Newton–Euler foot → leg → thigh, net joint torques | [`inverse_dynamics`] |
 
+/// The inverse dynamics as the shipped documentation states them.
+pub const EQUATIONS: &str = "\
+segments         7-segment planar model (HAT; thigh, leg, foot per side), Winter Table 4.1,
+                 body mass patient.body_mass; the left leg is the right one half a stride later
+kinematics       q = (hip x - v t, hip y, HAT, hip, knee, ankle) from the Fourier series;
+                 the right knee is the actual (orthosis) knee theta_k, theta_k', theta_k''
+ground reaction  F_y = sum_i m_i (a_i,y + g), split between the feet by a quintic smoothstep
+                 in double support; CoP by foot roll (heel -> toe markers over stance);
+                 F_x from the CoP towards the whole-body centre of mass (inverted pendulum)
+net torques      planar Newton-Euler foot -> leg -> thigh: T_hip = M_hip, T_knee = -M_knee,
+                 T_ankle = M_ankle (SPEC 2 signs: flexor / dorsiflexor positive)
+";
+
 pub mod ground_reaction;
 pub mod inverse_dynamics;
 pub mod kinematics;

@@ -13,6 +13,21 @@
 // Small dense index arithmetic over fixed-size arrays reads best with indices.
 #![allow(clippy::needless_range_loop)]
 
+/// The per-frame QP as the shipped documentation states it.
+pub const EQUATIONS: &str = "\
+QP per frame (a in [0,1]^8, o in [-1,1]^3, reserves r in R^3; N.m, W):
+  min  w_mt sum_j (a_j f*_j v_ce,j)^2 + w_o sum_k (o_k T*_o,k theta'_k)^2
+     + w_max [ sum_j (a_j f*_j v_eps)^2 + sum_k (o_k T*_o,k thd_eps)^2 + eta^2 (sum a_j^2 + sum o_k^2) ]
+     + w_max P^2 [ w1 sum_k |r_k|/T_s + w2 sum_k (r_k/T_s)^2 ]
+  s.t. sum_j d_kj a_j f*_j + o_k T*_o,k + r_k = T_k
+  w_max = max(w_mt, w_o), v_eps = 0.005 m/s, thd_eps = 0.1 rad/s, eta = 0.01 W,
+  P = 1000 W, T_s = 100 N.m, w1 = w2 = 1e4
+outputs          F_j = a_j f*_j,  T_o,k = o_k T*_o,k,  residual = |r| (Euclidean)
+                 P_m = sum_j -F_j v_ce,j (positive = concentric),  P_o = sum_k T_o,k theta'_k
+infeasible       a frame with residual > 1e-6 N.m; fmi2DoStep returns fmi2OK and logs each
+                 episode once (logStatusWarning) unless fmi.warning_status = true (fmi2Warning)
+";
+
 use serde::{Deserialize, Serialize};
 
 pub mod clarabel_solver;
