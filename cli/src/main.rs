@@ -5,6 +5,7 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use clap::{Args, Parser, Subcommand};
 use kafo::study::report::ReportOptions;
 use kafo::study::{self, FinalTimeOptions, StudyPatient, TuneOptions};
 use kafo_fmu::fmu;
@@ -14,59 +15,192 @@ use kafo_fmu::model::patient::PRESETS;
 use kafo_master::package::{write_fmu, FmuContents, Platform};
 use kafo_master::{self as master, Fmu, SimulationOptions, Value};
 
-const USAGE: &str = "\
-kafo — reference FMI 2.0 FMUs of a stance-control knee-ankle-foot orthosis
+/// kafo — reference FMI 2.0 FMUs of a stance-control knee-ankle-foot orthosis.
+///
+/// Without a command: build the FMUs into fmu-out/ and run the paper's three patients
+/// (one nominal cycle through the Rust master, then the tuning / final-time studies and
+/// the reproduction report in fmu-out/report/).
+#[derive(Parser)]
+#[command(name = "kafo", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
 
-USAGE:
-  kafo                      build the FMUs into fmu-out/ and run the paper's three patients
-  kafo build [--out-dir DIR] [--library PATH]
-                            write DIR/<model>.fmu for every model (default DIR: fmu-out)
-  kafo model-description [--out-dir DIR]
-                            write DIR/<model>.xml (default DIR: modelDescription)
-  kafo simulate --fmu PATH --stop-time T --step H [--start-time T0] [--set NAME=VALUE]... --out FILE.csv
-                            run an FMU through the Rust master and write its outputs
-  kafo fit-gait [--data DIR] [--out FILE]
-                            fit the gait Fourier series to Winter's raw markers and write the
-                            Rust source of the coefficients
-                            (defaults: ../shared/data, src/model/gait/coefficients.rs)
-  kafo inverse-dynamics [--body-mass M] --out FILE.csv
-                            net joint torques of Winter's stride, one row per trial frame 1-70
-                            (frame,time,phase,hip_angle,knee_angle,ankle_angle,grf_x,grf_y,
-                            cop_x,hip_torque,knee_torque,ankle_torque; SI units; default
-                            M: 57.75 kg)
-  kafo tune --beta B [--patient FILE] [--grid N] [--periodic-start true|false] [--json] [--fmu PATH]
-                            PI gains (k_p, k_i) minimizing J over one nominal cycle (0.987 s):
-                            N×N grid over k_p ∈ [0.1, 100], k_i ∈ [0, 100] (default N 13),
-                            then Nelder–Mead; FILE: patient JSON (default: AIS C patient);
-                            --beta overrides the file's beta (default FMU:
-                            fmu-out/KafoOrthosis.fmu; periodic start default true)
-  kafo final-time --kp KP --ki KI [--patient FILE] [--threshold 0.01] [--periodic-start true|false]
-                  [--json] [--fmu PATH]
-                            shortest cycle duration in [0.1, 10] s from which on every longer
-                            duration has MISE < threshold [rad²], to 1e-4 s
-  kafo help                 this text
-";
+#[derive(Subcommand)]
+#[command(args_override_self = true)]
+enum Command {
+    /// Write DIR/<model>.fmu for every model (default DIR: fmu-out).
+    #[command(args_override_self = true)]
+    Build(BuildArgs),
+    /// Write DIR/<model>.xml for every model (default DIR: modelDescription).
+    #[command(args_override_self = true)]
+    ModelDescription(ModelDescriptionArgs),
+    /// Run an FMU through the Rust master and write its outputs.
+    #[command(args_override_self = true, allow_negative_numbers = true)]
+    Simulate(SimulateArgs),
+    /// Fit the gait Fourier series to Winter's raw markers and write the Rust source of the
+    /// coefficients (defaults: ../shared/data, src/model/gait/coefficients.rs).
+    #[command(args_override_self = true)]
+    FitGait(FitGaitArgs),
+    /// Net joint torques of Winter's stride, one row per trial frame 1-70.
+    ///
+    /// Columns: frame,time,phase,hip_angle,knee_angle,ankle_angle,grf_x,grf_y,cop_x,
+    /// hip_torque,knee_torque,ankle_torque; SI units; default M: 57.75 kg.
+    #[command(args_override_self = true, allow_negative_numbers = true)]
+    InverseDynamics(InverseDynamicsArgs),
+    /// PI gains (k_p, k_i) minimizing J over one nominal cycle (0.987 s).
+    ///
+    /// N×N grid over k_p ∈ [0.1, 100], k_i ∈ [0, 100] (default N 13), then Nelder–Mead;
+    /// FILE: patient JSON (default: AIS C patient); --beta overrides the file's beta
+    /// (default FMU: fmu-out/KafoOrthosis.fmu; periodic start default true).
+    #[command(args_override_self = true, allow_negative_numbers = true)]
+    Tune(TuneArgs),
+    /// Shortest cycle duration in [0.1, 10] s from which on every longer duration has
+    /// MISE < threshold [rad²], to 1e-4 s.
+    #[command(args_override_self = true, allow_negative_numbers = true)]
+    FinalTime(FinalTimeArgs),
+}
+
+#[derive(Args)]
+struct BuildArgs {
+    /// Output directory of the .fmu files.
+    #[arg(long, value_name = "DIR", default_value = "fmu-out")]
+    out_dir: PathBuf,
+    /// The FMU shared library to package (default: this build's libkafo_fmu.so).
+    #[arg(long, value_name = "PATH")]
+    library: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct ModelDescriptionArgs {
+    /// Output directory of the <model>.xml files.
+    #[arg(long, value_name = "DIR", default_value = "modelDescription")]
+    out_dir: PathBuf,
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// The .fmu to run.
+    #[arg(long, value_name = "PATH")]
+    fmu: PathBuf,
+    /// Stop time [s].
+    #[arg(long, value_name = "T", value_parser = finite)]
+    stop_time: f64,
+    /// Communication step size [s] (> 0); (stop - start) must be a whole number of steps.
+    #[arg(long, value_name = "H", value_parser = finite)]
+    step: f64,
+    /// Start time [s].
+    #[arg(long, value_name = "T0", value_parser = finite, default_value_t = 0.0)]
+    start_time: f64,
+    /// Start value of a parameter or (constant) input; repeatable.
+    #[arg(long = "set", value_name = "NAME=VALUE", action = clap::ArgAction::Append)]
+    set: Vec<String>,
+    /// The CSV written: time and every output.
+    #[arg(long, value_name = "FILE.csv")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct FitGaitArgs {
+    /// Directory of Winter's raw marker data.
+    #[arg(long, value_name = "DIR", default_value = "../shared/data")]
+    data: PathBuf,
+    /// The Rust source file written.
+    #[arg(
+        long,
+        value_name = "FILE",
+        default_value = "src/model/gait/coefficients.rs"
+    )]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct InverseDynamicsArgs {
+    /// Body mass [kg] (default 57.75).
+    #[arg(long, value_name = "M", value_parser = finite)]
+    body_mass: Option<f64>,
+    /// The CSV written.
+    #[arg(long, value_name = "FILE.csv")]
+    out: PathBuf,
+}
+
+/// Options shared by the studies on KafoOrthosis.fmu.
+#[derive(Args)]
+struct StudyArgs {
+    /// Patient JSON file (default: the AIS C patient).
+    #[arg(long, value_name = "FILE")]
+    patient: Option<PathBuf>,
+    /// Start on the loop's periodic orbit (true) or on the reference with the integrator
+    /// at 0 (false).
+    #[arg(long, value_name = "true|false", value_parser = clap::value_parser!(bool))]
+    periodic_start: Option<bool>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// KafoOrthosis.fmu to run (default: fmu-out/KafoOrthosis.fmu, from `kafo build`).
+    #[arg(long, value_name = "PATH")]
+    fmu: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct TuneArgs {
+    /// Muscle/orthosis weight β ∈ [0, 1] (required unless the --patient file has one).
+    #[arg(long, value_name = "B", value_parser = finite)]
+    beta: Option<f64>,
+    /// Grid points per gain, N in 2..=100 (default 13).
+    #[arg(long, value_name = "N", value_parser = grid)]
+    grid: Option<usize>,
+    #[command(flatten)]
+    study: StudyArgs,
+}
+
+#[derive(Args)]
+struct FinalTimeArgs {
+    /// Proportional gain k_p [V/rad] (≥ 0).
+    #[arg(long, value_name = "KP", value_parser = finite)]
+    kp: f64,
+    /// Integral gain k_i [V/(rad·s)] (≥ 0).
+    #[arg(long, value_name = "KI", value_parser = finite)]
+    ki: f64,
+    /// MISE threshold [rad²] (> 0; default 0.01).
+    #[arg(long, value_name = "X", value_parser = finite)]
+    threshold: Option<f64>,
+    #[command(flatten)]
+    study: StudyArgs,
+}
+
+/// A finite f64 (clap names the option in its error).
+fn finite(s: &str) -> Result<f64, String> {
+    s.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| format!("needs a finite number, got '{s}'"))
+}
+
+fn grid(s: &str) -> Result<usize, String> {
+    s.parse::<usize>()
+        .ok()
+        .filter(|n| (2..=100).contains(n))
+        .ok_or_else(|| format!("needs an integer in 2..=100, got '{s}'"))
+}
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = match args.first().map(String::as_str) {
+    let cli = Cli::parse();
+    let result = match cli.command {
         None => main_job(),
-        Some("build") => build(&args[1..]).map(|paths| {
+        Some(Command::Build(a)) => build(&a).map(|paths| {
             for p in paths {
                 println!("{}", p.display());
             }
         }),
-        Some("model-description") => write_model_descriptions(&args[1..]),
-        Some("simulate") => simulate(&args[1..]),
-        Some("fit-gait") => fit_gait(&args[1..]),
-        Some("inverse-dynamics") => inverse_dynamics(&args[1..]),
-        Some("tune") => tune(&args[1..]),
-        Some("final-time") => final_time(&args[1..]),
-        Some("help" | "--help" | "-h") => {
-            print!("{USAGE}");
-            Ok(())
-        }
-        Some(other) => Err(format!("unknown command '{other}'\n\n{USAGE}")),
+        Some(Command::ModelDescription(a)) => write_model_descriptions(&a),
+        Some(Command::Simulate(a)) => simulate(&a),
+        Some(Command::FitGait(a)) => fit_gait(&a),
+        Some(Command::InverseDynamics(a)) => inverse_dynamics(&a),
+        Some(Command::Tune(a)) => tune(&a),
+        Some(Command::FinalTime(a)) => final_time(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -77,99 +211,9 @@ fn main() -> ExitCode {
     }
 }
 
-/// Options of a subcommand: `--name value` pairs, repeated names kept in order, and
-/// value-less `--flag`s.
-struct Options {
-    pairs: Vec<(String, String)>,
-    flags: Vec<String>,
-}
-
-impl Options {
-    fn parse(args: &[String], known: &[&str]) -> Result<Self, String> {
-        Self::parse_with_flags(args, known, &[])
-    }
-
-    fn parse_with_flags(args: &[String], known: &[&str], flags: &[&str]) -> Result<Self, String> {
-        let mut pairs = Vec::new();
-        let mut set_flags = Vec::new();
-        let mut it = args.iter();
-        while let Some(a) = it.next() {
-            let Some(name) = a.strip_prefix("--") else {
-                return Err(format!("unexpected argument '{a}'"));
-            };
-            if flags.contains(&name) {
-                set_flags.push(name.to_string());
-                continue;
-            }
-            if !known.contains(&name) {
-                return Err(format!(
-                    "unknown option '--{name}' (known: {})",
-                    known
-                        .iter()
-                        .chain(flags)
-                        .map(|k| format!("--{k}"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ));
-            }
-            let value = it
-                .next()
-                .ok_or_else(|| format!("option '--{name}' needs a value"))?;
-            pairs.push((name.to_string(), value.clone()));
-        }
-        Ok(Options {
-            pairs,
-            flags: set_flags,
-        })
-    }
-
-    fn flag(&self, name: &str) -> bool {
-        self.flags.iter().any(|f| f == name)
-    }
-
-    fn boolean(&self, name: &str) -> Result<Option<bool>, String> {
-        self.get(name)
-            .map(|v| match v {
-                "true" => Ok(true),
-                "false" => Ok(false),
-                _ => Err(format!("--{name} needs true or false, got '{v}'")),
-            })
-            .transpose()
-    }
-
-    fn get(&self, name: &str) -> Option<&str> {
-        self.pairs
-            .iter()
-            .rev()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v.as_str())
-    }
-
-    fn all(&self, name: &str) -> Vec<&str> {
-        self.pairs
-            .iter()
-            .filter(|(n, _)| n == name)
-            .map(|(_, v)| v.as_str())
-            .collect()
-    }
-
-    fn number(&self, name: &str) -> Result<Option<f64>, String> {
-        self.get(name)
-            .map(|v| {
-                v.parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| format!("--{name} needs a finite number, got '{v}'"))
-            })
-            .transpose()
-    }
-}
-
-fn build(args: &[String]) -> Result<Vec<PathBuf>, String> {
-    let o = Options::parse(args, &["out-dir", "library"])?;
-    let out_dir = PathBuf::from(o.get("out-dir").unwrap_or("fmu-out"));
-    let library = match o.get("library") {
-        Some(p) => PathBuf::from(p),
+fn build(a: &BuildArgs) -> Result<Vec<PathBuf>, String> {
+    let library = match &a.library {
+        Some(p) => p.clone(),
         None => kafo::fmu_binary::host_library()?,
     };
     let binaries = [(Platform::Linux64, library)];
@@ -184,15 +228,14 @@ fn build(args: &[String]) -> Result<Vec<PathBuf>, String> {
                 binaries: &binaries,
                 resources: &[],
             };
-            write_fmu(&contents, &out_dir)
+            write_fmu(&contents, &a.out_dir)
         })
         .collect()
 }
 
-fn write_model_descriptions(args: &[String]) -> Result<(), String> {
-    let o = Options::parse(args, &["out-dir"])?;
-    let dir = PathBuf::from(o.get("out-dir").unwrap_or("modelDescription"));
-    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+fn write_model_descriptions(a: &ModelDescriptionArgs) -> Result<(), String> {
+    let dir = &a.out_dir;
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     for entry in fmu::registry() {
         let path = dir.join(format!("{}.xml", entry.model_identifier));
         std::fs::write(&path, (entry.model_description)())
@@ -202,29 +245,19 @@ fn write_model_descriptions(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-fn simulate(args: &[String]) -> Result<(), String> {
-    let o = Options::parse(
-        args,
-        &["fmu", "stop-time", "step", "start-time", "set", "out"],
-    )?;
-    let path = o.get("fmu").ok_or("simulate needs --fmu PATH")?;
-    let out = o.get("out").ok_or("simulate needs --out FILE.csv")?;
-    let stop = o
-        .number("stop-time")?
-        .ok_or("simulate needs --stop-time T")?;
-    let step = o.number("step")?.ok_or("simulate needs --step H")?;
-    let start = o.number("start-time")?.unwrap_or(0.0);
+fn simulate(a: &SimulateArgs) -> Result<(), String> {
+    let (start, stop, step) = (a.start_time, a.stop_time, a.step);
     if step <= 0.0 {
         return Err(format!("--step must be > 0, got {step}"));
     }
     if stop < start {
         return Err(format!("--stop-time {stop} is before --start-time {start}"));
     }
-    let fmu = Fmu::open(path).map_err(|e| e.to_string())?;
+    let fmu = Fmu::open(&a.fmu).map_err(|e| e.to_string())?;
     let mut parameters = Vec::new();
-    for a in o.all("set") {
+    for s in &a.set {
         parameters
-            .push(master::parse_assignment(a, fmu.model_description()).map_err(|e| e.to_string())?);
+            .push(master::parse_assignment(s, fmu.model_description()).map_err(|e| e.to_string())?);
     }
     let opts = SimulationOptions {
         start_time: start,
@@ -235,66 +268,60 @@ fn simulate(args: &[String]) -> Result<(), String> {
         logging_on: false,
     };
     let result = master::simulate(&fmu, &opts).map_err(|e| e.to_string())?;
-    result.write_csv(out).map_err(|e| e.to_string())?;
+    result.write_csv(&a.out).map_err(|e| e.to_string())?;
     println!(
-        "{} rows of {} outputs written to {out}",
+        "{} rows of {} outputs written to {}",
         result.time.len(),
-        result.names.len()
+        result.names.len(),
+        a.out.display()
     );
     Ok(())
 }
 
 /// The FMU of `--fmu`, default fmu-out/KafoOrthosis.fmu (written by `kafo build`).
-fn open_kafo_fmu(o: &Options) -> Result<Fmu, String> {
-    let path = o.get("fmu").unwrap_or("fmu-out/KafoOrthosis.fmu");
-    Fmu::open(path).map_err(|e| {
-        let hint = if o.get("fmu").is_none() {
+fn open_kafo_fmu(s: &StudyArgs) -> Result<Fmu, String> {
+    let path = s
+        .fmu
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("fmu-out/KafoOrthosis.fmu"));
+    Fmu::open(&path).map_err(|e| {
+        let hint = if s.fmu.is_none() {
             " (run `kafo build` first or pass --fmu PATH)"
         } else {
             ""
         };
-        format!("cannot open {path}{hint}: {e}")
+        format!("cannot open {}{hint}: {e}", path.display())
     })
 }
 
 /// `--patient FILE` (with β from `beta` unless the file has one), else the AIS C patient.
-fn study_patient(o: &Options, beta: Option<f64>) -> Result<StudyPatient, String> {
-    match o.get("patient") {
+fn study_patient(s: &StudyArgs, beta: Option<f64>) -> Result<StudyPatient, String> {
+    match &s.patient {
         Some(file) => study::load_patient_file(file, beta),
         None => Ok(StudyPatient::ais_c(beta.unwrap_or(0.5))),
     }
 }
 
-fn tune(args: &[String]) -> Result<(), String> {
-    let o = Options::parse_with_flags(
-        args,
-        &["beta", "patient", "grid", "periodic-start", "fmu"],
-        &["json"],
-    )?;
-    let beta = o.number("beta")?;
-    if beta.is_none() && o.get("patient").is_none() {
+fn tune(a: &TuneArgs) -> Result<(), String> {
+    let beta = a.beta;
+    if beta.is_none() && a.study.patient.is_none() {
         return Err("tune needs --beta B (or a --patient FILE with a beta)".to_string());
     }
-    let mut patient = study_patient(&o, beta)?;
+    let mut patient = study_patient(&a.study, beta)?;
     if let Some(b) = beta {
         patient.beta = b;
     }
     patient.validate()?;
     let mut opts = TuneOptions::default();
-    if let Some(n) = o.get("grid") {
-        let n: usize = n
-            .parse()
-            .ok()
-            .filter(|n| (2..=100).contains(n))
-            .ok_or_else(|| format!("--grid needs an integer in 2..=100, got '{n}'"))?;
+    if let Some(n) = a.grid {
         opts.grid = (n, n);
     }
-    if let Some(p) = o.boolean("periodic-start")? {
+    if let Some(p) = a.study.periodic_start {
         opts.periodic_start = p;
     }
-    let fmu = open_kafo_fmu(&o)?;
+    let fmu = open_kafo_fmu(&a.study)?;
     let r = study::tune(&fmu, &patient, &opts).map_err(|e| e.to_string())?;
-    if o.flag("json") {
+    if a.study.json {
         let j = serde_json::json!({
             "patient": patient.name,
             "beta": patient.beta,
@@ -332,31 +359,25 @@ fn tune(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-fn final_time(args: &[String]) -> Result<(), String> {
-    let o = Options::parse_with_flags(
-        args,
-        &["kp", "ki", "patient", "threshold", "periodic-start", "fmu"],
-        &["json"],
-    )?;
-    let kp = o.number("kp")?.ok_or("final-time needs --kp KP")?;
-    let ki = o.number("ki")?.ok_or("final-time needs --ki KI")?;
+fn final_time(a: &FinalTimeArgs) -> Result<(), String> {
+    let (kp, ki) = (a.kp, a.ki);
     if kp < 0.0 || ki < 0.0 {
         return Err(format!("gains must be ≥ 0, got --kp {kp} --ki {ki}"));
     }
-    let patient = study_patient(&o, Some(0.5))?;
+    let patient = study_patient(&a.study, Some(0.5))?;
     let mut opts = FinalTimeOptions::default();
-    if let Some(t) = o.number("threshold")? {
+    if let Some(t) = a.threshold {
         if t <= 0.0 {
             return Err(format!("--threshold must be > 0, got {t}"));
         }
         opts.threshold = t;
     }
-    if let Some(p) = o.boolean("periodic-start")? {
+    if let Some(p) = a.study.periodic_start {
         opts.periodic_start = p;
     }
-    let fmu = open_kafo_fmu(&o)?;
+    let fmu = open_kafo_fmu(&a.study)?;
     let r = study::final_time(&fmu, &patient, kp, ki, &opts).map_err(|e| e.to_string())?;
-    if o.flag("json") {
+    if a.study.json {
         let j = serde_json::json!({
             "kp": kp,
             "ki": ki,
@@ -387,35 +408,32 @@ fn final_time(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-fn fit_gait(args: &[String]) -> Result<(), String> {
-    let o = Options::parse(args, &["data", "out"])?;
-    let data = PathBuf::from(o.get("data").unwrap_or("../shared/data"));
-    let out = PathBuf::from(o.get("out").unwrap_or("src/model/gait/coefficients.rs"));
-    let report = gait::fit::fit_gait_command(&data, &out)?;
+fn fit_gait(a: &FitGaitArgs) -> Result<(), String> {
+    let report = gait::fit::fit_gait_command(&a.data, &a.out)?;
     println!("{report}");
-    println!("coefficients written to {}", out.display());
+    println!("coefficients written to {}", a.out.display());
     Ok(())
 }
 
-fn inverse_dynamics(args: &[String]) -> Result<(), String> {
-    let o = Options::parse(args, &["body-mass", "out"])?;
-    let out = o
-        .get("out")
-        .ok_or("inverse-dynamics needs --out FILE.csv")?;
-    let mass = o
-        .number("body-mass")?
-        .unwrap_or(mechanics::DEFAULT_BODY_MASS);
+fn inverse_dynamics(a: &InverseDynamicsArgs) -> Result<(), String> {
+    let mass = a.body_mass.unwrap_or(mechanics::DEFAULT_BODY_MASS);
     mechanics::BodyParameters::new(mass).validate()?;
-    std::fs::write(out, mechanics::inverse_dynamics_csv(mass))
-        .map_err(|e| format!("cannot write {out}: {e}"))?;
-    println!("70 frames of inverse dynamics ({mass} kg) written to {out}");
+    std::fs::write(&a.out, mechanics::inverse_dynamics_csv(mass))
+        .map_err(|e| format!("cannot write {}: {e}", a.out.display()))?;
+    println!(
+        "70 frames of inverse dynamics ({mass} kg) written to {}",
+        a.out.display()
+    );
     Ok(())
 }
 
 /// The README's first command: build the FMUs and run the three patients of SPEC §8 over
 /// one nominal cycle through the Rust master.
 fn main_job() -> Result<(), String> {
-    let paths = build(&[])?;
+    let paths = build(&BuildArgs {
+        out_dir: PathBuf::from("fmu-out"),
+        library: None,
+    })?;
     for p in &paths {
         println!("built {}", p.display());
     }

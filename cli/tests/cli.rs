@@ -102,23 +102,136 @@ fn simulate_reports_missing_fmu_and_unknown_options() {
 
     let o = kafo(&["simulate", "--bogus", "1"]);
     assert!(!o.status.success());
-    assert!(
-        stderr(&o).contains("unknown option '--bogus'"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("'--bogus'"), "{}", stderr(&o));
 }
 
 #[test]
 fn unknown_command_fails() {
     let o = kafo(&["no-such-command"]);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains("unknown command"), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("'no-such-command'"), "{}", stderr(&o));
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+const SUBCOMMANDS: [&str; 7] = [
+    "build",
+    "model-description",
+    "simulate",
+    "fit-gait",
+    "inverse-dynamics",
+    "tune",
+    "final-time",
+];
+
+#[test]
+fn help_lists_every_command() {
+    for args in [&["help"][..], &["--help"], &["-h"]] {
+        let o = kafo(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        for c in SUBCOMMANDS {
+            assert!(stdout(&o).contains(c), "{args:?} lacks {c}: {}", stdout(&o));
+        }
+    }
 }
 
 #[test]
-fn help_lists_inverse_dynamics() {
-    let o = kafo(&["help"]);
-    assert!(o.status.success());
-    assert!(String::from_utf8_lossy(&o.stdout).contains("kafo inverse-dynamics"));
+fn every_subcommand_has_help() {
+    for c in SUBCOMMANDS {
+        let o = kafo(&[c, "--help"]);
+        assert!(o.status.success(), "{c} --help: {}", stderr(&o));
+        assert!(
+            stdout(&o).contains(&format!("Usage: kafo {c}")),
+            "{c}: {}",
+            stdout(&o)
+        );
+        let o = kafo(&["help", c]);
+        assert!(o.status.success(), "help {c}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn tune_help_documents_beta() {
+    let o = kafo(&["tune", "--help"]);
+    assert_eq!(o.status.code(), Some(0));
+    let out = stdout(&o);
+    assert!(out.contains("--beta"), "{out}");
+    assert!(out.contains("Nelder"), "{out}");
+}
+
+#[test]
+fn version_prints_the_package_version() {
+    let o = kafo(&["--version"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        stdout(&o).trim(),
+        format!("kafo {}", env!("CARGO_PKG_VERSION"))
+    );
+}
+
+#[test]
+fn usage_errors_exit_non_zero_and_name_the_problem() {
+    let cases: [(&[&str], &str); 7] = [
+        (&["tune", "--no-such-option"], "'--no-such-option'"),
+        (&["build", "--bogus", "x"], "'--bogus'"),
+        (&["inverse-dynamics", "--out"], "--out"),
+        (
+            &[
+                "simulate",
+                "--fmu",
+                "x.fmu",
+                "--stop-time",
+                "nan",
+                "--step",
+                "0.1",
+                "--out",
+                "x.csv",
+            ],
+            "--stop-time",
+        ),
+        (
+            &[
+                "simulate",
+                "--fmu",
+                "x.fmu",
+                "--stop-time",
+                "1",
+                "--step",
+                "inf",
+                "--out",
+                "x.csv",
+            ],
+            "--step",
+        ),
+        (
+            &["tune", "--beta", "0.5", "--periodic-start", "yes"],
+            "--periodic-start",
+        ),
+        (&["final-time", "--kp", "1", "--ki", "-inf"], "--ki"),
+    ];
+    for (args, needle) in cases {
+        let o = kafo(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn repeated_options_keep_the_last_value() {
+    let out = scratch("id-repeat").join("id.csv");
+    let o = kafo(&[
+        "inverse-dynamics",
+        "--body-mass",
+        "-1",
+        "--body-mass",
+        "60",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(&out).expect("csv written");
+    assert_eq!(csv, kafo_fmu::model::mechanics::inverse_dynamics_csv(60.0));
 }

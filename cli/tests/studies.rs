@@ -218,7 +218,7 @@ fn cli_rejects_bad_arguments() {
             "cannot read",
         ),
         (&["tune", "--beta", "0.5", "--patient", bad], "8 factors"),
-        (&["tune", "--beta", "0.5", "--bogus", "1"], "unknown option"),
+        (&["tune", "--beta", "0.5", "--bogus", "1"], "'--bogus'"),
         (&["final-time", "--kp", "1"], "--ki"),
         (&["final-time", "--kp", "-1", "--ki", "1"], "≥ 0"),
         (
