@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's test command: installs what the tests need, then runs every test.
 #   - Debian packages: gcc (header check, master's logger shim), valgrind, python3-venv if missing
-#   - a local virtual environment .venv with fmpy (validation and co-simulation tests)
+#   - a local virtual environment .venv with fmpy (validation, co-simulation and cross-check tests)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,8 +19,8 @@ fi
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
-if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib' >/dev/null 2>&1; then
-  .venv/bin/python -m pip install -q --disable-pip-version-check fmpy lxml matplotlib
+if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib, scipy' >/dev/null 2>&1; then
+  .venv/bin/python -m pip install -q --disable-pip-version-check fmpy lxml matplotlib scipy  # scipy: fmpy.cross_check's result validation
 fi
 export KAFO_PYTHON="$PWD/.venv/bin/python"
 

@@ -1,5 +1,7 @@
 //! The `kafo` command line's library: the paper's studies on the built FMUs through the
-//! Rust FMI master (`study`), and locating/building the FMU binary (`fmu_binary`).
+//! Rust FMI master (`study`), locating/building the FMU binary (`fmu_binary`), and the FMI
+//! cross-check tree (`cross_check`).
 
+pub mod cross_check;
 pub mod fmu_binary;
 pub mod study;

@@ -60,6 +60,16 @@ enum Command {
     /// MISE < threshold [rad²], to 1e-4 s.
     #[command(args_override_self = true, allow_negative_numbers = true)]
     FinalTime(FinalTimeArgs),
+    /// Write the FMUs, reference results and kafo's own import results in the layout of
+    /// the FMI cross-check repository (modelica/fmi-cross-check).
+    ///
+    /// DIR/fmus/2.0/cs/linux64/kafo/<version>/<Model>/ gets <Model>.fmu, <Model>_ref.csv
+    /// (every Real output over the model's DefaultExperiment, through the Rust master),
+    /// <Model>_ref.opt, <Model>_in.csv (models with inputs) and ReadMe.txt;
+    /// DIR/results/2.0/cs/linux64/kafo/<version>/kafo/<version>/<Model>/ gets
+    /// <Model>_out.csv, passed (or failed) and ReadMe.txt.
+    #[command(args_override_self = true)]
+    CrossCheck(CrossCheckArgs),
 }
 
 #[derive(Args)]
@@ -170,6 +180,16 @@ struct FinalTimeArgs {
     study: StudyArgs,
 }
 
+#[derive(Args)]
+struct CrossCheckArgs {
+    /// Root of the cross-check tree written.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Directory holding KafoOrthosis.fmu and LoadSharing.fmu (from `kafo build`).
+    #[arg(long, value_name = "DIR", default_value = "fmu-out")]
+    fmu_dir: PathBuf,
+}
+
 /// A finite f64 (clap names the option in its error).
 fn finite(s: &str) -> Result<f64, String> {
     s.trim()
@@ -201,6 +221,7 @@ fn main() -> ExitCode {
         Some(Command::InverseDynamics(a)) => inverse_dynamics(&a),
         Some(Command::Tune(a)) => tune(&a),
         Some(Command::FinalTime(a)) => final_time(&a),
+        Some(Command::CrossCheck(a)) => cross_check(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -424,6 +445,12 @@ fn inverse_dynamics(a: &InverseDynamicsArgs) -> Result<(), String> {
         "70 frames of inverse dynamics ({mass} kg) written to {}",
         a.out.display()
     );
+    Ok(())
+}
+
+fn cross_check(a: &CrossCheckArgs) -> Result<(), String> {
+    let report = kafo::cross_check::write_tree(&a.fmu_dir, &a.out)?;
+    print!("{report}");
     Ok(())
 }
 

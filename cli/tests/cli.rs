@@ -117,7 +117,7 @@ fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-const SUBCOMMANDS: [&str; 7] = [
+const SUBCOMMANDS: [&str; 8] = [
     "build",
     "model-description",
     "simulate",
@@ -125,6 +125,7 @@ const SUBCOMMANDS: [&str; 7] = [
     "inverse-dynamics",
     "tune",
     "final-time",
+    "cross-check",
 ];
 
 #[test]

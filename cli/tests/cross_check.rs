@@ -1,0 +1,160 @@
+//! `kafo cross-check`: writes the FMI cross-check tree for the FMUs of this build and
+//! validates it with fmpy's checker of vendor repositories
+//! (`python -m fmpy.cross_check.validate_vendor_repo DIR`: FMU, modelDescription, _ref.opt,
+//! _in.csv / _ref.csv against the model's variables, and the results' _out.csv against
+//! the reference inside fmpy's epsilon band).
+
+#[path = "../../tests/common/mod.rs"]
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+use kafo::cross_check::{fmu_dir, result_dir, MODELS};
+
+#[test]
+fn cross_check_tree_passes_fmpy_validation() {
+    let root =
+        Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cross-check-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
+        .args(["cross-check", "--out"])
+        .arg(&root)
+        .arg("--fmu-dir")
+        .arg(common::fmu_dir())
+        .output()
+        .expect("kafo runs");
+    assert!(
+        o.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+
+    for model in MODELS {
+        let d = fmu_dir(&root, model);
+        assert!(
+            d.ends_with(format!(
+                "fmus/2.0/cs/linux64/kafo/{}/{model}",
+                env!("CARGO_PKG_VERSION")
+            )),
+            "{}",
+            d.display()
+        );
+        for f in [
+            format!("{model}.fmu"),
+            format!("{model}_ref.csv"),
+            format!("{model}_ref.opt"),
+            format!("{model}_in.csv"),
+            "ReadMe.txt".to_string(),
+        ] {
+            assert!(d.join(&f).is_file(), "missing {}", d.join(f).display());
+        }
+        let csv = std::fs::read_to_string(d.join(format!("{model}_ref.csv"))).unwrap();
+        let header = csv.lines().next().unwrap();
+        assert!(header.starts_with("\"time\",\""), "{header}");
+        assert!(csv.len() < 1_000_000);
+        let opt = std::fs::read_to_string(d.join(format!("{model}_ref.opt"))).unwrap();
+        for key in ["StartTime", "StopTime", "StepSize", "RelTol"] {
+            assert!(opt.contains(&format!("{key}, ")), "{opt}");
+        }
+
+        let r = result_dir(&root, model);
+        assert!(r.ends_with(format!(
+            "results/2.0/cs/linux64/kafo/{v}/kafo/{v}/{model}",
+            v = env!("CARGO_PKG_VERSION")
+        )));
+        for f in [
+            format!("{model}_out.csv"),
+            "passed".to_string(),
+            "ReadMe.txt".to_string(),
+        ] {
+            assert!(r.join(&f).is_file(), "missing {}", r.join(f).display());
+        }
+        assert!(!r.join("failed").exists());
+    }
+
+    // LoadSharing's inputs: Winter's posture and inverse-dynamics torques, not zeros.
+    let input =
+        std::fs::read_to_string(fmu_dir(&root, "LoadSharing").join("LoadSharing_in.csv")).unwrap();
+    let row: Vec<f64> = input
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(row.len(), 10, "{input}");
+    assert!(row[1..].iter().all(|x| *x != 0.0), "{input}");
+
+    let o = Command::new(common::python())
+        .args([
+            "-W",
+            "ignore",
+            "-m",
+            "fmpy.cross_check.validate_vendor_repo",
+        ])
+        .arg(&root)
+        .output()
+        .expect("python runs");
+    let out = String::from_utf8_lossy(&o.stdout);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "fmpy validation failed:\n{out}\n{err}");
+    assert!(out.contains("0 problems found"), "{out}\n{err}");
+    assert!(
+        out.contains(&format!(
+            "Validated {} FMUs and {} results",
+            MODELS.len(),
+            MODELS.len()
+        )),
+        "{out}"
+    );
+
+    // The check has teeth: a result off the reference fails it.
+    let out_csv = result_dir(&root, "LoadSharing").join("LoadSharing_out.csv");
+    let text = std::fs::read_to_string(&out_csv).unwrap();
+    let mut lines = text.lines();
+    let mut tampered = format!("{}\n", lines.next().unwrap());
+    for l in lines {
+        let mut v: Vec<String> = l.split(',').map(str::to_string).collect();
+        let x: f64 = v[1].parse().unwrap();
+        v[1] = format!("{:?}", 1.5 * x + 1.0);
+        tampered.push_str(&v.join(","));
+        tampered.push('\n');
+    }
+    std::fs::write(&out_csv, tampered).unwrap();
+    let o = Command::new(common::python())
+        .args([
+            "-W",
+            "ignore",
+            "-m",
+            "fmpy.cross_check.validate_vendor_repo",
+        ])
+        .arg(&root)
+        .output()
+        .expect("python runs");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(!o.status.success(), "{out}");
+    assert!(out.contains("1 problems found"), "{out}");
+}
+
+#[test]
+fn cross_check_reports_a_missing_fmu_dir() {
+    let root = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("cross-check-missing-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
+        .args(["cross-check", "--out"])
+        .arg(&root)
+        .args(["--fmu-dir", "/no/such/dir"])
+        .output()
+        .expect("kafo runs");
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/no/such/dir"));
+
+    let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
+        .arg("cross-check")
+        .output()
+        .expect("kafo runs");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
+}
