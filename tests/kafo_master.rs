@@ -1,5 +1,6 @@
 //! KafoOrthosis.fmu through the Rust FMI master: equality with the in-process model,
-//! step-size independence, independent instances, and the FMI contract on bad calls.
+//! step-size independence, independent instances, and the FMI details tests/hostile.rs
+//! does not cover (its bad-argument and illegal-call cases are not repeated here).
 
 mod common;
 
@@ -181,16 +182,12 @@ fn two_instances_in_one_process_do_not_interfere() {
     }
 }
 
-fn messages(inst: &kafo_master::Instance) -> String {
-    inst.take_log()
-        .iter()
-        .map(|r| r.message.clone())
-        .collect::<Vec<_>>()
-        .join("\n")
-}
+// Bad arguments and illegal calls (wrong GUID/type/name, the state table, bad steps, NaN,
+// fixed parameters, unsupported functions, unknown log categories) are covered for both
+// FMUs by tests/hostile.rs; what remains here is not.
 
 #[test]
-fn wrong_guid_and_wrong_type_are_refused_with_a_reason() {
+fn instantiation_messages_and_resource_uris() {
     let f = fmu();
     let e = f
         .instantiate_raw(
@@ -209,24 +206,8 @@ fn wrong_guid_and_wrong_type_are_refused_with_a_reason() {
             .any(|m| m.contains("'{%s%s%n-not-ours}' matches no model")),
         "{log:?}"
     );
+    // A percent-encoded file: URI is decoded and accepted (the model reads no resources).
     let guid = f.model_description().guid.clone();
-    assert!(f
-        .instantiate_raw(
-            Some("x"),
-            fmi2ModelExchange,
-            Some(&guid),
-            None,
-            false,
-            false
-        )
-        .is_err());
-    assert!(f
-        .instantiate_raw(Some(""), fmi2CoSimulation, Some(&guid), None, false, false)
-        .is_err());
-    assert!(f
-        .instantiate_raw(None, fmi2CoSimulation, Some(&guid), None, false, false)
-        .is_err());
-    // Resource locations: decoded, or reported and ignored (the model reads none).
     assert!(f
         .instantiate_raw(
             Some("x"),
@@ -237,52 +218,11 @@ fn wrong_guid_and_wrong_type_are_refused_with_a_reason() {
             false
         )
         .is_ok());
-    let inst = f
-        .instantiate_raw(
-            Some("x"),
-            fmi2CoSimulation,
-            Some(&guid),
-            Some("http://example.invalid/r"),
-            false,
-            false,
-        )
-        .unwrap();
-    assert!(messages(&inst).contains("not a file: URI"));
 }
 
 #[test]
-fn illegal_calls_return_error_and_log_the_reason() {
+fn a_rejected_batch_sets_nothing() {
     let f = fmu();
-    // doStep before initialization.
-    let mut inst = f.instantiate("x", false, false).unwrap();
-    assert_eq!(inst.raw_do_step(0.0, 1e-3, fmi2True), fmi2Error);
-    assert!(messages(&inst).contains("illegal call in state instantiated"));
-    // After an error the instance is in the error state: only reset/free/get work.
-    assert!(inst.enter_initialization_mode().is_err());
-    inst.reset().unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
-    // A fixed parameter after initialization, NaN inputs, bad steps, wrong clock.
-    let kp = inst.value_reference("controller.kp").unwrap();
-    assert_eq!(inst.raw_set_real(&[kp], &[1.0]), fmi2Error);
-    assert!(messages(&inst).contains("cannot be set after initialization"));
-    for bad in [
-        |i: &mut kafo_master::Instance| i.raw_do_step(0.0, 0.0, fmi2True),
-        |i: &mut kafo_master::Instance| i.raw_do_step(0.0, -1e-3, fmi2True),
-        |i: &mut kafo_master::Instance| i.raw_do_step(0.5, 1e-3, fmi2True),
-        |i: &mut kafo_master::Instance| i.raw_do_step(f64::NAN, 1e-3, fmi2True),
-    ] {
-        let mut i = f.instantiate("y", false, false).unwrap();
-        i.enter_initialization_mode().unwrap();
-        i.exit_initialization_mode().unwrap();
-        assert_eq!(bad(&mut i), fmi2Error);
-        assert!(!messages(&i).is_empty());
-    }
-    let mut i = f.instantiate("z", false, false).unwrap();
-    i.enter_initialization_mode().unwrap();
-    let d = i.value_reference("motor.voltage_disturbance").unwrap();
-    assert_eq!(i.raw_set_real(&[d], &[f64::INFINITY]), fmi2Error);
-    assert!(messages(&i).contains("must be finite"));
     // A bad value leaves the instance as it was: a batch is all or nothing.
     let mut i = f.instantiate("w", false, false).unwrap();
     let (beta, kp) = (
@@ -305,26 +245,20 @@ fn stepping_past_the_stop_time_is_discarded_and_reported() {
     i.do_step(0.0, 0.01, true).unwrap();
     assert_eq!(i.raw_do_step(0.01, 0.01, fmi2True), fmi2Discard);
     assert!(i.get_boolean_status(fmi2Terminated).unwrap());
-    assert!(i.get_real_status(fmi2LastSuccessfulTime).unwrap() - 0.01 < 1e-15);
+    // Measured: exactly 0.01 (0 + 0.01 in floating point).
+    let t = i.get_real_status(fmi2LastSuccessfulTime).unwrap();
+    assert!((t - 0.01).abs() < 1e-15, "last successful time {t}");
     i.terminate().unwrap();
 }
 
 #[test]
-fn unsupported_capabilities_are_declared_false_and_refused() {
+fn unsupported_capabilities_are_declared_false() {
+    // That the undeclared functions return fmi2Error "not supported": tests/hostile.rs.
     let f = fmu();
     let cs = f.model_description().co_simulation().unwrap().clone();
     assert!(cs.can_get_and_set_fmu_state && cs.can_serialize_fmu_state);
     assert!(cs.can_handle_variable_communication_step_size);
     assert!(!cs.provides_directional_derivative);
-    let mut i = f.instantiate("x", false, false).unwrap();
-    i.enter_initialization_mode().unwrap();
-    i.exit_initialization_mode().unwrap();
-    let e = i
-        .get_directional_derivative(&[0], &[0], &[1.0], &mut [0.0])
-        .err()
-        .unwrap();
-    assert_eq!(e.status(), Some(fmi2Error));
-    assert!(e.log().iter().any(|r| r.message.contains("not supported")));
 }
 
 #[test]
@@ -335,8 +269,4 @@ fn debug_logging_categories() {
     i.enter_initialization_mode().unwrap();
     i.exit_initialization_mode().unwrap();
     assert!(i.take_log().iter().any(|r| r.category == "logEvents"));
-    // An unknown category: a warning with the known ones, nothing changed.
-    let e = i.set_debug_logging(true, &["logNoSuchThing"]);
-    assert!(matches!(e, Ok(kafo_master::Status::Warning)));
-    assert!(messages(&i).contains("unknown log category 'logNoSuchThing'"));
 }
