@@ -132,14 +132,17 @@ fn max_force_is_step_size_independent() {
                 let b = history(&mut make(weakness), coarse, 0.02, t_final);
                 let d = max_of(peak_relative_difference(&b, &a));
                 eprintln!("aligned {fine} vs {coarse}: {d:.2e}");
-                assert!(d < 0.01, "{fine} vs {coarse}: {d}");
+                // Same substeps, so equal to rounding: measured ≤ 2.5e-12 (module docs:
+                // ≤ 4e-10).
+                assert!(d < 1e-11, "{fine} vs {coarse}: {d}");
             }
             // Steps that do not fall on the internal grid.
             let a = history(&mut make(weakness), 1.3e-3, 5.2e-3, 2.08);
             let b = history(&mut make(weakness), 5.2e-3, 5.2e-3, 2.08);
             let d = max_of(peak_relative_difference(&b, &a));
             eprintln!("non-aligned 1.3 ms vs 5.2 ms: {d:.2e}");
-            assert!(d < 0.01, "non-aligned: {d}");
+            // The local error of the split substeps: measured ≤ 4.7e-5 (module docs: 5e-5).
+            assert!(d < 1e-4, "non-aligned: {d}");
         }
     }
 }
@@ -157,7 +160,9 @@ fn max_force_accuracy_against_fine_reference() {
         let force_err = max_of(peak_relative_difference(&default.0, &reference.0));
         let velocity_err = max_of(peak_relative_difference(&default.1, &reference.1));
         eprintln!("error vs 10 µs reference: f* {force_err:.1e}, v_ce {velocity_err:.1e}");
-        assert!(force_err < 1e-3 && velocity_err < 1e-2);
+        // Measured: f* ≤ 6.6e-5, v_ce ≤ 1.3e-3 (module docs: 7e-5, 1.3e-3).
+        assert!(force_err < 2e-4, "f* error {force_err:e}");
+        assert!(velocity_err < 3e-3, "v_ce error {velocity_err:e}");
     }
 }
 
