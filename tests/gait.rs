@@ -1,8 +1,9 @@
 //! Integration tests of the reference gait (SPEC §3).
 //!
 //! The data-dependent part needs Winter's raw table, which is not in the repository: it is
-//! looked for in `$KAFO_DATA_DIR`, then `$CARGO_MANIFEST_DIR/../shared/data`, and skipped
-//! (with a message) when absent. Set `KAFO_REGENERATE_GAIT=1` to rewrite the committed
+//! looked for in `$KAFO_DATA_DIR`, then `$CARGO_MANIFEST_DIR/../shared/data` ([`data_dir`]).
+//! When absent the data-dependent tests fail if `CI=true`, and otherwise pass with a loud
+//! "SKIPPED" message on stderr. Set `KAFO_REGENERATE_GAIT=1` to rewrite the committed
 //! `coefficients.rs` from a fresh fit before comparing (same as `kafo fit-gait`), then run the tests again.
 
 use std::f64::consts::PI;
@@ -42,12 +43,18 @@ fn assert_series_close(name: &str, a: &FourierSeries, b: &FourierSeries, tol: f6
     }
 }
 
-fn fresh_fit() -> Option<GaitFit> {
+/// The fit of the raw table, or None (after a loud message) when the table is missing
+/// outside CI. With `CI=true` a missing table fails the test: CI must run these checks.
+fn fresh_fit(test: &str) -> Option<GaitFit> {
     let Some(dir) = data_dir() else {
-        println!(
-            "SKIPPED: {RAW_MARKERS_FILE} not found (KAFO_DATA_DIR or ../shared/data); \
-             fit-vs-committed checks not run"
+        let msg = format!(
+            "{RAW_MARKERS_FILE} not found in $KAFO_DATA_DIR or {}/../shared/data",
+            env!("CARGO_MANIFEST_DIR")
         );
+        if std::env::var("CI").is_ok_and(|v| v == "true") {
+            panic!("{test}: {msg} (CI=true: the gait data is required)");
+        }
+        eprintln!("\n*** SKIPPED {test}: {msg}; its fit-vs-committed checks did NOT run ***\n");
         return None;
     };
     Some(fit_gait_from_dir(&dir).expect("fit of the raw table"))
@@ -55,7 +62,9 @@ fn fresh_fit() -> Option<GaitFit> {
 
 #[test]
 fn committed_coefficients_equal_a_fresh_fit() {
-    let Some(fit) = fresh_fit() else { return };
+    let Some(fit) = fresh_fit("committed_coefficients_equal_a_fresh_fit") else {
+        return;
+    };
     let src = generate_rust_source(&fit);
     if std::env::var_os("KAFO_REGENERATE_GAIT").is_some() {
         std::fs::write(committed_path(), &src).expect("write coefficients.rs");
@@ -99,7 +108,9 @@ fn committed_coefficients_equal_a_fresh_fit() {
 
 #[test]
 fn series_reproduce_filtered_data() {
-    let Some(fit) = fresh_fit() else { return };
+    let Some(fit) = fresh_fit("series_reproduce_filtered_data") else {
+        return;
+    };
     let w = GaitTrajectory::winter();
     let phase = &fit.samples.phase;
     assert_eq!(phase.len(), 69);
