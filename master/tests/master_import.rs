@@ -31,13 +31,10 @@ const MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 #[path = "../../tests/common/python.rs"]
 mod common;
 
-/// Directory with the official fmi2Functions.h (from the installed fmpy).
-fn headers() -> Option<PathBuf> {
-    Some(common::fmi2_headers())
-}
-
-fn compile(out_name: &str, extra: &[&str]) -> Option<PathBuf> {
-    let inc = headers()?;
+/// Compiles the test FMU against the official fmi2Functions.h (from the installed fmpy;
+/// `common::fmi2_headers` fails the test when it is missing).
+fn compile(out_name: &str, extra: &[&str]) -> PathBuf {
+    let inc = common::fmi2_headers();
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("master_import");
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join(out_name);
@@ -55,30 +52,25 @@ fn compile(out_name: &str, extra: &[&str]) -> Option<PathBuf> {
         .status()
         .expect("running the C compiler");
     assert!(status.success(), "compiling the test FMU failed");
-    Some(out)
+    out
 }
 
-/// The compiled test FMU, built once per test binary; None (test skipped) when the
-/// FMI headers are not installed.
-fn test_so() -> Option<&'static Path> {
-    static SO: OnceLock<Option<PathBuf>> = OnceLock::new();
-    let so = SO.get_or_init(|| compile("testfmu.so", &[])).as_deref();
-    if so.is_none() {
-        eprintln!("SKIPPED: fmi2Functions.h not found (install fmpy or set KAFO_FMI2_HEADERS)");
-    }
-    so
+/// The compiled test FMU, built once per test binary.
+fn test_so() -> &'static Path {
+    static SO: OnceLock<PathBuf> = OnceLock::new();
+    SO.get_or_init(|| compile("testfmu.so", &[]))
 }
 
-fn load() -> Option<Fmu> {
-    let so = test_so()?;
+fn load() -> Fmu {
+    let so = test_so();
     let res = Path::new(env!("CARGO_TARGET_TMPDIR")).join("master_import/resources");
     std::fs::create_dir_all(&res).unwrap();
-    Some(Fmu::from_parts(so, MD, &res).unwrap())
+    Fmu::from_parts(so, MD, &res).unwrap()
 }
 
 #[test]
 fn load_instantiate_step_get_free() {
-    let Some(fmu) = load() else { return };
+    let fmu = load();
     assert_eq!(fmu.types_platform().unwrap(), "default");
     assert_eq!(fmu.version().unwrap(), "2.0");
     let mut inst = fmu.instantiate("first", false, true).unwrap();
@@ -119,7 +111,7 @@ fn load_instantiate_step_get_free() {
 
 #[test]
 fn logging_off_and_long_messages() {
-    let Some(fmu) = load() else { return };
+    let fmu = load();
     let mut inst = fmu.instantiate("quiet", false, false).unwrap();
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
@@ -140,7 +132,7 @@ fn logging_off_and_long_messages() {
 
 #[test]
 fn errors_carry_status_and_log() {
-    let Some(fmu) = load() else { return };
+    let fmu = load();
     let mut inst = fmu.instantiate("e", false, true).unwrap();
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
@@ -189,7 +181,7 @@ fn errors_carry_status_and_log() {
 
 #[test]
 fn instantiate_rejects_wrong_guid_and_type() {
-    let Some(fmu) = load() else { return };
+    let fmu = load();
     let res = fmu.resource_uri().to_string();
     let err = fmu
         .instantiate_raw(
@@ -228,7 +220,7 @@ fn instantiate_rejects_wrong_guid_and_type() {
 
 #[test]
 fn fmu_state_get_set_serialize() {
-    let Some(fmu) = load() else { return };
+    let fmu = load();
     let mut inst = fmu.instantiate("s", false, false).unwrap();
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
@@ -264,7 +256,7 @@ fn fmu_state_get_set_serialize() {
 
 #[test]
 fn open_archive_and_resource_uri() {
-    let Some(so) = test_so() else { return };
+    let so = test_so();
     let tmp = tempfile::tempdir().unwrap();
     let fmu_path = tmp.path().join("test fmu ä.fmu");
     {
@@ -308,10 +300,7 @@ fn open_archive_and_resource_uri() {
 
 #[test]
 fn missing_symbol_is_named() {
-    if headers().is_none() {
-        return;
-    }
-    let so = compile("testfmu_nocancel.so", &["-DOMIT_CANCEL_STEP"]).unwrap();
+    let so = compile("testfmu_nocancel.so", &["-DOMIT_CANCEL_STEP"]);
     let err = Fmu::from_parts(&so, MD, env!("CARGO_TARGET_TMPDIR")).unwrap_err();
     match &err {
         MasterError::MissingSymbol { symbol, .. } => assert_eq!(*symbol, "fmi2CancelStep"),
@@ -322,7 +311,7 @@ fn missing_symbol_is_named() {
 
 #[test]
 fn simulate_fixed_step_and_csv() {
-    let Some(fmu) = load() else { return };
+    let fmu = load();
     let mut opts = SimulationOptions::from_default_experiment(&fmu, 0.0, 10.0, 1.0);
     assert_eq!(
         (opts.start_time, opts.stop_time, opts.step_size),
@@ -373,7 +362,7 @@ fn simulate_fixed_step_and_csv() {
 
 #[test]
 fn eight_threads_two_instances_each() {
-    let Some(fmu) = load() else { return };
+    let fmu = load();
     std::thread::scope(|s| {
         for t in 0..8 {
             let fmu = &fmu;
@@ -414,11 +403,8 @@ fn instances_are_send() {
 
 #[test]
 fn every_instance_is_freed_exactly_once() {
-    if headers().is_none() {
-        return;
-    }
     // A private copy: its counter is not shared with the other tests' instances.
-    let so = compile("testfmu_count.so", &[]).unwrap();
+    let so = compile("testfmu_count.so", &[]);
     let fmu = Fmu::from_parts(&so, MD, env!("CARGO_TARGET_TMPDIR")).unwrap();
     let lib = unsafe { libloading::Library::new(&so) }.unwrap();
     let live: libloading::Symbol<unsafe extern "C" fn() -> i32> =
