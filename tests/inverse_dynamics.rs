@@ -27,7 +27,8 @@ fn vertical_grf_peaks_near_body_weight() {
     let rows = stride(2000);
     let weight = WINTER_BODY_MASS * GRAVITY;
     let peak = rows.iter().map(|r| r.grf[1]).fold(f64::MIN, f64::max) / weight;
-    assert!((1.0..=1.2).contains(&peak), "{peak}");
+    // Winter (SPEC §4): ≈ 1.1 BW; the model's GRF estimate gives 1.1546 BW (README).
+    assert!((peak - 1.155).abs() <= 0.01, "vertical GRF peak {peak} BW");
     assert!(rows
         .iter()
         .filter(|r| r.phase < gait.heel_contact_phase)
@@ -38,8 +39,12 @@ fn vertical_grf_peaks_near_body_weight() {
 fn ankle_plantarflexor_peak_near_push_off() {
     let (phase, t) = min_by(&stride(2000), |r| r.ankle);
     let peak = -t / WINTER_BODY_MASS;
-    assert!((1.3..=1.9).contains(&peak), "{peak}");
-    assert!((0.75..0.95).contains(&phase), "{phase}");
+    // Winter: 1.6 N·m/kg; the model's GRF estimate gives 1.3124, at phase 0.903 (README).
+    assert!(
+        (peak - 1.31).abs() <= 0.02,
+        "ankle plantarflexor peak {peak} N·m/kg"
+    );
+    assert!((phase - 0.903).abs() <= 0.01, "at phase {phase}");
 }
 
 #[test]
@@ -51,7 +56,11 @@ fn knee_extensor_peak_in_early_stance() {
         .collect();
     let (_, t) = min_by(&early, |r| r.knee);
     let peak = -t / WINTER_BODY_MASS;
-    assert!((0.4..=0.9).contains(&peak), "{peak}");
+    // Winter: 0.67 N·m/kg; the model's GRF estimate gives 0.556 (README).
+    assert!(
+        (peak - 0.556).abs() <= 0.02,
+        "knee extensor peak {peak} N·m/kg"
+    );
 }
 
 #[test]
@@ -85,8 +94,8 @@ fn csv_table_has_the_trial_frames() {
     assert!(lines[70].starts_with("70,"));
 }
 
-/// Horizontal GRF (inverted-pendulum model): braking then propulsive, within ±0.3 body
-/// weight (force plates ≈ ±0.2; the marker-driven Σ mᵢ aᵢ,ₓ gave −0.31 … +0.67).
+/// Horizontal GRF (inverted-pendulum model): braking then propulsive (force plates ≈ ±0.2
+/// body weight; the marker-driven Σ mᵢ aᵢ,ₓ gave −0.31 … +0.67).
 #[test]
 fn horizontal_grf_is_braking_then_propulsive_and_bounded() {
     let hc = GaitTrajectory::winter().heel_contact_phase;
@@ -95,8 +104,13 @@ fn horizontal_grf_is_braking_then_propulsive_and_bounded() {
     let (braking_phase, braking) = min_by(&stance, |r| r.grf[0] / weight);
     let (propulsive_phase, neg_propulsive) = min_by(&stance, |r| -r.grf[0] / weight);
     let propulsive = -neg_propulsive;
-    assert!((-0.3..=-0.1).contains(&braking), "{braking}");
-    assert!((0.1..=0.3).contains(&propulsive), "{propulsive}");
+    // Force plates ≈ ∓0.2 BW; the model gives −0.161 (phase 0.467) and +0.281 (0.918),
+    // README.
+    assert!((braking + 0.161).abs() <= 0.02, "braking {braking} BW");
+    assert!(
+        (propulsive - 0.281).abs() <= 0.02,
+        "propulsive {propulsive} BW"
+    );
     assert!(braking_phase < propulsive_phase);
 }
 
