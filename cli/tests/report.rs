@@ -4,39 +4,30 @@
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
+mod shared;
 
 use std::process::Command;
 use std::sync::OnceLock;
 
-use kafo::study::report::{self, Report, ReportOptions};
-use kafo::study::{FinalTimeOptions, StudyPatient, TuneOptions};
+use kafo::study::report::{self, Report};
+use kafo::study::StudyPatient;
 use kafo_fmu::model::patient::PRESETS;
 use kafo_master::Fmu;
-
-/// Smaller searches than the main job's (7×7 grid, one local start, final time to 1 ms);
-/// the ordering below also holds with the main job's defaults (docs/reproduction.md).
-fn small_options() -> ReportOptions {
-    ReportOptions {
-        tune: TuneOptions {
-            grid: (7, 7),
-            starts: 1,
-            max_local_simulations: 60,
-            x_tolerance: 1e-3,
-            ..TuneOptions::default()
-        },
-        final_time: FinalTimeOptions {
-            grid_points: 40,
-            tolerance: 1e-3,
-            ..FinalTimeOptions::default()
-        },
-    }
-}
 
 fn report() -> &'static Report {
     static R: OnceLock<Report> = OnceLock::new();
     R.get_or_init(|| {
         let fmu = Fmu::open(common::kafo_fmu()).expect("open KafoOrthosis.fmu");
-        report::run(&fmu, &PRESETS, &small_options(), &mut |_, _, _| {}).expect("report")
+        // The tunings (the slow part) are shared with studies.rs, see shared/mod.rs.
+        let tuning = &mut |p: &StudyPatient| Ok(shared::preset_tuning(&fmu, p));
+        report::run_with_tunings(
+            &fmu,
+            &PRESETS,
+            &shared::options(),
+            &mut |_, _, _| {},
+            tuning,
+        )
+        .expect("report")
     })
 }
 

@@ -3,6 +3,7 @@
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
+mod shared;
 
 use std::process::{Command, Output};
 
@@ -17,13 +18,6 @@ fn fmu() -> Fmu {
     Fmu::open(common::kafo_fmu()).expect("open KafoOrthosis.fmu")
 }
 
-fn small_grid() -> TuneOptions {
-    TuneOptions {
-        grid: (5, 5),
-        ..TuneOptions::default()
-    }
-}
-
 /// J over one nominal cycle with the tuning's start (periodic).
 fn cost(fmu: &Fmu, patient: &StudyPatient, kp: f64, ki: f64) -> f64 {
     CycleRunner::new(fmu, patient, true)
@@ -36,9 +30,10 @@ fn cost(fmu: &Fmu, patient: &StudyPatient, kp: f64, ki: f64) -> f64 {
 #[test]
 fn tuning_beats_table1_and_every_grid_point() {
     let fmu = fmu();
-    for preset in &PRESETS {
+    // The tunings report.rs uses too (computed once, cached: shared/mod.rs).
+    let (nx, ny) = shared::options().tune.grid;
+    for (preset, r) in PRESETS.iter().zip(shared::preset_tunings(&fmu)) {
         let patient = StudyPatient::from_preset(preset);
-        let r = study::tune(&fmu, &patient, &small_grid()).unwrap();
         let table1 = cost(&fmu, &patient, preset.kp, preset.ki);
         assert!(
             r.cost <= table1,
@@ -48,8 +43,8 @@ fn tuning_beats_table1_and_every_grid_point() {
             r.kp,
             r.ki
         );
-        assert_eq!(r.grid.len(), 25);
-        assert_eq!(r.grid_simulations, 25);
+        assert_eq!(r.grid.len(), nx * ny);
+        assert_eq!(r.grid_simulations, nx * ny);
         assert!(r.simulations > r.grid_simulations);
         for g in &r.grid {
             assert!(

@@ -232,13 +232,27 @@ pub fn run(
     opts: &ReportOptions,
     progress: &mut dyn FnMut(usize, usize, &str),
 ) -> StudyResult<Report> {
+    run_with_tunings(fmu, presets, opts, progress, &mut |p| {
+        tune(fmu, p, &opts.tune)
+    })
+}
+
+/// [`run`] with the tuning of each patient done by `tuning` (e.g. a cached
+/// `tune(fmu, patient, &opts.tune)`, as the tests do).
+pub fn run_with_tunings(
+    fmu: &Fmu,
+    presets: &[Patient],
+    opts: &ReportOptions,
+    progress: &mut dyn FnMut(usize, usize, &str),
+    tuning: &mut dyn FnMut(&StudyPatient) -> StudyResult<TuneResult>,
+) -> StudyResult<Report> {
     let total = 3 * presets.len();
     let mut done = 0;
     let mut patients = Vec::new();
     for p in presets {
         let patient = StudyPatient::from_preset(p);
         progress(done, total, &format!("{}: tuning k_p, k_i", p.disability));
-        let tuned = tune(fmu, &patient, &opts.tune)?;
+        let tuned = tuning(&patient)?;
         done += 1;
         progress(
             done,
