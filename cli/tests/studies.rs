@@ -109,7 +109,12 @@ fn check_final_time(fmu: &Fmu, kp: f64, ki: f64) -> FinalTimeResult {
     assert!(r.mise < opts.threshold);
     assert_eq!(mise(r.final_time), r.mise);
     let lower = r.lower.unwrap();
-    assert!(r.final_time - lower <= opts.tolerance * (1.0 + 1e-9));
+    // The bracket [lower, t_f] is ordered and no wider than the tolerance.
+    assert!(
+        lower < r.final_time && r.final_time - lower <= opts.tolerance * (1.0 + 1e-9),
+        "bracket [{lower}, {}]",
+        r.final_time
+    );
     assert!(r.lower_mise.unwrap() >= opts.threshold);
     assert!(
         mise(r.final_time - 1e-3) >= opts.threshold,
