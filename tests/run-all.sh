@@ -24,13 +24,20 @@ if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib, scipy' >/dev/null 2>&1;
 fi
 export KAFO_PYTHON="$PWD/.venv/bin/python"
 
-# Release build: the FMU binary the tests load is target/release/libkafo.so.
-cargo build --release --all-targets
-cargo test --release --all-targets
+# Portable binaries (tests/../cli/tests/portable.rs checks them): linux64 against glibc 2.17
+# (ziglang + cargo-zigbuild into .venv), win64 FMU binary and kafo.exe with Debian's rustc-web
+# and mingw-w64, smoke-tested under wine64 (apt packages installed by the script).
+bash tools/cross-build.sh --only linux --package kafo-fmu --lib-name kafo_fmu
+bash tools/cross-build.sh --only win --package kafo-fmu --lib-name kafo_fmu --bin-package kafo --bin kafo
+
+# Release build of the workspace: the FMU binary the tests load is
+# target/release/libkafo_fmu.so.
+cargo build --release --workspace --all-targets
+cargo test --release --workspace --all-targets
 
 # valgrind memcheck: a full cycle of both FMUs through the master plus an FMU-state round
 # trip (tests/valgrind_cycle.rs, ~15 s); fails on any invalid access or definite/indirect leak.
-vg_bin=$(cargo test --release --test valgrind_cycle --no-run --message-format=json 2>/dev/null \
+vg_bin=$(cargo test --release -p kafo-fmu --test valgrind_cycle --no-run --message-format=json 2>/dev/null \
   | grep -o '"executable":"[^"]*valgrind_cycle[^"]*"' | cut -d'"' -f4)
 [ -x "$vg_bin" ] || { echo "valgrind_cycle test binary not found" >&2; exit 1; }
 valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
@@ -57,5 +64,21 @@ if [ "$fuzz_seconds" -gt 0 ]; then
       exit 1
     fi
   done
+fi
+# The README's first command on a fresh clone of this commit, with an empty target
+# directory of its own (what a new user does; `cargo run` alone must build the FMU binaries).
+# KAFO_FRESH_CLONE=0 skips this step (it is a full build, ≈ 5–10 min on 2 cores).
+if [ "${KAFO_FRESH_CLONE:-1}" != 0 ]; then
+  fresh=$(mktemp -d)
+  trap 'rm -rf "$fresh"' EXIT
+  git clone -q "$PWD" "$fresh/kafo"
+  echo "fresh clone: cargo run --release in $fresh/kafo"
+  ( cd "$fresh/kafo" && env -u CARGO_TARGET_DIR CARGO_TARGET_DIR="$fresh/kafo/target" cargo run --release ) \
+    > "$fresh/main-job.log" 2>&1 || { tail -n 40 "$fresh/main-job.log" >&2; echo "the main job failed on a fresh clone" >&2; exit 1; }
+  for f in KafoOrthosis.fmu LoadSharing.fmu report/report.md; do
+    [ -s "$fresh/kafo/fmu-out/$f" ] || { echo "fresh clone: fmu-out/$f missing" >&2; exit 1; }
+  done
+  tail -n 5 "$fresh/main-job.log"
+  echo "fresh clone: main job OK"
 fi
 echo "all tests passed"

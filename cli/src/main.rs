@@ -77,9 +77,14 @@ struct BuildArgs {
     /// Output directory of the .fmu files.
     #[arg(long, value_name = "DIR", default_value = "fmu-out")]
     out_dir: PathBuf,
-    /// The FMU shared library to package (default: this build's libkafo_fmu.so).
+    /// The linux64 FMU library to package (default: this build's libkafo_fmu.so; under
+    /// `cargo run --release` the glibc-2.17 build of tools/cross-build.sh).
     #[arg(long, value_name = "PATH")]
     library: Option<PathBuf>,
+    /// A win64 FMU library (kafo_fmu.dll) to package as well (default: under
+    /// `cargo run --release`, the cross build where its tools are installed).
+    #[arg(long, value_name = "PATH")]
+    win64_library: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -233,11 +238,24 @@ fn main() -> ExitCode {
 }
 
 fn build(a: &BuildArgs) -> Result<Vec<PathBuf>, String> {
-    let library = match &a.library {
-        Some(p) => p.clone(),
-        None => kafo::fmu_binary::host_library()?,
-    };
-    let binaries = [(Platform::Linux64, library)];
+    let mut binaries = Vec::new();
+    if let Some(p) = &a.library {
+        binaries.push((Platform::Linux64, p.clone()));
+    } else {
+        let built = kafo::fmu_binary::platform_binaries()?;
+        for note in &built.notes {
+            eprintln!("kafo build: note: {note}");
+        }
+        binaries.push((Platform::Linux64, built.linux64));
+        if a.win64_library.is_none() {
+            if let Some(dll) = built.win64 {
+                binaries.push((Platform::Win64, dll));
+            }
+        }
+    }
+    if let Some(p) = &a.win64_library {
+        binaries.push((Platform::Win64, p.clone()));
+    }
     fmu::registry()
         .iter()
         .map(|entry| {
@@ -460,6 +478,7 @@ fn main_job() -> Result<(), String> {
     let paths = build(&BuildArgs {
         out_dir: PathBuf::from("fmu-out"),
         library: None,
+        win64_library: None,
     })?;
     for p in &paths {
         println!("built {}", p.display());

@@ -82,3 +82,79 @@ pub fn status_name(status: fmi2Status) -> &'static str {
         _ => "fmi2Status(?)",
     }
 }
+
+/// A variable's causality (FMI 2.0 §2.2.7), as the exporter declares it and the importer
+/// reads it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+/// A variable's variability (FMI 2.0 §2.2.7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+impl Causality {
+    const ALL: [Causality; 6] = [
+        Causality::Parameter,
+        Causality::CalculatedParameter,
+        Causality::Input,
+        Causality::Output,
+        Causality::Local,
+        Causality::Independent,
+    ];
+
+    /// The attribute value in modelDescription.xml.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+            Causality::Independent => "independent",
+        }
+    }
+
+    /// The causality an attribute value names.
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.as_str() == s)
+    }
+}
+
+impl Variability {
+    const ALL: [Variability; 5] = [
+        Variability::Constant,
+        Variability::Fixed,
+        Variability::Tunable,
+        Variability::Discrete,
+        Variability::Continuous,
+    ];
+
+    /// The attribute value in modelDescription.xml.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+
+    /// The variability an attribute value names.
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|v| v.as_str() == s)
+    }
+}

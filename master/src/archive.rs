@@ -94,9 +94,14 @@ impl ExtractedFmu {
         }
     }
 
-    /// `binaries/linux64/<modelIdentifier>.so`, which must exist.
+    /// The binary for the platform this master runs on, which must exist:
+    /// `binaries/linux64/<modelIdentifier>.so` or `binaries/win64/<modelIdentifier>.dll`.
     pub fn binary_path(&self, model_identifier: &str) -> Result<PathBuf> {
-        let rel = format!("binaries/linux64/{model_identifier}.so");
+        let rel = if cfg!(windows) {
+            format!("binaries/win64/{model_identifier}.dll")
+        } else {
+            format!("binaries/linux64/{model_identifier}.so")
+        };
         let p = self.root().join(&rel);
         if p.is_file() {
             Ok(p)

@@ -795,15 +795,18 @@ impl Instance {
         })?;
         Ok(lossy(v))
     }
+}
 
-    // ---- raw calls for hostile-caller tests ----------------------------------
-    //
-    // These return the bare status and pass values unchecked (invalid value
-    // references, out-of-range booleans, NULL strings, any call order). nvr is always
-    // vrs.len(); a value buffer shorter than that is refused with fmi2Error without
-    // calling the FMU, since the FMU would write out of bounds. For anything wilder
-    // use `functions()` and `component()` directly.
-
+/// Raw calls for hostile-caller tests (feature `hostile`, which the test suites enable;
+/// not part of the importer's normal API).
+///
+/// These return the bare status and pass values unchecked (invalid value references,
+/// out-of-range booleans, NULL strings, any call order). nvr is always vrs.len(); a value
+/// buffer shorter than that is refused with fmi2Error without calling the FMU, since the
+/// FMU would write out of bounds. For anything wilder use `functions()` and `component()`
+/// directly.
+#[cfg(feature = "hostile")]
+impl Instance {
     pub fn raw_get_real(&mut self, vrs: &[fmi2ValueReference], out: &mut [f64]) -> fmi2Status {
         if out.len() < vrs.len() {
             return fmi2Error;

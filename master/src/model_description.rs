@@ -8,24 +8,7 @@ use quick_xml::{Reader, XmlVersion};
 use super::value::Value;
 use super::{MasterError, Result};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
+pub use kafo_fmi2_types::{Causality, Variability};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Initial {
@@ -439,21 +422,15 @@ fn build_variable(
         .parse::<u32>()
         .map_err(|_| md_err(format!("{ctx}: valueReference is not an unsigned integer")))?;
     let causality = match a.get("causality").map(String::as_str) {
-        None | Some("local") => Causality::Local,
-        Some("parameter") => Causality::Parameter,
-        Some("calculatedParameter") => Causality::CalculatedParameter,
-        Some("input") => Causality::Input,
-        Some("output") => Causality::Output,
-        Some("independent") => Causality::Independent,
-        Some(o) => return Err(md_err(format!("{ctx}: unknown causality '{o}'"))),
+        None => Causality::Local,
+        Some(o) => {
+            Causality::parse(o).ok_or_else(|| md_err(format!("{ctx}: unknown causality '{o}'")))?
+        }
     };
     let variability = match a.get("variability").map(String::as_str) {
-        None | Some("continuous") => Variability::Continuous,
-        Some("constant") => Variability::Constant,
-        Some("fixed") => Variability::Fixed,
-        Some("tunable") => Variability::Tunable,
-        Some("discrete") => Variability::Discrete,
-        Some(o) => return Err(md_err(format!("{ctx}: unknown variability '{o}'"))),
+        None => Variability::Continuous,
+        Some(o) => Variability::parse(o)
+            .ok_or_else(|| md_err(format!("{ctx}: unknown variability '{o}'")))?,
     };
     let initial = match a.get("initial").map(String::as_str) {
         None => None,

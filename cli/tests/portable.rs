@@ -1,0 +1,291 @@
+//! The shipped FMU binaries (SPEC §9): linux64 built against glibc 2.17 and win64
+//! cross-built for x86_64-win7-windows-gnu, run under wine by the project's own master
+//! cross-compiled for Windows. They come from tools/cross-build.sh, which the test command
+//! runs first; under CI=true a missing one fails the test, elsewhere it is skipped loudly.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+#[path = "../../tests/common/mod.rs"]
+mod common;
+
+/// target/ of this build (the test executable is target/release/deps/<test>).
+fn target_dir() -> PathBuf {
+    common::host_library()
+        .parent()
+        .and_then(Path::parent)
+        .expect("target/release")
+        .to_path_buf()
+}
+
+/// `path` if it exists; otherwise fail under CI, else print why and return None.
+fn built(path: PathBuf, what: &str) -> Option<PathBuf> {
+    if path.is_file() {
+        return Some(path);
+    }
+    let msg = format!(
+        "{what} not built ({} missing): run `bash tools/cross-build.sh --bin-package kafo --bin kafo`",
+        path.display()
+    );
+    assert!(std::env::var("CI").as_deref() != Ok("true"), "{msg}");
+    eprintln!("*** SKIPPED: {msg} ***");
+    None
+}
+
+fn objdump(args: &[&str], file: &Path) -> String {
+    let o = Command::new("objdump")
+        .args(args)
+        .arg(file)
+        .output()
+        .expect("objdump (binutils) runs");
+    assert!(o.status.success(), "objdump {args:?} {}", file.display());
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Highest GLIBC_x.y version a shared object requires, as (x, y).
+fn highest_glibc(so: &Path) -> (u32, u32) {
+    let text = objdump(&["-T"], so);
+    text.split("GLIBC_")
+        .skip(1)
+        .filter_map(|rest| {
+            let v: String = rest
+                .chars()
+                .take_while(|c| c.is_ascii_digit() || *c == '.')
+                .collect();
+            let mut it = v.split('.').map(|p| p.parse::<u32>().ok());
+            Some((it.next()??, it.next().flatten().unwrap_or(0)))
+        })
+        .max()
+        .expect("GLIBC version references")
+}
+
+/// The fmi2* functions the host build exports (the reference set).
+fn exported_fmi_functions_elf(so: &Path) -> Vec<String> {
+    let mut v: Vec<String> = objdump(&["-T"], so)
+        .lines()
+        .filter(|l| l.contains(" .text") || l.contains("DF .text"))
+        .filter_map(|l| l.split_whitespace().last())
+        .filter(|n| n.starts_with("fmi2"))
+        .map(str::to_string)
+        .collect();
+    v.sort();
+    v.dedup();
+    v
+}
+
+/// Every name in the DLL's export table.
+fn exported_dll(dll: &Path) -> Vec<String> {
+    let text = objdump(&["-p"], dll);
+    let table = text
+        .split("[Ordinal/Name Pointer] Table")
+        .nth(1)
+        .expect("an export table");
+    let mut v: Vec<String> = table
+        .lines()
+        .skip(1)
+        .take_while(|l| !l.trim().is_empty())
+        .filter_map(|l| l.split_whitespace().last())
+        .map(str::to_string)
+        .collect();
+    v.sort();
+    v
+}
+
+fn package(dir: &Path, binaries: &[(kafo_master::package::Platform, PathBuf)]) {
+    for entry in kafo_fmu::fmu::registry() {
+        let documentation = (entry.documentation)();
+        kafo_master::package::write_fmu(
+            &kafo_master::package::FmuContents {
+                model_identifier: entry.model_identifier,
+                model_description: (entry.model_description)(),
+                documentation: &documentation,
+                binaries,
+                resources: &[],
+            },
+            dir,
+        )
+        .expect("write FMU");
+    }
+}
+
+/// `kafo simulate` arguments for one cycle of each FMU (LoadSharing with an early-stance
+/// knee demand held as inputs).
+fn cycle_args(model: &str) -> Vec<String> {
+    let mut a: Vec<String> = [
+        "simulate",
+        "--fmu",
+        &format!("{model}.fmu"),
+        "--stop-time",
+        "0.987",
+        "--step",
+        "0.001",
+        "--out",
+        &format!("{model}.csv"),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    if model == "LoadSharing" {
+        for set in [
+            "joint.angle[1]=0.3",
+            "joint.angle[2]=0.25",
+            "joint.angle[3]=-0.05",
+            "joint.velocity[2]=1.5",
+            "joint.torque[2]=-30",
+            "joint.torque[3]=-40",
+        ] {
+            a.push("--set".into());
+            a.push(set.into());
+        }
+    }
+    a
+}
+
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.trim().parse::<f64>().expect("number"))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn linux64_needs_at_most_glibc_2_17_and_matches_the_native_build_bit_for_bit() {
+    let Some(portable) = built(
+        target_dir().join("x86_64-unknown-linux-gnu/dist/libkafo_fmu.so"),
+        "the glibc-2.17 FMU binary",
+    ) else {
+        return;
+    };
+    let (major, minor) = highest_glibc(&portable);
+    eprintln!("highest GLIBC version required: {major}.{minor}");
+    assert!((major, minor) <= (2, 17), "needs GLIBC_{major}.{minor}");
+    assert_eq!(
+        exported_fmi_functions_elf(&portable),
+        exported_fmi_functions_elf(&common::host_library())
+    );
+    let dir = tempfile::tempdir().unwrap();
+    package(
+        dir.path(),
+        &[(kafo_master::package::Platform::Linux64, portable)],
+    );
+    for model in ["KafoOrthosis", "LoadSharing"] {
+        let run = |fmu_dir: &Path, out: &Path| {
+            let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
+                .current_dir(fmu_dir)
+                .args(cycle_args(model))
+                .output()
+                .unwrap();
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            std::fs::rename(fmu_dir.join(format!("{model}.csv")), out).unwrap();
+        };
+        let native_dir = common::fmu_dir();
+        let a = dir.path().join(format!("{model}-portable.csv"));
+        let b = dir.path().join(format!("{model}-native.csv"));
+        run(dir.path(), &a);
+        run(&native_dir, &b);
+        let (ha, ra) = read_csv(&a);
+        let (hb, rb) = read_csv(&b);
+        assert_eq!(ha, hb);
+        assert_eq!(ra.len(), 988);
+        for (x, y) in ra.iter().zip(&rb) {
+            for (u, v) in x.iter().zip(y) {
+                assert_eq!(u.to_bits(), v.to_bits(), "{model}: {u} vs {v}");
+            }
+        }
+    }
+}
+
+#[test]
+fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
+    let win = target_dir().join("win/x86_64-win7-windows-gnu");
+    let (Some(dll), Some(exe)) = (
+        built(win.join("dist/kafo_fmu.dll"), "the win64 FMU binary"),
+        built(win.join("release/kafo.exe"), "the win64 kafo.exe"),
+    ) else {
+        return;
+    };
+    let wine = Path::new("/usr/lib/wine/wine64");
+    let Some(wine) = built(wine.to_path_buf(), "wine64 (Debian package wine64)") else {
+        return;
+    };
+    let expected = exported_fmi_functions_elf(&common::host_library());
+    assert_eq!(expected.len(), 34, "{expected:?}");
+    assert_eq!(
+        exported_dll(&dll),
+        expected,
+        "the DLL exports exactly the FMI functions"
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    package(
+        dir.path(),
+        &[
+            (
+                kafo_master::package::Platform::Linux64,
+                common::host_library(),
+            ),
+            (kafo_master::package::Platform::Win64, dll),
+        ],
+    );
+    std::fs::copy(&exe, dir.path().join("kafo.exe")).unwrap();
+    let prefix = tempfile::tempdir().unwrap();
+    let mut worst: f64 = 0.0;
+    let mut identical = 0usize;
+    let mut total = 0usize;
+    for model in ["KafoOrthosis", "LoadSharing"] {
+        let o = Command::new(&wine)
+            .current_dir(dir.path())
+            .env("WINEPREFIX", prefix.path())
+            .env("WINEDEBUG", "-all")
+            .env("WINEDLLOVERRIDES", "mscoree,mshtml=")
+            .arg("kafo.exe")
+            .args(cycle_args(model))
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "wine kafo.exe: {}\n{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let w = dir.path().join(format!("{model}-win64.csv"));
+        std::fs::rename(dir.path().join(format!("{model}.csv")), &w).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
+            .current_dir(dir.path())
+            .args(cycle_args(model))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let (hw, rw) = read_csv(&w);
+        let (hl, rl) = read_csv(&dir.path().join(format!("{model}.csv")));
+        assert_eq!(hw, hl);
+        assert_eq!(rw.len(), 988, "{model}: one cycle");
+        for (x, y) in rw.iter().zip(&rl) {
+            for (u, v) in x.iter().zip(y) {
+                total += 1;
+                identical += usize::from(u.to_bits() == v.to_bits());
+                let rel = (u - v).abs() / v.abs().max(1e-300);
+                if u != v {
+                    worst = worst.max(rel);
+                }
+                assert!(
+                    rel <= 1e-12 || (u - v).abs() <= 1e-300,
+                    "{model}: {u} vs {v}"
+                );
+            }
+        }
+    }
+    eprintln!("win64 vs linux64: {identical} of {total} values bit-identical, worst relative difference {worst:e}");
+}

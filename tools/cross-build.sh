@@ -1,0 +1,188 @@
+#!/usr/bin/env bash
+# cross-build.sh — portable release binaries of the FMU cdylib (and optionally a CLI bin):
+#   linux64: glibc-2.17 compatible .so via cargo-zigbuild (zig + cargo-zigbuild from PyPI in .venv)
+#   win64:   .dll/.exe via Debian's rustc-web/cargo-web + mingw-w64, std rebuilt for
+#            x86_64-win7-windows-gnu (imports ADVAPI32 RNG, not bcryptprimitives!ProcessPrng,
+#            which Wine 8.0 lacks); smoke-tested under Debian's wine64.
+# Run from the cargo workspace root, e.g.
+#   tools/cross-build.sh --package kafo-fmu --lib-name kafo_fmu --bin-package kafo --bin kafo
+# Outputs: <target-dir>/x86_64-unknown-linux-gnu/<profile>/lib<lib>.so
+#          <win-target-dir>/<win-triple>/<profile>/<lib>.dll, <bin>.exe
+# The cargo profile is `dist` (Cargo.toml: release + fat LTO, one codegen unit, no symbol
+# table), which keeps each .fmu with both platforms under 1 MB.
+set -euo pipefail
+
+PKG=kafo-fmu LIB=kafo_fmu BIN_PKG="" BIN="" TARGET_DIR="" WIN_TARGET_DIR=""
+WIN_TRIPLE=x86_64-win7-windows-gnu STRIP="" PLATFORMS="linux win" WINE_TEST=1 PROFILE=dist
+GLIBC_MAX=2.17
+usage() {
+  cat <<EOF
+usage: $0 [options]
+  -p, --package P        package with the cdylib            (default: $PKG)
+  --lib-name L           lib name of that package           (default: $LIB)
+  --bin-package P        package of the CLI binary          (default: same as --package)
+  --bin B                also build binary B (.exe is run under wine with --help)
+  --target-dir D         target dir for the linux build     (default: cargo's, i.e. ./target;
+                         zigbuild output lands in its own triple folder)
+  --win-target-dir D     target dir for the windows build   (default: <target-dir>/win;
+                         must differ from the host one, see below)
+  --win-triple T         x86_64-win7-windows-gnu (default) or x86_64-pc-windows-gnu
+  --profile P            cargo profile                      (default: $PROFILE)
+  --strip S              override the profile's strip: debuginfo | symbols | none
+  --only linux|win       build one platform only
+  --no-wine              skip the wine smoke test
+EOF
+}
+die() { echo "cross-build: ERROR: $*" >&2; exit 1; }
+say() { echo "cross-build: $*" >&2; }
+run() { say "+ $*"; "$@"; }
+
+while [ $# -gt 0 ]; do
+  case $1 in
+    -p|--package) PKG=$2; shift ;;
+    --lib-name) LIB=$2; shift ;;
+    --bin-package) BIN_PKG=$2; shift ;;
+    --bin) BIN=$2; shift ;;
+    --target-dir) TARGET_DIR=$2; shift ;;
+    --win-target-dir) WIN_TARGET_DIR=$2; shift ;;
+    --win-triple) WIN_TRIPLE=$2; shift ;;
+    --strip) STRIP=$2; shift ;;
+    --profile) PROFILE=$2; shift ;;
+    --only) PLATFORMS=$2; shift ;;
+    --no-wine) WINE_TEST=0 ;;
+    -h|--help) usage; exit 0 ;;
+    *) usage >&2; die "unknown argument: $1" ;;
+  esac
+  shift
+done
+[ -f Cargo.toml ] || die "run from the cargo workspace root (no Cargo.toml in $PWD)"
+BIN_PKG=${BIN_PKG:-$PKG}
+ROOT=$PWD
+# Absolute target dirs. Ask cargo for the default so CARGO_TARGET_DIR / config are honoured.
+if [ -z "$TARGET_DIR" ]; then
+  TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])') \
+    || die "cargo metadata failed"
+fi
+mkdir -p "$TARGET_DIR"; TARGET_DIR=$(cd "$TARGET_DIR" && pwd)
+WIN_TARGET_DIR=${WIN_TARGET_DIR:-$TARGET_DIR/win}
+mkdir -p "$WIN_TARGET_DIR"; WIN_TARGET_DIR=$(cd "$WIN_TARGET_DIR" && pwd)
+[ "$WIN_TARGET_DIR" != "$TARGET_DIR" ] || die "--win-target-dir must differ from --target-dir"
+# Strip via a profile override on the command line: no Cargo.toml edit needed.
+case $STRIP in
+  "") STRIP_CFG=() ;;
+  debuginfo|symbols|none) STRIP_CFG=(--config "profile.$PROFILE.strip=\"$STRIP\"") ;;
+  *) die "--strip must be debuginfo, symbols or none" ;;
+esac
+
+# apt_need PKG...: install the Debian packages that are not installed yet.
+apt_need() {
+  local missing=() p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'ok installed' || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  [ "$(id -u)" = 0 ] && SUDO="" || SUDO=sudo
+  say "installing Debian packages: ${missing[*]}"
+  run $SUDO apt-get update -qq || die "apt-get update failed"
+  DEBIAN_FRONTEND=noninteractive run $SUDO apt-get install -y --no-install-recommends "${missing[@]}" \
+    || die "apt-get install ${missing[*]} failed"
+}
+# size_of FILE: human-readable size for the log.
+size_of() { echo "$(stat -c %s "$1") bytes ($(du -h "$1" | cut -f1))"; }
+
+build_linux() {
+  local venv=$ROOT/.venv triple=x86_64-unknown-linux-gnu
+  apt_need binutils
+  # 1. ziglang + cargo-zigbuild from PyPI into the project's .venv.
+  if [ ! -x "$venv/bin/python" ]; then
+    python3 -m venv "$venv" 2>/dev/null || { apt_need python3-venv; run /usr/bin/python3 -m venv "$venv"; } \
+      || die "cannot create $venv"
+  fi
+  if [ -x "$venv/bin/cargo-zigbuild" ] && "$venv/bin/python" -c 'import ziglang' 2>/dev/null; then
+    say "ziglang and cargo-zigbuild already in $venv"
+  else
+    run "$venv/bin/python" -m pip install --quiet --disable-pip-version-check ziglang cargo-zigbuild \
+      || die "pip install ziglang cargo-zigbuild failed"
+  fi
+  # cargo-zigbuild finds zig as `python3 -m ziglang`; the venv's bin must come first on PATH.
+  export PATH=$venv/bin:$PATH
+  # 2. Build; the .2.17 suffix selects the glibc version, the output dir is the plain triple.
+  local args=(--profile "$PROFILE" --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" "${STRIP_CFG[@]}")
+  run cargo zigbuild "${args[@]}" -p "$PKG" --lib || die "linux cdylib build failed"
+  local out=$TARGET_DIR/$triple/$PROFILE files=("$TARGET_DIR/$triple/$PROFILE/lib$LIB.so")
+  if [ -n "$BIN" ]; then
+    # The CLI is a test tool, not shipped: the release profile (no LTO) builds it faster.
+    run cargo zigbuild --release --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" \
+      -p "$BIN_PKG" --bin "$BIN" || die "linux bin build failed"
+    files+=("$TARGET_DIR/$triple/release/$BIN")
+  fi
+  # 3. Check the newest GLIBC_x.y version each file requires.
+  local f max
+  for f in "${files[@]}"; do
+    [ -f "$f" ] || die "missing output $f"
+    max=$(objdump -T "$f" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -1)
+    [ -n "$max" ] || die "$f: no GLIBC version symbols found"
+    [ "$(printf '%s\n' "$max" "$GLIBC_MAX" | sort -V | tail -1)" = "$GLIBC_MAX" ] \
+      || die "$f requires GLIBC_$max > $GLIBC_MAX"
+    say "OK $f: $(size_of "$f"), highest GLIBC_$max"
+  done
+}
+
+build_win() {
+  local t=$WIN_TRIPLE T
+  apt_need rustc-web cargo-web rust-web-src gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64
+  # Debian's toolchain by full path (rustup's shims in ~/.cargo/bin shadow /usr/bin on PATH).
+  local cargo=/usr/bin/cargo rustc=/usr/bin/rustc
+  "$rustc" -V | grep -q 'built from a source tarball' || die "$rustc is not Debian's rustc"
+  [ -f "$("$rustc" --print sysroot)/lib/rustlib/src/rust/library/Cargo.lock" ] \
+    || die "rust-src not found under $("$rustc" --print sysroot)/lib/rustlib/src/rust"
+  T=$(echo "$t" | tr 'a-z-' 'A-Z_')
+  # The linker, the C compiler/archiver for cc-rs build scripts; RUSTC_BOOTSTRAP for -Zbuild-std
+  # (Debian's rustc ships no std for windows, and win7 is a tier-3 target anyway).
+  local envs=(RUSTC="$rustc" RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1
+    "CARGO_TARGET_${T}_LINKER=x86_64-w64-mingw32-gcc"
+    "CC_${t//-/_}=x86_64-w64-mingw32-gcc" "AR_${t//-/_}=x86_64-w64-mingw32-ar")
+  local args=(build --profile "$PROFILE" -Zbuild-std=std,panic_abort --target "$t"
+    --target-dir "$WIN_TARGET_DIR" "${STRIP_CFG[@]}")
+  local out=$WIN_TARGET_DIR/$t/$PROFILE
+  run env "${envs[@]}" "$cargo" "${args[@]}" -p "$PKG" --lib || die "windows cdylib build failed"
+  [ -f "$out/$LIB.dll" ] || die "missing output $out/$LIB.dll"
+  say "OK $out/$LIB.dll: $(size_of "$out/$LIB.dll")"
+  say "DLL exports:"; objdump -p "$out/$LIB.dll" | sed -n '/^\[Ordinal\/Name Pointer\] Table/,/^$/p' >&2
+  say "DLL imports: $(objdump -p "$out/$LIB.dll" | sed -n 's/^\tDLL Name: //p' | sort -uf | tr '\n' ' ')"
+  if objdump -p "$out/$LIB.dll" | grep -qi 'bcryptprimitives'; then
+    say "WARNING: $LIB.dll imports bcryptprimitives.dll (ProcessPrng): fails under Wine < 9"
+  fi
+  [ -n "$BIN" ] || return 0
+  # The CLI is a test tool, not shipped: the release profile (no LTO) builds it faster.
+  out=$WIN_TARGET_DIR/$t/release
+  run env "${envs[@]}" "$cargo" build --release -Zbuild-std=std,panic_abort --target "$t" \
+    --target-dir "$WIN_TARGET_DIR" -p "$BIN_PKG" --bin "$BIN" || die "windows bin build failed"
+  [ -f "$out/$BIN.exe" ] || die "missing output $out/$BIN.exe"
+  say "OK $out/$BIN.exe: $(size_of "$out/$BIN.exe")"
+  [ "$WINE_TEST" = 1 ] || return 0
+  # Smoke test under wine64 (its binary is not on PATH without the `wine` package).
+  apt_need wine64
+  local wine=/usr/lib/wine/wine64 prefix
+  [ -x "$wine" ] || die "$wine not found (dpkg -L wine64)"
+  prefix=$(mktemp -d /tmp/cross-build-wine.XXXXXX)
+  say "running $BIN.exe --help under $wine (fresh WINEPREFIX=$prefix)"
+  # mscoree/mshtml disabled: no wine-mono/wine-gecko install prompt when creating the prefix.
+  if ! WINEPREFIX=$prefix WINEDEBUG=-all WINEDLLOVERRIDES="mscoree,mshtml=" \
+       timeout 300 "$wine" "$out/$BIN.exe" --help </dev/null >"$prefix/out.txt" 2>&1; then
+    cat "$prefix/out.txt" >&2; die "$BIN.exe --help failed under wine"
+  fi
+  head -5 "$prefix/out.txt" >&2
+  say "OK $BIN.exe ran under wine"
+  WINEPREFIX=$prefix "$(dirname "$wine")/wineserver" -k 2>/dev/null || true
+  rm -rf "$prefix"
+}
+
+for p in $PLATFORMS; do
+  case $p in
+    linux) build_linux ;;
+    win) build_win ;;
+    *) die "unknown platform $p (linux or win)" ;;
+  esac
+done
+say "done"
