@@ -56,6 +56,30 @@ impl PiController {
         }
     }
 
+    /// The integrator z = ∫e dt after h with the error e and disturbance d held, exactly
+    /// (clamping anti-windup: ż = e while the command lies inside the limit, ż = 0 while it
+    /// is beyond it). With held inputs u(t) = k_p e + k_i (z + e t) + d is linear in t, so
+    /// z stops where u reaches the limit.
+    pub fn advance_integral(&self, integral: f64, error: f64, disturbance: f64, h: f64) -> f64 {
+        let next = integral + error * h;
+        let Some(limit) = self.voltage_limit else {
+            return next;
+        };
+        match self.saturation(self.command(error, integral, disturbance)) {
+            Saturation::Linear => {}
+            // Beyond the limit and moving further out: frozen. Moving back in: the
+            // conditional integration of the knee loop freezes it too (ż = 0 while saturated).
+            _ => return integral,
+        }
+        let bound = match self.saturation(self.command(error, next, disturbance)) {
+            Saturation::Linear => return next,
+            Saturation::High => limit,
+            Saturation::Low => -limit,
+        };
+        // k_i > 0 here: with k_i = 0 the command does not depend on z.
+        (bound - self.kp * error - disturbance) / self.ki
+    }
+
     pub fn validate(&self) -> Result<(), String> {
         for (name, v) in [("controller.kp", self.kp), ("controller.ki", self.ki)] {
             if !(v.is_finite() && v >= 0.0) {

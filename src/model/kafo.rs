@@ -400,39 +400,13 @@ impl KafoModel {
 
     /// RMS muscle power over one cycle from t0 with the knee exactly on the gait reference.
     pub fn reference_muscle_power(&self, t0: f64) -> Result<f64, String> {
-        let duration = self.params.cycle_duration;
-        let gait = &*self.gait;
-        let at = |t: f64| {
-            let (hip, ankle) = hip_ankle(gait, duration, t);
-            [hip, knee_sample(gait, duration, t), ankle]
-        };
-        let q0 = at(t0);
-        let mut human = HumanModel::new(self.params.human(), [q0[0].q, q0[1].q, q0[2].q])?;
-        let frame = |human: &mut HumanModel, t: f64| -> Result<f64, String> {
-            let q = at(t);
-            let tq = joint_torques(gait, &self.body, t, duration, None);
-            let f = human.share(
-                [q[0].q, q[1].q, q[2].q],
-                [q[0].dq, q[1].dq, q[2].dq],
-                tq.torques(),
-            )?;
-            Ok(f.muscle_power)
-        };
-        let n = (duration / HUMAN_STEP).ceil() as usize;
-        let mut p_prev = frame(&mut human, t0)?;
-        let mut integral = 0.0;
-        for k in 0..n {
-            let a = t0 + k as f64 * HUMAN_STEP;
-            let b = (t0 + (k + 1) as f64 * HUMAN_STEP).min(t0 + duration);
-            human.advance(a, b - a, &|t| {
-                let q = at(t);
-                [q[0].q, q[1].q, q[2].q]
-            });
-            let p = frame(&mut human, b)?;
-            integral += 0.5 * (b - a) * (p_prev * p_prev + p * p);
-            p_prev = p;
-        }
-        Ok((integral / duration).sqrt())
+        reference_muscle_power(
+            self.params.human(),
+            &self.gait,
+            &self.body,
+            self.params.cycle_duration,
+            t0,
+        )
     }
 
     /// The loop state on its periodic orbit at t0 (the gait reference repeats every t_f;
@@ -512,7 +486,6 @@ impl KafoModel {
             return Ok(());
         };
         let after = self.knee_loop.state;
-        let p_before = human.frame().muscle_power;
         let gait = &*self.gait;
         let knee = Hermite::new(
             a,
@@ -522,32 +495,31 @@ impl KafoModel {
             after.angle,
             after.velocity,
         );
-        human.advance(a, b - a, &|t| {
-            let (hip, ankle) = hip_ankle(gait, duration, t);
-            [hip.q, knee.at(t), ankle.q]
-        });
         let reference = if self.params.use_external_reference {
             self.inputs.knee_angle_ref_in
         } else {
             gait.knee.value((b / duration).rem_euclid(1.0))
         };
-        let frame = share_at(
+        let knee_b = CoordinateSample {
+            q: after.angle,
+            dq: after.velocity,
+            ddq: self
+                .knee_loop
+                .acceleration(reference, self.inputs.voltage_disturbance),
+        };
+        let message = human_piece(
             human,
             gait,
             &self.body,
             duration,
-            b,
-            &self.knee_loop,
-            reference,
-            self.inputs,
+            (a, b),
+            &|t| knee.at(t),
+            knee_b,
+            &mut self.squared_power_integral,
+            &mut self.infeasible,
         )?;
-        let p = frame.muscle_power;
-        self.squared_power_integral += 0.5 * (b - a) * (p_before * p_before + p * p);
-        if self.infeasible.update(frame.residual) && report.infeasible.is_none() {
-            report.infeasible = Some(format!(
-                "at t = {b:.6} s the torque demand exceeds muscles and orthosis: reserve torques (hip, knee, ankle) = ({:.3}, {:.3}, {:.3}) N·m; reported as sharing.residual until it is feasible again",
-                frame.reserve_torque[0], frame.reserve_torque[1], frame.reserve_torque[2]
-            ));
+        if report.infeasible.is_none() {
+            report.infeasible = message;
         }
         Ok(())
     }
@@ -632,7 +604,11 @@ fn sample(series: &super::gait::FourierSeries, duration: f64, t: f64) -> Coordin
 }
 
 /// Hip and ankle (q, q̇, q̈) of the gait reference at time t for a cycle of `duration`.
-fn hip_ankle(gait: &GaitTrajectory, duration: f64, t: f64) -> (CoordinateSample, CoordinateSample) {
+pub fn hip_ankle(
+    gait: &GaitTrajectory,
+    duration: f64,
+    t: f64,
+) -> (CoordinateSample, CoordinateSample) {
     (
         sample(&gait.hip, duration, t),
         sample(&gait.ankle, duration, t),
@@ -640,7 +616,7 @@ fn hip_ankle(gait: &GaitTrajectory, duration: f64, t: f64) -> (CoordinateSample,
 }
 
 /// The knee reference (q, q̇, q̈) at time t.
-fn knee_sample(gait: &GaitTrajectory, duration: f64, t: f64) -> CoordinateSample {
+pub fn knee_sample(gait: &GaitTrajectory, duration: f64, t: f64) -> CoordinateSample {
     sample(&gait.knee, duration, t)
 }
 
@@ -658,19 +634,127 @@ fn share_at<'h>(
     reference: f64,
     inputs: KafoInputs,
 ) -> Result<&'h HumanFrame, String> {
-    let (hip, ankle) = hip_ankle(gait, duration, t);
     let state = knee_loop.state;
     let knee = CoordinateSample {
         q: state.angle,
         dq: state.velocity,
         ddq: knee_loop.acceleration(reference, inputs.voltage_disturbance),
     };
+    share_frame(human, gait, body, duration, t, knee)
+}
+
+/// Inverse dynamics at hip and ankle on the gait reference and the knee at `knee`
+/// (q, q̇, q̈), then the sharing of the net torques at time t (KafoOrthosis and
+/// PatientGait).
+pub fn share_frame<'h>(
+    human: &'h mut HumanModel,
+    gait: &GaitTrajectory,
+    body: &BodyParameters,
+    duration: f64,
+    t: f64,
+    knee: CoordinateSample,
+) -> Result<&'h HumanFrame, String> {
+    let (hip, ankle) = hip_ankle(gait, duration, t);
     let tq = joint_torques(gait, body, t, duration, Some(knee));
     human.share(
         [hip.q, knee.q, ankle.q],
         [hip.dq, knee.dq, ankle.dq],
         tq.torques(),
     )
+}
+
+/// The human side of one piece [a, b] of a step (KafoOrthosis and PatientGait): the
+/// muscles' contraction dynamics along the hip/ankle reference and `knee_path`, the frame
+/// at b with the knee at `knee_b`, the trapezoid of ∫P_m² dt and the infeasible-episode
+/// bookkeeping. Returns the message of an episode that starts at b.
+#[allow(clippy::too_many_arguments)]
+pub fn human_piece(
+    human: &mut HumanModel,
+    gait: &GaitTrajectory,
+    body: &BodyParameters,
+    duration: f64,
+    (a, b): (f64, f64),
+    knee_path: &dyn Fn(f64) -> f64,
+    knee_b: CoordinateSample,
+    squared_power_integral: &mut f64,
+    infeasible: &mut InfeasibleEpisode,
+) -> Result<Option<String>, String> {
+    let p_before = human.frame().muscle_power;
+    human.advance(a, b - a, &|t| {
+        let (hip, ankle) = hip_ankle(gait, duration, t);
+        [hip.q, knee_path(t), ankle.q]
+    });
+    let frame = share_frame(human, gait, body, duration, b, knee_b)?;
+    let p = frame.muscle_power;
+    *squared_power_integral += 0.5 * (b - a) * (p_before * p_before + p * p);
+    Ok(infeasible.update(frame.residual).then(|| {
+        format!(
+            "at t = {b:.6} s the torque demand exceeds muscles and orthosis: reserve torques (hip, knee, ankle) = ({:.3}, {:.3}, {:.3}) N·m; reported as sharing.residual until it is feasible again",
+            frame.reserve_torque[0], frame.reserve_torque[1], frame.reserve_torque[2]
+        )
+    }))
+}
+
+/// RMS muscle power over one cycle from t0 with the knee exactly on the gait reference
+/// (SPEC §8's P_ref; KafoOrthosis and PatientGait).
+pub fn reference_muscle_power(
+    params: HumanParameters,
+    gait: &GaitTrajectory,
+    body: &BodyParameters,
+    duration: f64,
+    t0: f64,
+) -> Result<f64, String> {
+    let at = |t: f64| {
+        let (hip, ankle) = hip_ankle(gait, duration, t);
+        [hip, knee_sample(gait, duration, t), ankle]
+    };
+    let q0 = at(t0);
+    let mut human = HumanModel::new(params, [q0[0].q, q0[1].q, q0[2].q])?;
+    let frame = |human: &mut HumanModel, t: f64| -> Result<f64, String> {
+        let q = at(t);
+        let tq = joint_torques(gait, body, t, duration, None);
+        let f = human.share(
+            [q[0].q, q[1].q, q[2].q],
+            [q[0].dq, q[1].dq, q[2].dq],
+            tq.torques(),
+        )?;
+        Ok(f.muscle_power)
+    };
+    let n = (duration / HUMAN_STEP).ceil() as usize;
+    let mut p_prev = frame(&mut human, t0)?;
+    let mut integral = 0.0;
+    for k in 0..n {
+        let a = t0 + k as f64 * HUMAN_STEP;
+        let b = (t0 + (k + 1) as f64 * HUMAN_STEP).min(t0 + duration);
+        human.advance(a, b - a, &|t| {
+            let q = at(t);
+            [q[0].q, q[1].q, q[2].q]
+        });
+        let p = frame(&mut human, b)?;
+        integral += 0.5 * (b - a) * (p_prev * p_prev + p * p);
+        p_prev = p;
+    }
+    Ok((integral / duration).sqrt())
+}
+
+/// The knee loop's state on its periodic orbit at t0 for these parameters (what
+/// KafoOrthosis starts from with `controller.periodic_start`, the default): the start
+/// values of a composed KneeController + KneeMotor system that should match it.
+pub fn periodic_start(params: &KafoParameters, t0: f64) -> Result<LoopState, String> {
+    let mut m = KafoModel {
+        params: KafoParameters {
+            periodic_start: true,
+            human_enabled: false,
+            ..params.clone()
+        },
+        ..KafoModel::default()
+    };
+    m.validate()?;
+    m.restart(t0);
+    match m.start_error {
+        Some(e) => Err(e),
+        None => Ok(m.knee_loop.state),
+    }
 }
 
 /// Cubic Hermite interpolation of the knee angle between two loop states.

@@ -10,4 +10,5 @@ pub mod motor;
 pub mod muscle;
 pub mod passive;
 pub mod patient;
+pub mod patient_gait;
 pub mod sharing;

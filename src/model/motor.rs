@@ -29,6 +29,19 @@ impl Motor {
         (self.gain * voltage - velocity) / self.time_constant
     }
 
+    /// Exact solution over h with the voltage V held: with E = e^(−h/τ),
+    /// ω(h) = K V + (ω₀ − K V) E and θ(h) = θ₀ + K V h + (ω₀ − K V) τ (1 − E)
+    /// (1 − E and the difference are taken with `expm1` so a short step loses no digits).
+    pub fn step_exact(&self, angle: f64, velocity: f64, voltage: f64, h: f64) -> (f64, f64) {
+        let w_inf = self.gain * voltage;
+        let one_minus_e = -(-h / self.time_constant).exp_m1();
+        let dw = velocity - w_inf;
+        (
+            angle + w_inf * h + dw * self.time_constant * one_minus_e,
+            velocity - dw * one_minus_e,
+        )
+    }
+
     pub fn validate(&self) -> Result<(), String> {
         if !(self.gain.is_finite() && self.gain > 0.0) {
             return Err(format!(
