@@ -106,3 +106,10 @@ fn a_shared_reference_is_refused() {
     assert_eq!(t.by_name("y").unwrap().0, 2);
     assert!(t.by_reference(0).is_none() && t.by_reference(11).is_none());
 }
+
+#[test]
+fn composable_fmu_references_are_the_released_ones() {
+    check::<kafo_fmu::fmu::knee_controller::KneeController>("KneeController");
+    check::<kafo_fmu::fmu::knee_motor::KneeMotor>("KneeMotor");
+    check::<kafo_fmu::fmu::patient_gait::PatientGait>("PatientGait");
+}

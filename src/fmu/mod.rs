@@ -1,8 +1,11 @@
 //! FMU definitions without C types: variable tables, modelDescription.xml, packaging.
 pub mod documentation;
 pub mod kafo_orthosis;
+pub mod knee_controller;
+pub mod knee_motor;
 pub mod load_sharing;
 pub mod model_description;
+pub mod patient_gait;
 pub mod slave;
 pub mod state_codec;
 pub mod units;
@@ -47,5 +50,8 @@ pub fn registry() -> Vec<Entry> {
     vec![
         entry::<kafo_orthosis::KafoOrthosis>(),
         entry::<load_sharing::LoadSharing>(),
+        entry::<knee_controller::KneeController>(),
+        entry::<knee_motor::KneeMotor>(),
+        entry::<patient_gait::PatientGait>(),
     ]
 }

@@ -57,6 +57,8 @@ pub const UNITS: &[UnitDefinition] = &[
     // k_p: V/rad, k_i: V/(rad·s)
     unit("V/rad", 1, 2, -3, -1, -1, None),
     unit("V/(rad.s)", 1, 2, -4, -1, -1, None),
+    // the PI integrator z = integral of e dt
+    unit("rad.s", 0, 0, 1, 0, 1, None),
 ];
 
 pub fn find(name: &str) -> Option<&'static UnitDefinition> {

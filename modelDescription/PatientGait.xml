@@ -1,0 +1,402 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="PatientGait" guid="{384bb3c0-3848-f763-81cd-4d2eac677063}" description="Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="PatientGait" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="W">
+      <BaseUnit kg="1" m="2" s="-3"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad2">
+      <BaseUnit rad="2"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Life-cycle events: instantiation, initialization, steps that need attention"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal"/>
+    <Category name="logAll" description="Everything, including every call"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="0.987" tolerance="1e-6" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="cost.beta" valueReference="0" description="Weight beta of muscle power against tracking error in J" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="cost.e_ref" valueReference="1" description="Normalizer e_ref of the tracking term of J; 0 = RMS of the reference knee angle about its mean" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="cost.p_ref" valueReference="2" description="Normalizer P_ref of the muscle-power term of J; 0 = RMS muscle power of one cycle following the reference exactly" causality="parameter" variability="fixed">
+      <Real unit="W" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="gait.duration" valueReference="3" description="Duration t_f of one gait cycle (Winter&apos;s stride: 0.987 s), in (0, 100] s" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="100.0" start="0.987"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="patient.body_mass" valueReference="4" description="Body mass of the patient, &gt; 0" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" start="57.75"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="patient.weakness[1]" valueReference="5" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="patient.weakness[2]" valueReference="6" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="patient.weakness[3]" valueReference="7" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="patient.weakness[4]" valueReference="8" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="patient.weakness[5]" valueReference="9" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="patient.weakness[6]" valueReference="10" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="patient.weakness[7]" valueReference="11" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="patient.weakness[8]" valueReference="12" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="orthosis.max_torque[1]" valueReference="13" description="Maximal orthosis torque T*_o at hip, knee, ankle" causality="parameter" variability="fixed">
+      <Real unit="N.m" min="0.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="orthosis.max_torque[2]" valueReference="14" description="Maximal orthosis torque T*_o at hip, knee, ankle" causality="parameter" variability="fixed">
+      <Real unit="N.m" min="0.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="orthosis.max_torque[3]" valueReference="15" description="Maximal orthosis torque T*_o at hip, knee, ankle" causality="parameter" variability="fixed">
+      <Real unit="N.m" min="0.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="passive.scale" valueReference="16" description="Factor on the passive joint moments (SCI patients: &gt; 1)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="sharing.weight_muscle" valueReference="17" description="Weight omega_mt of muscle power in the load-sharing cost, &gt; 0" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="sharing.weight_orthosis" valueReference="18" description="Weight omega_o of orthosis power in the load-sharing cost, &gt; 0" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="sharing.solver" valueReference="19" description="Load-sharing solver: 1 = structured exact solver with clarabel fallback, 2 = clarabel" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="fmi.warning_status" valueReference="20" description="Return fmi2Warning from the fmi2DoStep that starts an infeasible load-sharing episode (default false: such a step returns fmi2OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on fmi2Warning)" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="cost.p_ref_used" valueReference="21" description="P_ref actually used in J" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="cost.e_ref_used" valueReference="22" description="e_ref actually used in J" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="knee.angle" valueReference="23" description="Knee angle of the orthosis at the communication point" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0.8325470612600414"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="knee.velocity" valueReference="24" description="Knee angular velocity at the communication point" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" start="6.134228732953068"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="knee.acceleration" valueReference="25" description="Knee angular acceleration at the communication point (extrapolation inside a step: theta + omega tau + alpha tau^2/2)" causality="input" variability="continuous">
+      <Real unit="rad/s2" displayUnit="deg/s2" start="-20.64310628033938"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="knee.angle_ref" valueReference="26" description="Knee angle reference theta_ref from the gait" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="knee.velocity_ref" valueReference="27" description="Knee angular velocity of the reference" causality="output" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="hip.angle" valueReference="28" description="Hip angle (on the gait reference)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="ankle.angle" valueReference="29" description="Ankle angle (on the gait reference)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="knee.error" valueReference="30" description="Tracking error e = theta_ref - theta" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="joint.torque[1]" valueReference="31" description="Net joint torque (hip, knee, ankle) by inverse dynamics at the received knee kinematics" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="joint.torque[2]" valueReference="32" description="Net joint torque (hip, knee, ankle) by inverse dynamics at the received knee kinematics" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="joint.torque[3]" valueReference="33" description="Net joint torque (hip, knee, ankle) by inverse dynamics at the received knee kinematics" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="passive.torque[1]" valueReference="34" description="Passive joint moment (hip, knee, ankle)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="passive.torque[2]" valueReference="35" description="Passive joint moment (hip, knee, ankle)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="passive.torque[3]" valueReference="36" description="Passive joint moment (hip, knee, ankle)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="orthosis.torque[1]" valueReference="37" description="Orthosis torque (hip, knee, ankle) from the load sharing" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="orthosis.torque[2]" valueReference="38" description="Orthosis torque (hip, knee, ankle) from the load sharing" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="orthosis.torque[3]" valueReference="39" description="Orthosis torque (hip, knee, ankle) from the load sharing" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="muscle.activation[1]" valueReference="40" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="muscle.activation[2]" valueReference="41" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="muscle.activation[3]" valueReference="42" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="muscle.activation[4]" valueReference="43" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="muscle.activation[5]" valueReference="44" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="muscle.activation[6]" valueReference="45" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="muscle.activation[7]" valueReference="46" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="muscle.activation[8]" valueReference="47" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="muscle.force[1]" valueReference="48" description="Muscle force F_j = a_j f*_j" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="muscle.force[2]" valueReference="49" description="Muscle force F_j = a_j f*_j" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="muscle.force[3]" valueReference="50" description="Muscle force F_j = a_j f*_j" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="muscle.force[4]" valueReference="51" description="Muscle force F_j = a_j f*_j" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="muscle.force[5]" valueReference="52" description="Muscle force F_j = a_j f*_j" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="muscle.force[6]" valueReference="53" description="Muscle force F_j = a_j f*_j" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="muscle.force[7]" valueReference="54" description="Muscle force F_j = a_j f*_j" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="muscle.force[8]" valueReference="55" description="Muscle force F_j = a_j f*_j" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="muscle.power" valueReference="56" description="Muscle power P_m = sum of -F_j v_ce,j (positive = concentric)" causality="output" variability="continuous">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="orthosis.power" valueReference="57" description="Orthosis power = sum of orthosis torque times joint velocity" causality="output" variability="continuous">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="sharing.residual" valueReference="58" description="Norm of the reserve torques the muscles and orthosis cannot supply (0 when feasible)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="sharing.reserve_torque[1]" valueReference="59" description="Reserve torque (hip, knee, ankle) neither muscles nor orthosis can supply" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="sharing.reserve_torque[2]" valueReference="60" description="Reserve torque (hip, knee, ankle) neither muscles nor orthosis can supply" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="sharing.reserve_torque[3]" valueReference="61" description="Reserve torque (hip, knee, ankle) neither muscles nor orthosis can supply" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="metrics.mise" valueReference="62" description="Running MISE = (1/t_f) integral of e^2 dt since the start" causality="output" variability="continuous">
+      <Real unit="rad2"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="metrics.cost" valueReference="63" description="Running cost J = metrics.cost_muscle + metrics.cost_tracking" causality="output" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="metrics.cost_muscle" valueReference="64" description="Muscle term of J: beta * integral of (P_m/P_ref)^2" causality="output" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="metrics.cost_tracking" valueReference="65" description="Tracking term of J: (1-beta) * integral of (e/e_ref)^2" causality="output" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies="24"/>
+      <Unknown index="32" dependencies="24 25 26"/>
+      <Unknown index="33" dependencies="24 25 26"/>
+      <Unknown index="34" dependencies="24 25 26"/>
+      <Unknown index="35" dependencies="24 25"/>
+      <Unknown index="36" dependencies="24 25"/>
+      <Unknown index="37" dependencies="24 25"/>
+      <Unknown index="38" dependencies="24 25 26"/>
+      <Unknown index="39" dependencies="24 25 26"/>
+      <Unknown index="40" dependencies="24 25 26"/>
+      <Unknown index="41" dependencies="24 25 26"/>
+      <Unknown index="42" dependencies="24 25 26"/>
+      <Unknown index="43" dependencies="24 25 26"/>
+      <Unknown index="44" dependencies="24 25 26"/>
+      <Unknown index="45" dependencies="24 25 26"/>
+      <Unknown index="46" dependencies="24 25 26"/>
+      <Unknown index="47" dependencies="24 25 26"/>
+      <Unknown index="48" dependencies="24 25 26"/>
+      <Unknown index="49" dependencies="24 25 26"/>
+      <Unknown index="50" dependencies="24 25 26"/>
+      <Unknown index="51" dependencies="24 25 26"/>
+      <Unknown index="52" dependencies="24 25 26"/>
+      <Unknown index="53" dependencies="24 25 26"/>
+      <Unknown index="54" dependencies="24 25 26"/>
+      <Unknown index="55" dependencies="24 25 26"/>
+      <Unknown index="56" dependencies="24 25 26"/>
+      <Unknown index="57" dependencies="24 25 26"/>
+      <Unknown index="58" dependencies="24 25 26"/>
+      <Unknown index="59" dependencies="24 25 26"/>
+      <Unknown index="60" dependencies="24 25 26"/>
+      <Unknown index="61" dependencies="24 25 26"/>
+      <Unknown index="62" dependencies="24 25 26"/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
+      <Unknown index="66" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
