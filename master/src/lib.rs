@@ -9,6 +9,8 @@ pub mod library;
 pub mod model_description;
 pub mod package;
 pub mod simulate;
+pub mod ssp;
+pub mod system;
 pub mod value;
 
 use std::fmt;

@@ -1,0 +1,461 @@
+//! A fixed-step co-simulation master for a flat system of FMUs (an SSP package or a
+//! [`SystemStructure`] built in code).
+//!
+//! Life cycle: every component is instantiated (instance name = component name),
+//! fmi2SetupExperiment(start, stop), the parameter set applied (names
+//! `<Component>.<variable>`, in the instantiated state), fmi2EnterInitializationMode; the
+//! connections are propagated in initialization mode (see below), then
+//! fmi2ExitInitializationMode and the connections are propagated again.
+//!
+//! Propagation at a communication point: read every output connector, set every
+//! connected input whose source value changed, and repeat until nothing changes (a fixed
+//! point; with direct feed-through along an acyclic graph — controller → motor → patient —
+//! this takes at most one pass per component). After it every output is the one of the
+//! inputs at that time.
+//!
+//! Algorithms, communication step h, t_k = t0 + k h:
+//! * [`Algorithm::GaussSeidel`]: the components step one after the other in the
+//!   system's order; before its step a component's inputs are set from the latest outputs
+//!   (those of components that already stepped to t_{k+1}, the others' at t_k), after it
+//!   its outputs are read. Then propagation at t_{k+1}.
+//! * [`Algorithm::Jacobi`]: every component steps from the consistent values at t_k; then
+//!   propagation at t_{k+1}.
+//! * [`Algorithm::Fmpy`]: exactly fmpy's `simulate_ssp` (fmpy 0.3): every connector starts
+//!   at 0 and there is no propagation at initialization; in each step each component (in
+//!   order) sets all its input connectors, steps and reads its outputs, then every
+//!   connection copies its start connector's value to its end connector (Jacobi with the
+//!   feed-through one step late); the loop is `while t < stop: …; t += h`, and the row
+//!   labelled t holds the values after the step from t.
+//!
+//! Every connector is recorded (`<Component>.<connector>`).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::ssp::{self, ConnectorKind, ParameterSet, ParameterValue, SystemStructure};
+use crate::{Fmu, Instance, MasterError, Result, Value};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Algorithm {
+    GaussSeidel,
+    Jacobi,
+    Fmpy,
+}
+
+impl std::str::FromStr for Algorithm {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "gauss-seidel" => Ok(Algorithm::GaussSeidel),
+            "jacobi" => Ok(Algorithm::Jacobi),
+            "fmpy" => Ok(Algorithm::Fmpy),
+            _ => Err(format!(
+                "unknown algorithm '{s}' (gauss-seidel, jacobi or fmpy)"
+            )),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct SystemOptions {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+    pub algorithm: Algorithm,
+    /// `<Component>.<variable>` = value, applied before initialization.
+    pub parameters: Vec<(String, Value)>,
+}
+
+/// Recorded connectors: one column per `<Component>.<connector>`.
+#[derive(Clone, Debug, Default)]
+pub struct SystemResult {
+    pub names: Vec<String>,
+    pub time: Vec<f64>,
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl SystemResult {
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        let i = self.names.iter().position(|n| n == name)?;
+        Some(&self.columns[i])
+    }
+
+    /// time and every column, full precision (shortest round-trip form).
+    pub fn write_csv(&self, path: impl AsRef<Path>) -> Result<()> {
+        let path = path.as_ref();
+        let mut out = String::from("time");
+        for n in &self.names {
+            out.push(',');
+            out.push_str(n);
+        }
+        out.push('\n');
+        for (k, t) in self.time.iter().enumerate() {
+            out.push_str(&format!("{t:?}"));
+            for c in &self.columns {
+                out.push_str(&format!(",{:?}", c[k]));
+            }
+            out.push('\n');
+        }
+        std::fs::File::create(path)
+            .and_then(|mut f| f.write_all(out.as_bytes()))
+            .map_err(|e| MasterError::io(format!("cannot write {}", path.display()), e))
+    }
+}
+
+/// A connector's slot: its component, value reference, kind and current value.
+struct Slot {
+    component: usize,
+    vr: u32,
+    kind: ConnectorKind,
+    value: f64,
+    /// What was last set on an input (propagation sets only changed values).
+    last_set: Option<f64>,
+}
+
+struct Member {
+    name: String,
+    fmu: Fmu,
+}
+
+/// The system's FMUs, opened; [`System::run`] instantiates them for one run.
+pub struct System {
+    members: Vec<Member>,
+    names: Vec<String>,
+    slots: Vec<(usize, u32, ConnectorKind)>,
+    /// (start slot, end slot).
+    connections: Vec<(usize, usize)>,
+}
+
+impl System {
+    /// Opens every component's FMU, `source` relative to `root`; checks that every
+    /// connector exists with the declared causality and that connections join an output
+    /// to an input.
+    pub fn open(structure: &SystemStructure, root: &Path) -> Result<System> {
+        let mut members = Vec::new();
+        let mut names = Vec::new();
+        let mut slots = Vec::new();
+        for (ci, c) in structure.components.iter().enumerate() {
+            let path: PathBuf = root.join(&c.source);
+            let fmu = Fmu::open(&path)?;
+            for k in &c.connectors {
+                let v = fmu.model_description().require(&k.name)?;
+                let want = match k.kind {
+                    ConnectorKind::Input => crate::Causality::Input,
+                    ConnectorKind::Output => crate::Causality::Output,
+                };
+                if v.causality != want {
+                    return Err(MasterError::InvalidArgument(format!(
+                        "{}.{}: the connector is an {:?} but the FMU declares {:?}",
+                        c.name, k.name, k.kind, v.causality
+                    )));
+                }
+                if v.var_type != crate::VarType::Real {
+                    return Err(MasterError::InvalidArgument(format!(
+                        "{}.{}: only Real connectors are supported",
+                        c.name, k.name
+                    )));
+                }
+                if let (Some(a), Some(b)) = (&k.unit, &v.unit) {
+                    if a != b {
+                        return Err(MasterError::InvalidArgument(format!(
+                            "{}.{}: connector unit {a} differs from the FMU's {b}",
+                            c.name, k.name
+                        )));
+                    }
+                }
+                names.push(format!("{}.{}", c.name, k.name));
+                slots.push((ci, v.value_reference, k.kind));
+            }
+            members.push(Member {
+                name: c.name.clone(),
+                fmu,
+            });
+        }
+        let find = |el: &str, con: &str| {
+            names
+                .iter()
+                .position(|n| *n == format!("{el}.{con}"))
+                .ok_or_else(|| MasterError::UnknownVariable(format!("{el}.{con}")))
+        };
+        let mut connections = Vec::new();
+        for c in &structure.connections {
+            let a = find(&c.start_element, &c.start_connector)?;
+            let b = find(&c.end_element, &c.end_connector)?;
+            if slots[a].2 != ConnectorKind::Output || slots[b].2 != ConnectorKind::Input {
+                return Err(MasterError::InvalidArgument(format!(
+                    "connection {} -> {} must join an output to an input",
+                    names[a], names[b]
+                )));
+            }
+            if connections.iter().any(|&(_, e)| e == b) {
+                return Err(MasterError::InvalidArgument(format!(
+                    "input {} has two sources",
+                    names[b]
+                )));
+            }
+            connections.push((a, b));
+        }
+        Ok(System {
+            members,
+            names,
+            slots,
+            connections,
+        })
+    }
+
+    pub fn connector_names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// One run; the instances are freed at the end.
+    pub fn run(&self, o: &SystemOptions) -> Result<SystemResult> {
+        if !(o.step_size.is_finite() && o.step_size > 0.0) || o.stop_time < o.start_time {
+            return Err(MasterError::InvalidArgument(format!(
+                "bad experiment: start {}, stop {}, step {}",
+                o.start_time, o.stop_time, o.step_size
+            )));
+        }
+        let mut run = Run {
+            system: self,
+            instances: Vec::new(),
+            slots: self
+                .slots
+                .iter()
+                .map(|&(component, vr, kind)| Slot {
+                    component,
+                    vr,
+                    kind,
+                    value: 0.0,
+                    last_set: None,
+                })
+                .collect(),
+        };
+        let fmpy = o.algorithm == Algorithm::Fmpy;
+        for m in &self.members {
+            let mut inst = m.fmu.instantiate(&m.name, false, false)?;
+            let stop = (!fmpy).then_some(o.stop_time);
+            inst.setup_experiment(None, o.start_time, stop)?;
+            run.instances.push(inst);
+        }
+        for (name, value) in &o.parameters {
+            let (ci, var) = self
+                .members
+                .iter()
+                .enumerate()
+                .find_map(|(i, m)| {
+                    name.strip_prefix(m.name.as_str())
+                        .and_then(|r| r.strip_prefix('.'))
+                        .map(|v| (i, v))
+                })
+                .ok_or_else(|| {
+                    MasterError::UnknownVariable(format!("{name} (no component of that name)"))
+                })?;
+            run.instances[ci].set_value_by_name(var, value)?;
+        }
+        for inst in &mut run.instances {
+            inst.enter_initialization_mode()?;
+        }
+        if !fmpy {
+            run.propagate()?;
+        }
+        for inst in &mut run.instances {
+            inst.exit_initialization_mode()?;
+        }
+        let mut result = SystemResult {
+            names: self.names.clone(),
+            ..SystemResult::default()
+        };
+        result.columns = vec![Vec::new(); self.names.len()];
+        let h = o.step_size;
+        if fmpy {
+            let mut t = o.start_time;
+            while t < o.stop_time {
+                for ci in 0..self.members.len() {
+                    run.fmpy_step(ci, t, h)?;
+                }
+                for &(a, b) in &self.connections {
+                    run.slots[b].value = run.slots[a].value;
+                }
+                run.record(&mut result, t);
+                t += h;
+            }
+        } else {
+            run.propagate()?;
+            run.record(&mut result, o.start_time);
+            let n = ((o.stop_time - o.start_time) / h - 1e-9).ceil().max(0.0) as u64;
+            for k in 0..n {
+                let t = o.start_time + k as f64 * h;
+                let h_k = (o.stop_time - t).min(h);
+                match o.algorithm {
+                    Algorithm::GaussSeidel => {
+                        for ci in 0..self.members.len() {
+                            run.set_inputs(Some(ci))?;
+                            run.instances[ci].do_step(t, h_k, true)?;
+                            run.read_outputs(Some(ci))?;
+                        }
+                    }
+                    _ => {
+                        for inst in &mut run.instances {
+                            inst.do_step(t, h_k, true)?;
+                        }
+                        run.read_outputs(None)?;
+                    }
+                }
+                run.propagate()?;
+                run.record(&mut result, t + h_k);
+            }
+        }
+        for inst in run.instances.drain(..) {
+            let mut inst = inst;
+            inst.terminate()?;
+            inst.free();
+        }
+        Ok(result)
+    }
+}
+
+struct Run<'s> {
+    system: &'s System,
+    instances: Vec<Instance>,
+    slots: Vec<Slot>,
+}
+
+impl Run<'_> {
+    fn read_outputs(&mut self, only: Option<usize>) -> Result<()> {
+        for s in &mut self.slots {
+            if s.kind == ConnectorKind::Output && only.is_none_or(|c| c == s.component) {
+                let mut v = [0.0];
+                self.instances[s.component].get_real(&[s.vr], &mut v)?;
+                s.value = v[0];
+            }
+        }
+        Ok(())
+    }
+
+    /// Copies sources to connected inputs (of one component, or all) and sets those that
+    /// changed; true if any did.
+    fn set_inputs(&mut self, only: Option<usize>) -> Result<bool> {
+        let mut changed = false;
+        for &(a, b) in &self.system.connections {
+            let v = self.slots[a].value;
+            let s = &mut self.slots[b];
+            if only.is_some_and(|c| c != s.component) {
+                continue;
+            }
+            s.value = v;
+            if s.last_set.map(f64::to_bits) != Some(v.to_bits()) {
+                self.instances[s.component].set_real(&[s.vr], &[v])?;
+                s.last_set = Some(v);
+                changed = true;
+            }
+        }
+        Ok(changed)
+    }
+
+    fn propagate(&mut self) -> Result<()> {
+        for _ in 0..=self.instances.len() + 1 {
+            self.read_outputs(None)?;
+            if !self.set_inputs(None)? {
+                return Ok(());
+            }
+        }
+        Err(MasterError::InvalidArgument(
+            "the connections do not settle: an algebraic loop through direct feed-through".into(),
+        ))
+    }
+
+    /// fmpy's do_step(component, time, step_size).
+    fn fmpy_step(&mut self, ci: usize, t: f64, h: f64) -> Result<()> {
+        for s in &self.slots {
+            if s.component == ci && s.kind == ConnectorKind::Input {
+                self.instances[ci].set_real(&[s.vr], &[s.value])?;
+            }
+        }
+        self.instances[ci].do_step(t, h, true)?;
+        self.read_outputs(Some(ci))
+    }
+
+    fn record(&self, r: &mut SystemResult, t: f64) {
+        r.time.push(t);
+        for (col, s) in r.columns.iter_mut().zip(&self.slots) {
+            col.push(s.value);
+        }
+    }
+}
+
+/// An unpacked SSP package: its structure, its parameter sets and its folder.
+pub struct SspPackage {
+    pub structure: SystemStructure,
+    pub parameter_sets: Vec<ParameterSet>,
+    dir: tempfile::TempDir,
+}
+
+impl SspPackage {
+    /// Unpacks the .ssp and reads SystemStructure.ssd and every bound .ssv.
+    pub fn open(path: &Path) -> Result<SspPackage> {
+        let dir =
+            tempfile::tempdir().map_err(|e| MasterError::io("cannot create a temp dir", e))?;
+        let f = std::fs::File::open(path)
+            .map_err(|e| MasterError::io(format!("cannot open {}", path.display()), e))?;
+        let mut z = zip::ZipArchive::new(f)
+            .map_err(|e| MasterError::Archive(format!("{}: {e}", path.display())))?;
+        z.extract(dir.path())
+            .map_err(|e| MasterError::Archive(format!("{}: {e}", path.display())))?;
+        let text = |name: &str| -> Result<String> {
+            String::from_utf8(ssp::read_entry(path, name)?)
+                .map_err(|_| MasterError::Archive(format!("{name} is not UTF-8")))
+        };
+        let structure = ssp::read_ssd(&text("SystemStructure.ssd")?)?;
+        let mut parameter_sets = Vec::new();
+        for src in &structure.parameter_bindings {
+            parameter_sets.push(ssp::read_ssv(&text(src)?)?);
+        }
+        Ok(SspPackage {
+            structure,
+            parameter_sets,
+            dir,
+        })
+    }
+
+    pub fn root(&self) -> &Path {
+        self.dir.path()
+    }
+
+    pub fn system(&self) -> Result<System> {
+        System::open(&self.structure, self.root())
+    }
+
+    /// The values of a parameter set (by its name) as master assignments.
+    pub fn parameters(&self, set: &str) -> Result<Vec<(String, Value)>> {
+        let p = self
+            .parameter_sets
+            .iter()
+            .find(|p| p.name == set)
+            .ok_or_else(|| {
+                MasterError::InvalidArgument(format!(
+                    "no parameter set '{set}' (the package has: {})",
+                    self.parameter_sets
+                        .iter()
+                        .map(|p| p.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))
+            })?;
+        Ok(assignments(p))
+    }
+}
+
+/// A parameter set as master assignments.
+pub fn assignments(p: &ParameterSet) -> Vec<(String, Value)> {
+    p.parameters
+        .iter()
+        .map(|(n, v)| {
+            let v = match v {
+                ParameterValue::Real { value, .. } => Value::Real(*value),
+                ParameterValue::Integer(i) => Value::Integer(*i),
+                ParameterValue::Boolean(b) => Value::Boolean(*b),
+            };
+            (n.clone(), v)
+        })
+        .collect()
+}
