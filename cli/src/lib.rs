@@ -2,4 +2,5 @@
 //! Rust FMI master (`study`), and locating/building the FMU binary (`fmu_binary`).
 
 pub mod fmu_binary;
+pub mod ssp;
 pub mod study;

@@ -25,6 +25,11 @@ USAGE:
                             write DIR/<model>.xml (default DIR: modelDescription)
   kafo simulate --fmu PATH --stop-time T --step H [--start-time T0] [--set NAME=VALUE]... --out FILE.csv
                             run an FMU through the Rust master and write its outputs
+  kafo simulate --ssp FILE.ssp [--parameter-set low|fair|high] [--stop-time T] [--step H]
+                [--algorithm gauss-seidel|jacobi|fmpy] --out FILE.csv
+                            run an SSP system (fmu-out/KafoSystem.ssp) through the Rust system
+                            master and write every connector (defaults: the SSD's experiment,
+                            parameter set fair, Gauss-Seidel)
   kafo fit-gait [--data DIR] [--out FILE]
                             fit the gait Fourier series to Winter's raw markers and write the
                             Rust source of the coefficients
@@ -173,7 +178,7 @@ fn build(args: &[String]) -> Result<Vec<PathBuf>, String> {
         None => kafo::fmu_binary::host_library()?,
     };
     let binaries = [(Platform::Linux64, library)];
-    fmu::registry()
+    let mut paths = fmu::registry()
         .iter()
         .map(|entry| {
             let documentation = (entry.documentation)();
@@ -186,7 +191,9 @@ fn build(args: &[String]) -> Result<Vec<PathBuf>, String> {
             };
             write_fmu(&contents, &out_dir)
         })
-        .collect()
+        .collect::<Result<Vec<_>, _>>()?;
+    paths.push(kafo::ssp::write_kafo_system(&out_dir)?);
+    Ok(paths)
 }
 
 fn write_model_descriptions(args: &[String]) -> Result<(), String> {
@@ -203,6 +210,9 @@ fn write_model_descriptions(args: &[String]) -> Result<(), String> {
 }
 
 fn simulate(args: &[String]) -> Result<(), String> {
+    if args.iter().any(|a| a == "--ssp") {
+        return kafo::ssp::simulate_command(args);
+    }
     let o = Options::parse(
         args,
         &["fmu", "stop-time", "step", "start-time", "set", "out"],
