@@ -74,14 +74,29 @@ fn unit_of<M>(table: &VariableTable<M>, name: &str) -> Option<String> {
 pub fn system_structure() -> SystemStructure {
     let components: Vec<Component> = COMPONENTS
         .iter()
-        .map(|(name, model)| Component {
-            name: name.to_string(),
-            source: format!("resources/{model}.fmu"),
-            connectors: match *model {
+        .map(|(name, model)| {
+            let all = match *model {
                 "PatientGait" => connectors(PatientGait::table()),
                 "KneeMotor" => connectors(KneeMotor::table()),
                 _ => connectors(KneeController::table()),
-            },
+            };
+            // Every output, and the inputs that are connected (an unconnected input —
+            // the controller's motor.voltage_disturbance — keeps its start value; fmpy
+            // 0.3's simulate_ssp would wire it to the previous input's source).
+            let connectors = all
+                .into_iter()
+                .filter(|c| {
+                    c.kind == ConnectorKind::Output
+                        || CONNECTIONS
+                            .iter()
+                            .any(|(_, con, end)| end == name && *con == c.name)
+                })
+                .collect();
+            Component {
+                name: name.to_string(),
+                source: format!("resources/{model}.fmu"),
+                connectors,
+            }
         })
         .collect();
     let mut used: Vec<String> = Vec::new();

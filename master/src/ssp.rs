@@ -317,13 +317,19 @@ pub fn write_ssv(p: &ParameterSet) -> String {
 /// Writes the package: SystemStructure.ssd plus `files` (package path, bytes), replacing
 /// an existing file atomically.
 pub fn write_ssp(path: &Path, ssd: &SystemStructure, files: &[(String, Vec<u8>)]) -> Result<()> {
-    let tmp = path.with_extension("ssp.partial");
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let io =
-        |what: &str, e: std::io::Error| MasterError::io(format!("{what} {}", tmp.display()), e);
-    let file = File::create(&tmp).map_err(|e| io("cannot create", e))?;
+        |what: &str, e: std::io::Error| MasterError::io(format!("{what} {}", path.display()), e);
+    // A private temporary file beside the target, renamed over it when complete.
+    let tmp =
+        tempfile::NamedTempFile::new_in(dir).map_err(|e| io("cannot create a file beside", e))?;
+    let file = tmp.reopen().map_err(|e| io("cannot write", e))?;
     let mut z = ZipWriter::new(file);
     let opts = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
-    let zerr = |e: zip::result::ZipError| MasterError::Archive(format!("{}: {e}", tmp.display()));
+    let zerr = |e: zip::result::ZipError| MasterError::Archive(format!("{}: {e}", path.display()));
     z.start_file("SystemStructure.ssd", opts).map_err(zerr)?;
     z.write_all(write_ssd(ssd).as_bytes())
         .map_err(|e| io("cannot write", e))?;
@@ -338,8 +344,9 @@ pub fn write_ssp(path: &Path, ssd: &SystemStructure, files: &[(String, Vec<u8>)]
         z.write_all(bytes).map_err(|e| io("cannot write", e))?;
     }
     z.finish().map_err(zerr)?;
-    std::fs::rename(&tmp, path)
-        .map_err(|e| MasterError::io(format!("cannot move to {}", path.display()), e))
+    tmp.persist(path)
+        .map_err(|e| io("cannot replace", e.error))?;
+    Ok(())
 }
 
 fn ssp_err(m: impl Into<String>) -> MasterError {

@@ -25,7 +25,8 @@
 //!   order) sets all its input connectors, steps and reads its outputs, then every
 //!   connection copies its start connector's value to its end connector (Jacobi with the
 //!   feed-through one step late); the loop is `while t < stop: …; t += h`, and the row
-//!   labelled t holds the values after the step from t.
+//!   labelled t holds the values after the step from t. Unconnected input connectors are
+//!   refused in this mode (fmpy 0.3 would wire them to the previous input's source).
 //!
 //! Every connector is recorded (`<Component>.<connector>`).
 
@@ -231,6 +232,18 @@ impl System {
                 .collect(),
         };
         let fmpy = o.algorithm == Algorithm::Fmpy;
+        if fmpy {
+            // fmpy 0.3's get_connections gives an unconnected input the source of the
+            // input before it (a loop variable left over), or fails on the first one.
+            for (i, s) in self.slots.iter().enumerate() {
+                if s.2 == ConnectorKind::Input && !self.connections.iter().any(|&(_, b)| b == i) {
+                    return Err(MasterError::InvalidArgument(format!(
+                        "fmpy mode: the input connector {} is not connected (fmpy's simulate_ssp would wire it to another input's source); leave it out of the SSD",
+                        self.names[i]
+                    )));
+                }
+            }
+        }
         for m in &self.members {
             let mut inst = m.fmu.instantiate(&m.name, false, false)?;
             let stop = (!fmpy).then_some(o.stop_time);

@@ -1,0 +1,45 @@
+"""Validates every .ssd/.ssv of an SSP package against fmpy's SSP 1.0 schemas (lxml), and
+with --simulate runs fmpy's simulate_ssp on it with one of its bound parameter sets and
+writes every recorded connector as CSV (repr: round-trip precision).
+
+usage: fmpy_ssp.py PACKAGE.ssp [--simulate SET STOP STEP OUT.csv]
+"""
+import os
+import sys
+import time
+import zipfile
+
+from lxml import etree
+import fmpy
+from fmpy.ssp.ssd import read_ssd
+from fmpy.ssp.simulation import simulate_ssp
+
+ssp = sys.argv[1]
+schema_dir = os.path.join(os.path.dirname(fmpy.__file__), 'ssp', 'schema')
+with zipfile.ZipFile(ssp) as z:
+    for name in z.namelist():
+        if name.endswith('.ssd'):
+            xsd = 'SystemStructureDescription.xsd'
+        elif name.endswith('.ssv'):
+            xsd = 'SystemStructureParameterValues.xsd'
+        else:
+            continue
+        schema = etree.XMLSchema(file=os.path.join(schema_dir, xsd))
+        doc = etree.parse(z.open(name))
+        if not schema.validate(doc):
+            print('INVALID %s: %s' % (name, schema.error_log))
+            sys.exit(1)
+        print('valid %s' % name)
+
+if len(sys.argv) > 2 and sys.argv[2] == '--simulate':
+    set_name, stop, step, out = sys.argv[3], float(sys.argv[4]), float(sys.argv[5]), sys.argv[6]
+    ssd = read_ssd(ssp)
+    sets = [v for b in ssd.system.parameterBindings for v in b.parameterValues]
+    chosen = [s for s in sets if s.name == set_name][0]
+    started = time.time()
+    result = simulate_ssp(ssp, stop_time=stop, step_size=step, parameter_set=chosen)
+    print('fmpy seconds %.6f' % (time.time() - started))
+    with open(out, 'w') as f:
+        f.write(','.join(result.dtype.names) + '\n')
+        for row in result:
+            f.write(','.join(repr(float(v)) for v in row) + '\n')
