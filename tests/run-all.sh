@@ -19,8 +19,8 @@ fi
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
-if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib' >/dev/null 2>&1; then
-  .venv/bin/python -m pip install -q --disable-pip-version-check fmpy lxml matplotlib
+if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib, pythonfmu' >/dev/null 2>&1; then
+  .venv/bin/python -m pip install -q --disable-pip-version-check fmpy lxml matplotlib pythonfmu
 fi
 export KAFO_PYTHON="$PWD/.venv/bin/python"
 

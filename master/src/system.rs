@@ -346,9 +346,10 @@ impl Run<'_> {
     }
 
     /// Copies sources to connected inputs (of one component, or all) and sets those that
-    /// changed; true if any did.
+    /// changed, one fmi2SetReal per component; true if any did.
     fn set_inputs(&mut self, only: Option<usize>) -> Result<bool> {
-        let mut changed = false;
+        let mut batches: Vec<(Vec<u32>, Vec<f64>)> =
+            vec![(Vec::new(), Vec::new()); self.instances.len()];
         for &(a, b) in &self.system.connections {
             let v = self.slots[a].value;
             let s = &mut self.slots[b];
@@ -357,8 +358,15 @@ impl Run<'_> {
             }
             s.value = v;
             if s.last_set.map(f64::to_bits) != Some(v.to_bits()) {
-                self.instances[s.component].set_real(&[s.vr], &[v])?;
+                batches[s.component].0.push(s.vr);
+                batches[s.component].1.push(v);
                 s.last_set = Some(v);
+            }
+        }
+        let mut changed = false;
+        for (inst, (vrs, values)) in self.instances.iter_mut().zip(&batches) {
+            if !vrs.is_empty() {
+                inst.set_real(vrs, values)?;
                 changed = true;
             }
         }
