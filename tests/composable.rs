@@ -381,3 +381,53 @@ fn composed_loop_at_1ms_matches_the_monolithic_model_for_the_three_patients() {
         }
     }
 }
+
+/// Each composable FMU: a serialized state restored into the same instance reproduces
+/// the continuation bit for bit (inputs driven the same way after the restore).
+#[test]
+fn composable_fmus_restore_their_state_bit_for_bit() {
+    for (model, inputs) in [
+        ("KneeController", vec!["knee.angle_ref", "knee.angle"]),
+        ("KneeMotor", vec!["motor.voltage"]),
+        (
+            "PatientGait",
+            vec!["knee.angle", "knee.velocity", "knee.acceleration"],
+        ),
+    ] {
+        let fmu = open(model);
+        let outputs: Vec<String> = fmu
+            .model_description()
+            .variables
+            .iter()
+            .filter(|v| v.causality == kafo_master::Causality::Output)
+            .map(|v| v.name.clone())
+            .collect();
+        let mut i = start(&fmu, model, &[]);
+        let h = 1e-3;
+        let drive = |i: &mut Instance, k: usize| {
+            let t = k as f64 * h;
+            for (j, n) in inputs.iter().enumerate() {
+                let v = 0.6 + 0.3 * (7.0 * t + j as f64).sin();
+                i.set_real_by_name(n, v).unwrap();
+            }
+            i.do_step(t, h, false).unwrap();
+            outputs
+                .iter()
+                .map(|n| i.get_real_by_name(n).unwrap().to_bits())
+                .collect::<Vec<u64>>()
+        };
+        for k in 0..100 {
+            drive(&mut i, k);
+        }
+        let state = i.get_fmu_state().unwrap();
+        let bytes = i.serialize_fmu_state(&state).unwrap();
+        let first: Vec<Vec<u64>> = (100..200).map(|k| drive(&mut i, k)).collect();
+        let restored = i.deserialize_fmu_state(&bytes).unwrap();
+        i.set_fmu_state(&restored).unwrap();
+        let again: Vec<Vec<u64>> = (100..200).map(|k| drive(&mut i, k)).collect();
+        assert_eq!(first, again, "{model}");
+        i.free_fmu_state(state).unwrap();
+        i.free_fmu_state(restored).unwrap();
+        i.free();
+    }
+}
