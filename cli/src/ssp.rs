@@ -287,7 +287,7 @@ pub fn simulate_command(args: &[String]) -> Result<(), String> {
             })
             .transpose()
     };
-    let path = get["ssp"];
+    let path = get.get("ssp").ok_or("simulate needs --ssp FILE.ssp")?;
     let out = get.get("out").ok_or("simulate needs --out FILE.csv")?;
     let package = SspPackage::open(Path::new(path)).map_err(|e| e.to_string())?;
     let experiment = package.structure.experiment;
