@@ -5,6 +5,9 @@
 //! that the documentation states against the FMU's outputs.
 
 use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
+use kafo_fmu::fmu::knee_controller::KneeController;
+use kafo_fmu::fmu::knee_motor::KneeMotor;
+use kafo_fmu::fmu::patient_gait::PatientGait;
 use kafo_fmu::fmu::load_sharing::LoadSharing;
 use kafo_fmu::fmu::registry;
 use kafo_fmu::fmu::slave::FmuModel;
@@ -70,6 +73,14 @@ fn kafo_orthosis_documentation_lists_the_table_and_the_model_equations() {
 #[test]
 fn load_sharing_documentation_lists_the_table_and_the_model_equations() {
     every_variable_and_block_is_documented::<LoadSharing>("LoadSharing");
+}
+
+#[test]
+fn composable_fmus_documentation_lists_the_table_and_the_model_equations() {
+    every_variable_and_block_is_documented::<KneeController>("KneeController");
+    every_variable_and_block_is_documented::<KneeMotor>("KneeMotor");
+    every_variable_and_block_is_documented::<PatientGait>("PatientGait");
+    assert!(documentation("PatientGait").contains(&escape(metrics::EQUATIONS)));
 }
 
 fn trapezoid(values: &[f64], h: f64) -> f64 {

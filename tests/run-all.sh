@@ -19,8 +19,9 @@ fi
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
-if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib, scipy' >/dev/null 2>&1; then
-  .venv/bin/python -m pip install -q --disable-pip-version-check fmpy lxml matplotlib scipy  # scipy: fmpy.cross_check's result validation
+if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib, scipy, pythonfmu' >/dev/null 2>&1; then
+  # scipy: fmpy.cross_check's result validation; pythonfmu: the Python device FMU of cli/tests/python_actuator.rs
+  .venv/bin/python -m pip install -q --disable-pip-version-check fmpy lxml matplotlib scipy pythonfmu
 fi
 export KAFO_PYTHON="$PWD/.venv/bin/python"
 

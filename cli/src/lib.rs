@@ -4,4 +4,5 @@
 
 pub mod cross_check;
 pub mod fmu_binary;
+pub mod ssp;
 pub mod study;

@@ -36,7 +36,9 @@ enum Command {
     /// Write DIR/<model>.xml for every model (default DIR: modelDescription).
     #[command(args_override_self = true)]
     ModelDescription(ModelDescriptionArgs),
-    /// Run an FMU through the Rust master and write its outputs.
+    /// Run an FMU through the Rust master and write its outputs; or, with --ssp, an SSP
+    /// system (fmu-out/KafoSystem.ssp) through the Rust system master, writing every
+    /// connector (defaults: the SSD's experiment, parameter set fair, Gauss-Seidel).
     #[command(args_override_self = true, allow_negative_numbers = true)]
     Simulate(SimulateArgs),
     /// Fit the gait Fourier series to Winter's raw markers and write the Rust source of the
@@ -97,19 +99,29 @@ struct ModelDescriptionArgs {
 #[derive(Args)]
 struct SimulateArgs {
     /// The .fmu to run.
-    #[arg(long, value_name = "PATH")]
-    fmu: PathBuf,
-    /// Stop time [s].
-    #[arg(long, value_name = "T", value_parser = finite)]
-    stop_time: f64,
-    /// Communication step size [s] (> 0); (stop - start) must be a whole number of steps.
-    #[arg(long, value_name = "H", value_parser = finite)]
-    step: f64,
-    /// Start time [s].
-    #[arg(long, value_name = "T0", value_parser = finite, default_value_t = 0.0)]
-    start_time: f64,
+    #[arg(long, value_name = "PATH", required_unless_present = "ssp", conflicts_with = "ssp")]
+    fmu: Option<PathBuf>,
+    /// An SSP package to run instead (its components through the system master).
+    #[arg(long, value_name = "FILE.ssp")]
+    ssp: Option<PathBuf>,
+    /// With --ssp: the parameter set (low, fair, high).
+    #[arg(long, value_name = "NAME", requires = "ssp")]
+    parameter_set: Option<String>,
+    /// With --ssp: gauss-seidel (default), jacobi, or fmpy (fmpy's simulate_ssp exactly).
+    #[arg(long, value_name = "ALGORITHM", requires = "ssp")]
+    algorithm: Option<String>,
+    /// Stop time [s] (with --ssp default: the SSD's DefaultExperiment).
+    #[arg(long, value_name = "T", value_parser = finite, required_unless_present = "ssp")]
+    stop_time: Option<f64>,
+    /// Communication step size [s] (> 0); (stop - start) must be a whole number of steps
+    /// (with --ssp default: the SSD's fixed step).
+    #[arg(long, value_name = "H", value_parser = finite, required_unless_present = "ssp")]
+    step: Option<f64>,
+    /// Start time [s] (default 0, or the SSD's).
+    #[arg(long, value_name = "T0", value_parser = finite)]
+    start_time: Option<f64>,
     /// Start value of a parameter or (constant) input; repeatable.
-    #[arg(long = "set", value_name = "NAME=VALUE", action = clap::ArgAction::Append)]
+    #[arg(long = "set", value_name = "NAME=VALUE", action = clap::ArgAction::Append, conflicts_with = "ssp")]
     set: Vec<String>,
     /// The CSV written: time and every output.
     #[arg(long, value_name = "FILE.csv")]
@@ -256,7 +268,7 @@ fn build(a: &BuildArgs) -> Result<Vec<PathBuf>, String> {
     if let Some(p) = &a.win64_library {
         binaries.push((Platform::Win64, p.clone()));
     }
-    fmu::registry()
+    let mut paths = fmu::registry()
         .iter()
         .map(|entry| {
             let documentation = (entry.documentation)();
@@ -269,7 +281,9 @@ fn build(a: &BuildArgs) -> Result<Vec<PathBuf>, String> {
             };
             write_fmu(&contents, &a.out_dir)
         })
-        .collect()
+        .collect::<Result<Vec<_>, _>>()?;
+    paths.push(kafo::ssp::write_kafo_system(&a.out_dir)?);
+    Ok(paths)
 }
 
 fn write_model_descriptions(a: &ModelDescriptionArgs) -> Result<(), String> {
@@ -285,14 +299,28 @@ fn write_model_descriptions(a: &ModelDescriptionArgs) -> Result<(), String> {
 }
 
 fn simulate(a: &SimulateArgs) -> Result<(), String> {
-    let (start, stop, step) = (a.start_time, a.stop_time, a.step);
+    if let Some(ssp) = &a.ssp {
+        return kafo::ssp::simulate_command(&kafo::ssp::SspRun {
+            path: ssp,
+            parameter_set: a.parameter_set.as_deref(),
+            algorithm: a.algorithm.as_deref(),
+            start_time: a.start_time,
+            stop_time: a.stop_time,
+            step: a.step,
+            out: &a.out,
+        });
+    }
+    let (Some(fmu_path), Some(stop), Some(step)) = (&a.fmu, a.stop_time, a.step) else {
+        return Err("simulate needs --fmu PATH --stop-time T --step H (or --ssp FILE.ssp)".into());
+    };
+    let start = a.start_time.unwrap_or(0.0);
     if step <= 0.0 {
         return Err(format!("--step must be > 0, got {step}"));
     }
     if stop < start {
         return Err(format!("--stop-time {stop} is before --start-time {start}"));
     }
-    let fmu = Fmu::open(&a.fmu).map_err(|e| e.to_string())?;
+    let fmu = Fmu::open(fmu_path).map_err(|e| e.to_string())?;
     let mut parameters = Vec::new();
     for s in &a.set {
         parameters

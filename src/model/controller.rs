@@ -1,6 +1,18 @@
 //! PI controller of the orthosis knee (SPEC §7): C(s) = k_p + k_i / s on e = θ_ref − θ_k,
 //! with an optional symmetric voltage limit and conditional-integration anti-windup.
 
+/// The PI controller on its own (the KneeController FMU), as its documentation states it.
+pub const EQUATIONS: &str = "\
+error            e = knee.angle_ref - knee.angle
+command          u = k_p e + k_i z + d              (d = motor.voltage_disturbance)
+output           motor.voltage = u, or clamp(u, -V_max, V_max) with motor.use_voltage_limit
+                 (direct feed-through of the inputs at a communication point)
+integrator       z' = e while |u| < V_max (or without limit), z' = 0 while saturated
+                 (clamping anti-windup); z(t0) = controller.integral_start
+step             the inputs are held over [t, t+h]: z(t+h) = z(t) + e h, stopped exactly
+                 where u reaches the limit
+";
+
 use serde::{Deserialize, Serialize};
 
 /// Gains and limit of the PI controller.
@@ -54,6 +66,30 @@ impl PiController {
             Some(limit) => command.clamp(-limit, limit),
             None => command,
         }
+    }
+
+    /// The integrator z = ∫e dt after h with the error e and disturbance d held, exactly
+    /// (clamping anti-windup: ż = e while the command lies inside the limit, ż = 0 while it
+    /// is beyond it). With held inputs u(t) = k_p e + k_i (z + e t) + d is linear in t, so
+    /// z stops where u reaches the limit.
+    pub fn advance_integral(&self, integral: f64, error: f64, disturbance: f64, h: f64) -> f64 {
+        let next = integral + error * h;
+        let Some(limit) = self.voltage_limit else {
+            return next;
+        };
+        match self.saturation(self.command(error, integral, disturbance)) {
+            Saturation::Linear => {}
+            // Beyond the limit and moving further out: frozen. Moving back in: the
+            // conditional integration of the knee loop freezes it too (ż = 0 while saturated).
+            _ => return integral,
+        }
+        let bound = match self.saturation(self.command(error, next, disturbance)) {
+            Saturation::Linear => return next,
+            Saturation::High => limit,
+            Saturation::Low => -limit,
+        };
+        // k_i > 0 here: with k_i = 0 the command does not depend on z.
+        (bound - self.kp * error - disturbance) / self.ki
     }
 
     pub fn validate(&self) -> Result<(), String> {

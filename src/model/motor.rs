@@ -2,6 +2,17 @@
 //!
 //! In the time domain: θ̇ = ω, τ ω̇ + ω = K V. K in rad/(V·s), τ in s.
 
+/// The knee motor on its own (the KneeMotor FMU), as its documentation states it.
+pub const EQUATIONS: &str = "\
+motor          P(s) = theta/V = K / (s (tau s + 1)):  theta' = omega,  tau omega' + omega = K V
+step (V held)  E = exp(-h/tau)
+               omega(t+h) = K V + (omega(t) - K V) E
+               theta(t+h) = theta(t) + K V h + (omega(t) - K V) tau (1 - E)
+outputs        knee.angle = theta, knee.velocity = omega,
+               knee.acceleration = (K V - omega)/tau   (direct feed-through of motor.voltage)
+start          theta(t0) = knee.angle_start, omega(t0) = knee.velocity_start
+";
+
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the first-order-lag-plus-integrator motor.
@@ -27,6 +38,19 @@ impl Motor {
     /// ω̇ = (K V − ω) / τ.
     pub fn acceleration(&self, velocity: f64, voltage: f64) -> f64 {
         (self.gain * voltage - velocity) / self.time_constant
+    }
+
+    /// Exact solution over h with the voltage V held: with E = e^(−h/τ),
+    /// ω(h) = K V + (ω₀ − K V) E and θ(h) = θ₀ + K V h + (ω₀ − K V) τ (1 − E)
+    /// (1 − E and the difference are taken with `expm1` so a short step loses no digits).
+    pub fn step_exact(&self, angle: f64, velocity: f64, voltage: f64, h: f64) -> (f64, f64) {
+        let w_inf = self.gain * voltage;
+        let one_minus_e = -(-h / self.time_constant).exp_m1();
+        let dw = velocity - w_inf;
+        (
+            angle + w_inf * h + dw * self.time_constant * one_minus_e,
+            velocity - dw * one_minus_e,
+        )
     }
 
     pub fn validate(&self) -> Result<(), String> {
