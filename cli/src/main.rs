@@ -353,6 +353,7 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
             "cost_tracking": r.cost_tracking,
             "mise": r.mise,
             "simulations": r.simulations,
+            "evaluations": r.evaluations,
             "grid_simulations": r.grid_simulations,
             "infeasible": r.infeasible,
         });
@@ -368,8 +369,9 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
             r.cost, r.cost_muscle, r.cost_tracking, r.mise
         );
         println!(
-            "{} simulations ({} grid {}×{}, {} local; {} discarded by the FMU as infeasible)",
+            "{} simulations for {} evaluations of J ({} grid {}×{}, {} local; {} evaluations discarded by the FMU as infeasible)",
             r.simulations,
+            r.evaluations,
             r.grid_simulations,
             opts.grid.0,
             opts.grid.1,

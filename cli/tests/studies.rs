@@ -8,8 +8,8 @@ mod shared;
 use std::process::{Command, Output};
 
 use kafo::study::{
-    self, CycleRunner, FinalTimeOptions, FinalTimeResult, StudyPatient, TuneOptions,
-    NOMINAL_DURATION,
+    self, CycleRunner, EvaluationCache, FinalTimeOptions, FinalTimeResult, StudyPatient,
+    TuneOptions, NOMINAL_DURATION,
 };
 use kafo_fmu::model::patient::PRESETS;
 use kafo_master::Fmu;
@@ -25,6 +25,88 @@ fn cost(fmu: &Fmu, patient: &StudyPatient, kp: f64, ki: f64) -> f64 {
         .run(kp, ki, NOMINAL_DURATION)
         .unwrap()
         .cost
+}
+
+/// J from one cached, β-free evaluation equals J of a direct simulation with that β to
+/// round-off (measured: at most 0.89 ε relative, ε = f64::EPSILON; the bound is 4 ε), and the cache is
+/// keyed by what changes the trajectory (not β, but body mass).
+#[test]
+fn cached_cost_equals_direct_simulation_for_every_beta() {
+    let fmu = fmu();
+    let cache = EvaluationCache::new();
+    let mut worst = 0.0f64;
+    for (kp, ki) in [(15.0, 20.0), (1.0, 6.0), (100.0, 0.0)] {
+        for beta in [0.0, 0.1, 0.5, 0.9, 1.0] {
+            let patient = StudyPatient::ais_c(beta);
+            let runner = CycleRunner::new(&fmu, &patient, true).unwrap();
+            let direct = runner.run(kp, ki, NOMINAL_DURATION).unwrap();
+            let (e, _) = runner.evaluate(kp, ki, NOMINAL_DURATION, &cache).unwrap();
+            let cached = e.metrics(beta);
+            assert_eq!(cached.mise, direct.mise);
+            for (a, b) in [
+                (cached.cost, direct.cost),
+                (cached.cost_muscle, direct.cost_muscle),
+                (cached.cost_tracking, direct.cost_tracking),
+            ] {
+                let rel = (a - b).abs() / (f64::EPSILON * b.abs().max(f64::MIN_POSITIVE));
+                worst = worst.max(rel);
+                assert!(rel <= 4.0, "kp {kp} ki {ki} beta {beta}: {a} vs {b}");
+            }
+        }
+    }
+    eprintln!("cached vs direct J: at most {worst} ulp (relative to f64::EPSILON)");
+    // One simulation per gain pair, whatever β.
+    assert_eq!((cache.misses(), cache.hits()), (3, 12));
+    // Body mass changes the trajectory's muscle term: a new entry.
+    let heavier = StudyPatient {
+        body_mass: 80.0,
+        ..StudyPatient::ais_c(0.5)
+    };
+    let (e, simulated) = CycleRunner::new(&fmu, &heavier, true)
+        .unwrap()
+        .evaluate(15.0, 20.0, NOMINAL_DURATION, &cache)
+        .unwrap();
+    assert!(simulated);
+    let (light, _) = CycleRunner::new(&fmu, &StudyPatient::ais_c(0.5), true)
+        .unwrap()
+        .evaluate(15.0, 20.0, NOMINAL_DURATION, &cache)
+        .unwrap();
+    assert_ne!(e.muscle, light.muscle);
+}
+
+/// The knee loop does not depend on the human model: MISE is the same bit for bit with
+/// `human.enabled` on and off (what lets the final-time search run without it).
+#[test]
+fn mise_is_bit_identical_without_the_human_model() {
+    let fmu = fmu();
+    let patient = StudyPatient::ais_c(0.5);
+    let on = CycleRunner::new(&fmu, &patient, true).unwrap();
+    let off = CycleRunner::new(&fmu, &patient, true)
+        .unwrap()
+        .with_human(false);
+    let off_ref_start = CycleRunner::new(&fmu, &patient, false)
+        .unwrap()
+        .with_human(false);
+    let on_ref_start = CycleRunner::new(&fmu, &patient, false).unwrap();
+    for (kp, ki, t) in [
+        (15.0, 20.0, NOMINAL_DURATION),
+        (40.0, 45.0, 0.2974),
+        (1.0, 6.0, 2.5),
+        (100.0, 0.0, 0.1562),
+    ] {
+        let a = on.run(kp, ki, t).unwrap();
+        let b = off.run(kp, ki, t).unwrap();
+        assert_eq!(a.mise.to_bits(), b.mise.to_bits(), "kp {kp} ki {ki} t {t}");
+        assert_eq!(a.cost_tracking.to_bits(), b.cost_tracking.to_bits());
+        assert_eq!(b.cost_muscle, 0.0);
+        let a = on_ref_start.run(kp, ki, t).unwrap();
+        let b = off_ref_start.run(kp, ki, t).unwrap();
+        assert_eq!(
+            a.mise.to_bits(),
+            b.mise.to_bits(),
+            "reference start, kp {kp} ki {ki} t {t}"
+        );
+    }
 }
 
 #[test]

@@ -28,10 +28,15 @@
 //! (1/6) near 5.1 s. Each simulation is one cycle from t = 0 to t_f, communication step
 //! t_f / round(t_f / 1 ms). `periodic_start` (default true, as for tuning) starts the loop on
 //! its periodic orbit, so MISE is that of steady walking at that cadence.
+//!
+//! MISE depends on the knee loop only, which does not depend on the human model (it reads the
+//! loop's state and never feeds back: src/model/kafo.rs, `piece`), so the simulations run
+//! with `human.enabled = false`: the same MISE bit for bit (cli/tests/studies.rs), about 14×
+//! cheaper per step, and no step is discarded for an infeasible load sharing.
 
 use rayon::prelude::*;
 
-use super::{CycleRunner, Fmu, StudyError, StudyPatient, StudyResult};
+use super::{CycleRunner, EvaluationCache, Fmu, StudyError, StudyPatient, StudyResult};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct FinalTimeOptions {
@@ -114,9 +119,23 @@ pub fn final_time(
     ki: f64,
     opts: &FinalTimeOptions,
 ) -> StudyResult<FinalTimeResult> {
+    final_time_with_cache(fmu, patient, kp, ki, opts, &EvaluationCache::new())
+}
+
+/// [`final_time`] with the MISE evaluations taken from and added to `cache` (searches of the
+/// same gains for patients that differ only in β share them).
+pub fn final_time_with_cache(
+    fmu: &Fmu,
+    patient: &StudyPatient,
+    kp: f64,
+    ki: f64,
+    opts: &FinalTimeOptions,
+    cache: &EvaluationCache,
+) -> StudyResult<FinalTimeResult> {
     opts.validate()?;
-    let runner = CycleRunner::new(fmu, patient, opts.periodic_start)?;
-    let mise = |t: f64| runner.run(kp, ki, t).map(|m| m.mise);
+    // Only MISE is needed, and the knee loop does not depend on the human model.
+    let runner = CycleRunner::new(fmu, patient, opts.periodic_start)?.with_human(false);
+    let mise = |t: f64| runner.evaluate(kp, ki, t, cache).map(|(e, _)| e.mise);
     let passes = |m: f64| m < opts.threshold; // NaN fails
     let (t0, t1) = opts.range;
     let n = opts.grid_points;

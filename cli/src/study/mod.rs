@@ -20,9 +20,9 @@ use kafo_fmu::model::kafo::AIS_C_WEAKNESS;
 use kafo_fmu::model::patient::Patient;
 use kafo_master::{Fmu, MasterError};
 
-pub use final_time::{final_time, FinalTimeOptions, FinalTimeResult};
+pub use final_time::{final_time, final_time_with_cache, FinalTimeOptions, FinalTimeResult};
 pub use patient_file::{load_patient_file, parse_patient_json};
-pub use tune::{tune, TuneOptions, TuneResult};
+pub use tune::{tune, tune_with_cache, TuneOptions, TuneResult};
 
 /// The nominal cycle duration: Winter's stride, toe-off to toe-off [s].
 pub const NOMINAL_DURATION: f64 = 0.987;
@@ -157,21 +157,137 @@ pub struct CycleMetrics {
     pub mise: f64,
 }
 
+/// The β-free result of one simulated cycle: what J, its two terms and MISE are made of.
+///
+/// The trajectory of a cycle does not depend on β (β only weighs the two integrals the FMU
+/// accumulates: src/model/kafo.rs, `refresh_outputs`), so one evaluation serves every β:
+/// J(β) = β·`muscle` + (1 − β)·`tracking` ([`CycleEvaluation::metrics`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CycleEvaluation {
+    pub kp: f64,
+    pub ki: f64,
+    pub duration: f64,
+    /// ∫ (P_m/P_ref)² dt [s] (unweighted; 0 with the human model off).
+    pub muscle: f64,
+    /// ∫ (e/e_ref)² dt [s] (unweighted).
+    pub tracking: f64,
+    /// MISE over the cycle [rad²].
+    pub mise: f64,
+    /// The FMU discarded a step (load sharing infeasible): J = +∞ for every β.
+    pub discarded: bool,
+}
+
+impl CycleEvaluation {
+    /// The metrics with weight β; a discarded cycle gives J = +∞ and NaN terms.
+    pub fn metrics(&self, beta: f64) -> CycleMetrics {
+        if self.discarded {
+            return CycleMetrics {
+                kp: self.kp,
+                ki: self.ki,
+                duration: self.duration,
+                cost: f64::INFINITY,
+                cost_muscle: f64::NAN,
+                cost_tracking: f64::NAN,
+                mise: f64::NAN,
+            };
+        }
+        let cost_muscle = beta * self.muscle;
+        let cost_tracking = (1.0 - beta) * self.tracking;
+        CycleMetrics {
+            kp: self.kp,
+            ki: self.ki,
+            duration: self.duration,
+            cost: cost_tracking + cost_muscle,
+            cost_muscle,
+            cost_tracking,
+            mise: self.mise,
+        }
+    }
+}
+
+/// Everything a cycle's trajectory depends on: the FMU (GUID and the loaded library), the
+/// patient without β, the start, whether the human model is coupled in, duration and gains
+/// (reals by their bit patterns).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+struct TrajectoryKey {
+    guid: String,
+    library: std::path::PathBuf,
+    weakness: [u64; 8],
+    body_mass: u64,
+    orthosis_max_torque: [u64; 3],
+    periodic_start: bool,
+    human: bool,
+    duration: u64,
+    kp: u64,
+    ki: u64,
+}
+
+/// Evaluations of cycles shared between studies of one run (the three presets' tunings,
+/// which differ only in β; the final-time searches; a β sweep), keyed by everything the
+/// trajectory depends on. Thread-safe; two threads asking for the same new cycle at once
+/// may both simulate it (counted).
+#[derive(Debug, Default)]
+pub struct EvaluationCache {
+    map: std::sync::Mutex<std::collections::HashMap<TrajectoryKey, CycleEvaluation>>,
+    hits: AtomicUsize,
+    misses: AtomicUsize,
+}
+
+impl EvaluationCache {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Evaluations answered from the cache so far.
+    pub fn hits(&self) -> usize {
+        self.hits.load(Ordering::Relaxed)
+    }
+
+    /// Evaluations simulated so far.
+    pub fn misses(&self) -> usize {
+        self.misses.load(Ordering::Relaxed)
+    }
+
+    /// Distinct cycles stored.
+    pub fn len(&self) -> usize {
+        self.map.lock().map(|m| m.len()).unwrap_or(0)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// The β used when simulating for the cache: 0.5, so that the unweighted integrals are
+/// exactly twice the FMU's two terms (scaling by 2 is exact in binary floating point).
+const EVALUATION_BETA: f64 = 0.5;
+
 /// Runs single cycles of one patient on one FMU and counts them (thread-safe).
 pub struct CycleRunner<'a> {
     fmu: &'a Fmu,
+    patient: StudyPatient,
     parameters: Vec<(u32, f64)>,
+    vr_beta: u32,
     vr_kp: u32,
     vr_ki: u32,
     vr_duration: u32,
     vr_periodic: u32,
+    vr_human: u32,
+    vr_p_ref: u32,
     periodic_start: bool,
-    vr_metrics: [u32; 4],
+    human: bool,
+    vr_metrics: [u32; 5],
     simulations: AtomicUsize,
+    /// P_ref the FMU computed at initialization, per cycle duration (bits): it depends on
+    /// the patient and t_f only, not on the gains, so [`CycleRunner::evaluate`] passes it as
+    /// `cost.p_ref` after the first simulation instead of letting every initialization run
+    /// the reference cycle again (the same value, so the same results bit for bit).
+    p_ref: std::sync::Mutex<std::collections::HashMap<u64, f64>>,
 }
 
 impl<'a> CycleRunner<'a> {
-    /// Resolves the variables once; fails if the FMU is not a KafoOrthosis FMU.
+    /// Resolves the variables once; fails if the FMU is not a KafoOrthosis FMU. The human
+    /// model is on (see [`CycleRunner::with_human`]).
     pub fn new(fmu: &'a Fmu, patient: &StudyPatient, periodic_start: bool) -> StudyResult<Self> {
         patient.validate().map_err(StudyError::Invalid)?;
         let md = fmu.model_description();
@@ -183,20 +299,35 @@ impl<'a> CycleRunner<'a> {
             .collect::<Result<Vec<_>, MasterError>>()?;
         Ok(CycleRunner {
             fmu,
+            patient: patient.clone(),
             parameters,
+            vr_beta: vr("cost.beta")?,
             vr_kp: vr("controller.kp")?,
             vr_ki: vr("controller.ki")?,
             vr_duration: vr("gait.duration")?,
             vr_periodic: vr("controller.periodic_start")?,
+            vr_human: vr("human.enabled")?,
+            vr_p_ref: vr("cost.p_ref")?,
             periodic_start,
+            human: true,
             vr_metrics: [
                 vr("metrics.cost")?,
                 vr("metrics.cost_muscle")?,
                 vr("metrics.cost_tracking")?,
                 vr("metrics.mise")?,
+                vr("cost.p_ref_used")?,
             ],
             simulations: AtomicUsize::new(0),
+            p_ref: Default::default(),
         })
+    }
+
+    /// Sets `human.enabled` of the simulations. The knee loop does not depend on the human
+    /// model (it only reads the loop's state), so MISE is the same bit for bit without it
+    /// (cli/tests/studies.rs), the muscle term is 0, and no step is discarded.
+    pub fn with_human(mut self, human: bool) -> Self {
+        self.human = human;
+        self
     }
 
     /// Simulations run so far.
@@ -204,9 +335,96 @@ impl<'a> CycleRunner<'a> {
         self.simulations.load(Ordering::Relaxed)
     }
 
-    /// One cycle of duration `duration` (= stop time) with gains (kp, ki), from t = 0 in
-    /// steps of duration / round(duration / 1 ms).
+    /// One cycle of duration `duration` (= stop time) with gains (kp, ki) and the patient's
+    /// β, from t = 0 in steps of duration / round(duration / 1 ms).
     pub fn run(&self, kp: f64, ki: f64, duration: f64) -> StudyResult<CycleMetrics> {
+        let m = self.simulate(kp, ki, duration, self.patient.beta, None)?;
+        Ok(CycleMetrics {
+            kp,
+            ki,
+            duration,
+            cost: m[0],
+            cost_muscle: m[1],
+            cost_tracking: m[2],
+            mise: m[3],
+        })
+    }
+
+    /// The β-free evaluation of one cycle, from `cache` if it holds it, else simulated (with
+    /// β = 0.5, the integrals recovered exactly) and stored. A discarded step gives a
+    /// discarded evaluation (cached too). Returns whether it was simulated.
+    pub fn evaluate(
+        &self,
+        kp: f64,
+        ki: f64,
+        duration: f64,
+        cache: &EvaluationCache,
+    ) -> StudyResult<(CycleEvaluation, bool)> {
+        let p = &self.patient;
+        let key = TrajectoryKey {
+            guid: self.fmu.model_description().guid.clone(),
+            library: self.fmu.library_path().to_path_buf(),
+            weakness: p.weakness.map(f64::to_bits),
+            body_mass: p.body_mass.to_bits(),
+            orthosis_max_torque: p.orthosis_max_torque.map(f64::to_bits),
+            periodic_start: self.periodic_start,
+            human: self.human,
+            duration: duration.to_bits(),
+            kp: kp.to_bits(),
+            ki: ki.to_bits(),
+        };
+        if let Some(e) = cache.map.lock().ok().and_then(|m| m.get(&key).copied()) {
+            cache.hits.fetch_add(1, Ordering::Relaxed);
+            return Ok((e, false));
+        }
+        cache.misses.fetch_add(1, Ordering::Relaxed);
+        let known_p_ref = self
+            .p_ref
+            .lock()
+            .ok()
+            .and_then(|m| m.get(&duration.to_bits()).copied());
+        let e = match self.simulate(kp, ki, duration, EVALUATION_BETA, known_p_ref) {
+            Ok(m) => CycleEvaluation {
+                kp,
+                ki,
+                duration,
+                muscle: 2.0 * m[1],
+                tracking: 2.0 * m[2],
+                mise: m[3],
+                discarded: false,
+            },
+            // The FMU discards a step when the load sharing has no solution (the QP is
+            // infeasible at these kinematics).
+            Err(StudyError::Master(e)) if e.status() == Some(kafo_master::types::fmi2Discard) => {
+                CycleEvaluation {
+                    kp,
+                    ki,
+                    duration,
+                    muscle: f64::NAN,
+                    tracking: f64::NAN,
+                    mise: f64::NAN,
+                    discarded: true,
+                }
+            }
+            Err(e) => return Err(e),
+        };
+        if let Ok(mut m) = cache.map.lock() {
+            m.insert(key, e);
+        }
+        Ok((e, true))
+    }
+
+    /// Simulates one cycle with weight `beta` (and `cost.p_ref` = `p_ref` if given, else
+    /// automatic); returns metrics.cost, .cost_muscle, .cost_tracking, .mise at the end and
+    /// cost.p_ref_used.
+    fn simulate(
+        &self,
+        kp: f64,
+        ki: f64,
+        duration: f64,
+        beta: f64,
+        p_ref: Option<f64>,
+    ) -> StudyResult<[f64; 5]> {
         if !(kp.is_finite() && kp >= 0.0 && ki.is_finite() && ki >= 0.0) {
             return Err(StudyError::Invalid(format!(
                 "gains must be finite and ≥ 0, got kp = {kp}, ki = {ki}"
@@ -228,26 +446,31 @@ impl<'a> CycleRunner<'a> {
         let (vrs, values): (Vec<u32>, Vec<f64>) = self.parameters.iter().copied().unzip();
         inst.set_real(&vrs, &values)?;
         inst.set_real(
-            &[self.vr_kp, self.vr_ki, self.vr_duration],
-            &[kp, ki, duration],
+            &[self.vr_beta, self.vr_kp, self.vr_ki, self.vr_duration],
+            &[beta, kp, ki, duration],
         )?;
-        inst.set_boolean(&[self.vr_periodic], &[self.periodic_start])?;
+        if let Some(p) = p_ref {
+            inst.set_real(&[self.vr_p_ref], &[p])?;
+        }
+        inst.set_boolean(
+            &[self.vr_periodic, self.vr_human],
+            &[self.periodic_start, self.human],
+        )?;
         inst.exit_initialization_mode()?;
+        if p_ref.is_none() && self.human {
+            let mut p = [0.0];
+            inst.get_real(&[self.vr_metrics[4]], &mut p)?;
+            if let Ok(mut m) = self.p_ref.lock() {
+                m.entry(duration.to_bits()).or_insert(p[0]);
+            }
+        }
         for k in 0..n as u64 {
             inst.do_step(k as f64 * h, h, true)?;
         }
-        let mut m = [0.0; 4];
+        let mut m = [0.0; 5];
         inst.get_real(&self.vr_metrics, &mut m)?;
         inst.terminate()?;
         inst.free();
-        Ok(CycleMetrics {
-            kp,
-            ki,
-            duration,
-            cost: m[0],
-            cost_muscle: m[1],
-            cost_tracking: m[2],
-            mise: m[3],
-        })
+        Ok(m)
     }
 }

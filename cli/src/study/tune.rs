@@ -17,6 +17,14 @@
 //! is the best point found overall (grid or local), ties broken by evaluation order, so the
 //! result is deterministic.
 //!
+//! Evaluations are β-free ([`super::CycleEvaluation`]: the trajectory does not depend on β,
+//! J(β) = β·∫(P_m/P_ref)² + (1 − β)·∫(e/e_ref)²) and go through an [`EvaluationCache`]
+//! keyed by everything else the trajectory depends on, so a point the search visits twice
+//! (Nelder–Mead trial points clamped onto the box) is simulated once, and
+//! [`tune_with_cache`] shares the simulations between tunings that differ only in β (the
+//! main job's three presets; a β sweep). P_ref is computed by the FMU at the first
+//! simulation and then passed as `cost.p_ref` (it does not depend on the gains).
+//!
 //! `periodic_start` (default true) sets `controller.periodic_start`: the loop starts on its
 //! periodic orbit, as a patient already walking. The default start (on the reference with the
 //! integrator at 0) has a transient whose tracking error would dominate J and favour gains
@@ -26,9 +34,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-use kafo_master::types::fmi2Discard;
-
-use super::{CycleMetrics, CycleRunner, Fmu, StudyError, StudyPatient, StudyResult};
+use super::{
+    CycleMetrics, CycleRunner, EvaluationCache, Fmu, StudyError, StudyPatient, StudyResult,
+};
 
 /// Regularization c of the k_i axis [V/(rad·s)].
 const KI_SCALE: f64 = 1.0;
@@ -78,10 +86,13 @@ pub struct TuneResult {
     pub cost_tracking: f64,
     /// MISE at the tuned gains [rad²].
     pub mise: f64,
-    /// Simulations in total, and of the grid alone.
+    /// FMU simulations this tuning ran, in total and for the grid alone (evaluations the
+    /// cache could not answer).
     pub simulations: usize,
     pub grid_simulations: usize,
-    /// Simulations the FMU discarded (load sharing infeasible); they count as J = +∞.
+    /// Evaluations of J the search made (grid and local, cache hits included).
+    pub evaluations: usize,
+    /// Evaluations the FMU discarded (load sharing infeasible); they count as J = +∞.
     pub infeasible: usize,
     /// Every grid point, in row-major order (k_p outer).
     pub grid: Vec<CycleMetrics>,
@@ -155,30 +166,31 @@ fn score(m: &CycleMetrics) -> f64 {
     }
 }
 
-/// Minimizes J over the box as the module documentation describes.
+/// Minimizes J over the box as the module documentation describes, with a cache of its own.
 pub fn tune(fmu: &Fmu, patient: &StudyPatient, opts: &TuneOptions) -> StudyResult<TuneResult> {
+    tune_with_cache(fmu, patient, opts, &EvaluationCache::new())
+}
+
+/// [`tune`] with the cycle evaluations taken from and added to `cache`: tunings of patients
+/// that differ only in β (the three presets; a β sweep) simulate each (k_p, k_i) once.
+pub fn tune_with_cache(
+    fmu: &Fmu,
+    patient: &StudyPatient,
+    opts: &TuneOptions,
+    cache: &EvaluationCache,
+) -> StudyResult<TuneResult> {
     opts.validate()?;
     let runner = CycleRunner::new(fmu, patient, opts.periodic_start)?;
     let infeasible = AtomicUsize::new(0);
+    let evaluations = AtomicUsize::new(0);
     let eval = |u: [f64; 2]| {
         let (kp, ki) = opts.gains(u);
-        match runner.run(kp, ki, opts.duration) {
-            // The FMU discards a step when the load sharing has no solution (the QP is
-            // infeasible at these kinematics): such gains rank last.
-            Err(StudyError::Master(e)) if e.status() == Some(fmi2Discard) => {
-                infeasible.fetch_add(1, Ordering::Relaxed);
-                Ok(CycleMetrics {
-                    kp,
-                    ki,
-                    duration: opts.duration,
-                    cost: f64::INFINITY,
-                    cost_muscle: f64::NAN,
-                    cost_tracking: f64::NAN,
-                    mise: f64::NAN,
-                })
-            }
-            r => r,
+        evaluations.fetch_add(1, Ordering::Relaxed);
+        let (e, _) = runner.evaluate(kp, ki, opts.duration, cache)?;
+        if e.discarded {
+            infeasible.fetch_add(1, Ordering::Relaxed);
         }
+        Ok(e.metrics(patient.beta))
     };
 
     // Global: the grid.
@@ -228,6 +240,7 @@ pub fn tune(fmu: &Fmu, patient: &StudyPatient, opts: &TuneOptions) -> StudyResul
         cost_tracking: best.cost_tracking,
         mise: best.mise,
         simulations: runner.simulations(),
+        evaluations: evaluations.load(Ordering::Relaxed),
         grid_simulations,
         infeasible: infeasible.load(Ordering::Relaxed),
         grid,

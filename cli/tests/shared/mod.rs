@@ -107,7 +107,7 @@ fn to_json(t: &TuneResult) -> Value {
     };
     json!({
         "tuned": metrics_to_json(&m),
-        "counts": [t.simulations, t.grid_simulations, t.infeasible],
+        "counts": [t.simulations, t.grid_simulations, t.infeasible, t.evaluations],
         "grid": t.grid.iter().map(metrics_to_json).collect::<Vec<_>>(),
     })
 }
@@ -119,7 +119,7 @@ fn from_json(v: &Value) -> Option<TuneResult> {
         .iter()
         .map(|c| c.as_u64().map(|c| c as usize))
         .collect::<Option<_>>()?;
-    let [simulations, grid_simulations, infeasible] = counts[..] else {
+    let [simulations, grid_simulations, infeasible, evaluations] = counts[..] else {
         return None;
     };
     Some(TuneResult {
@@ -131,6 +131,7 @@ fn from_json(v: &Value) -> Option<TuneResult> {
         mise: m.mise,
         simulations,
         grid_simulations,
+        evaluations,
         infeasible,
         grid: v["grid"]
             .as_array()?

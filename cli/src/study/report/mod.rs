@@ -26,8 +26,8 @@ use kafo_master::{self as master, Fmu, SimulationOptions, SimulationResult, Valu
 
 use super::svg_plot::{Plot, Series, PALETTE};
 use super::{
-    final_time, tune, FinalTimeOptions, FinalTimeResult, StudyError, StudyPatient, StudyResult,
-    TuneOptions, TuneResult, NOMINAL_DURATION, TARGET_STEP,
+    final_time_with_cache, tune_with_cache, EvaluationCache, FinalTimeOptions, FinalTimeResult,
+    StudyError, StudyPatient, StudyResult, TuneOptions, TuneResult, NOMINAL_DURATION, TARGET_STEP,
 };
 
 pub mod png;
@@ -202,15 +202,17 @@ fn gain_run(
     kp: f64,
     ki: f64,
     opts: &ReportOptions,
+    cache: &EvaluationCache,
 ) -> StudyResult<GainRun> {
     let nominal = record_cycle(fmu, patient, kp, ki, opts.tune.duration)?;
     let nominal_summary = summarize(&nominal, kp, ki)?;
-    let (final_time, final_time_error) = match final_time(fmu, patient, kp, ki, &opts.final_time) {
-        Ok(r) => (Some(r), None),
-        // No final time in the range is a result of the study, not a failure of the report.
-        Err(StudyError::Invalid(m)) => (None, Some(m)),
-        Err(e) => return Err(e),
-    };
+    let (final_time, final_time_error) =
+        match final_time_with_cache(fmu, patient, kp, ki, &opts.final_time, cache) {
+            Ok(r) => (Some(r), None),
+            // No final time in the range is a result of the study, not a failure of the report.
+            Err(StudyError::Invalid(m)) => (None, Some(m)),
+            Err(e) => return Err(e),
+        };
     let at_final_time = match &final_time {
         Some(f) => Some(record_cycle(fmu, patient, kp, ki, f.final_time)?),
         None => None,
@@ -225,15 +227,17 @@ fn gain_run(
 }
 
 /// Runs the studies for `presets` (their Table 1 gains and the tuned ones), reporting
-/// progress through `progress(done, total, message)`.
+/// progress through `progress(done, total, message)`. One [`EvaluationCache`] serves every
+/// tuning and final-time search of the run (the presets differ only in β).
 pub fn run(
     fmu: &Fmu,
     presets: &[Patient],
     opts: &ReportOptions,
     progress: &mut dyn FnMut(usize, usize, &str),
 ) -> StudyResult<Report> {
-    run_with_tunings(fmu, presets, opts, progress, &mut |p| {
-        tune(fmu, p, &opts.tune)
+    let cache = EvaluationCache::new();
+    run_with_cache(fmu, presets, opts, progress, &cache, &mut |p| {
+        tune_with_cache(fmu, p, &opts.tune, &cache)
     })
 }
 
@@ -244,6 +248,25 @@ pub fn run_with_tunings(
     presets: &[Patient],
     opts: &ReportOptions,
     progress: &mut dyn FnMut(usize, usize, &str),
+    tuning: &mut dyn FnMut(&StudyPatient) -> StudyResult<TuneResult>,
+) -> StudyResult<Report> {
+    run_with_cache(
+        fmu,
+        presets,
+        opts,
+        progress,
+        &EvaluationCache::new(),
+        tuning,
+    )
+}
+
+/// [`run_with_tunings`] with the final-time searches' evaluations in `cache`.
+fn run_with_cache(
+    fmu: &Fmu,
+    presets: &[Patient],
+    opts: &ReportOptions,
+    progress: &mut dyn FnMut(usize, usize, &str),
+    cache: &EvaluationCache,
     tuning: &mut dyn FnMut(&StudyPatient) -> StudyResult<TuneResult>,
 ) -> StudyResult<Report> {
     let total = 3 * presets.len();
@@ -258,19 +281,34 @@ pub fn run_with_tunings(
             done,
             total,
             &format!(
-                "{}: tuned k_p = {:.3}, k_i = {:.3} ({} simulations); final time at Table 1 gains",
-                p.disability, tuned.kp, tuned.ki, tuned.simulations
+                "{}: tuned k_p = {:.3}, k_i = {:.3} ({} evaluations, {} simulated); final time at Table 1 gains",
+                p.disability, tuned.kp, tuned.ki, tuned.evaluations, tuned.simulations
             ),
         );
-        let table1_run = gain_run(fmu, &patient, p.kp, p.ki, opts)?;
+        let table1_run = gain_run(fmu, &patient, p.kp, p.ki, opts, cache)?;
         done += 1;
         progress(
             done,
             total,
-            &format!("{}: final time at tuned gains", p.disability),
+            &format!(
+                "{}: final time at Table 1 gains ({}); final time at tuned gains",
+                p.disability,
+                final_time_count(&table1_run)
+            ),
         );
-        let tuned_run = gain_run(fmu, &patient, tuned.kp, tuned.ki, opts)?;
+        let tuned_run = gain_run(fmu, &patient, tuned.kp, tuned.ki, opts, cache)?;
         done += 1;
+        if done < total {
+            progress(
+                done,
+                total,
+                &format!(
+                    "{}: final time at tuned gains ({})",
+                    p.disability,
+                    final_time_count(&tuned_run)
+                ),
+            );
+        }
         patients.push(PatientReport {
             id: p.name.to_string(),
             label: p.disability.to_string(),
@@ -287,6 +325,14 @@ pub fn run_with_tunings(
         patients,
         options: opts.clone(),
     })
+}
+
+/// "N simulations" of a gain run's final-time search (for the progress messages).
+fn final_time_count(g: &GainRun) -> String {
+    match &g.final_time {
+        Some(f) => format!("{} simulations", f.simulations),
+        None => "no final time".to_string(),
+    }
 }
 
 fn fmt_tf(g: &GainRun) -> String {
