@@ -17,9 +17,12 @@
 //!    rayon pool's size, and stop at the first duration with MISE ≥ threshold. If the longest
 //!    duration already fails there is no final time in the range (error); if none fails the
 //!    result is t_min, flagged `at_range_start`.
-//! 2. Refine the bracket (failing grid point, next longer passing one) by k-section (k =
-//!    threads + 1; bisection with one thread), keeping the same rule inside the bracket, until
-//!    it is at most `tolerance` (default 1e-4 s) wide. The result is the bracket's upper end, so
+//! 2. Refine the bracket (failing grid point, next longer passing one), keeping the same rule
+//!    inside the bracket, until it is at most `tolerance` (default 1e-4 s) wide. Rounds
+//!    alternate between two points 0.9·tolerance apart around the linear interpolation of
+//!    MISE to the threshold (MISE is smooth near the crossing, so one round usually closes
+//!    the bracket) and a k-section (k = threads + 1; bisection with one thread), which bounds
+//!    the number of rounds as before. The result is the bracket's upper end, so
 //!    MISE(final_time) < threshold and MISE(lower) ≥ threshold with final_time − lower ≤
 //!    tolerance.
 //!
@@ -111,6 +114,29 @@ impl FinalTimeOptions {
     }
 }
 
+/// Points strictly inside (lo, hi), ascending: t ± 0.45·tolerance around the duration t where
+/// the line through (lo, MISE(lo)) and (hi, MISE(hi)) crosses the threshold. None if the
+/// values do not bracket it.
+fn interpolate(
+    lo: f64,
+    lo_m: f64,
+    hi: f64,
+    hi_m: f64,
+    opts: &FinalTimeOptions,
+) -> Option<Vec<f64>> {
+    if !(lo_m.is_finite() && hi_m.is_finite() && lo_m > hi_m) {
+        return None;
+    }
+    let w = ((lo_m - opts.threshold) / (lo_m - hi_m)).clamp(0.0, 1.0);
+    let t = lo + w * (hi - lo);
+    let half = 0.45 * opts.tolerance;
+    let ts: Vec<f64> = [t - half, t + half]
+        .into_iter()
+        .filter(|&x| x > lo && x < hi)
+        .collect();
+    (!ts.is_empty()).then_some(ts)
+}
+
 /// The final time of gains (kp, ki) for `patient`, as the module documentation defines it.
 pub fn final_time(
     fmu: &Fmu,
@@ -186,11 +212,21 @@ pub fn final_time_with_cache(
     // Bracket: (lo fails, hi passes, and everything scanned above hi passes).
     let (mut lo, mut lo_m) = scan[fail];
     let (mut hi, mut hi_m) = scan[fail - 1];
+    let mut guided = true;
     while hi - lo > opts.tolerance {
-        let k = batch + 1;
-        let ts: Vec<f64> = (1..k)
-            .map(|i| lo + (hi - lo) * i as f64 / k as f64)
-            .collect();
+        // Alternately: two points a tolerance apart around the linear interpolation of MISE
+        // to the threshold (MISE is smooth there, so this usually closes the bracket in one
+        // round), and a k-section (which bounds the number of rounds).
+        let ts: Vec<f64> = match guided.then(|| interpolate(lo, lo_m, hi, hi_m, opts)) {
+            Some(Some(ts)) => ts,
+            _ => {
+                let k = batch + 1;
+                (1..k)
+                    .map(|i| lo + (hi - lo) * i as f64 / k as f64)
+                    .collect()
+            }
+        };
+        guided = !guided;
         let ms: Vec<f64> = ts
             .par_iter()
             .map(|&t| mise(t))
