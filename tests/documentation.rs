@@ -7,8 +7,8 @@
 use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
 use kafo_fmu::fmu::knee_controller::KneeController;
 use kafo_fmu::fmu::knee_motor::KneeMotor;
-use kafo_fmu::fmu::patient_gait::PatientGait;
 use kafo_fmu::fmu::load_sharing::LoadSharing;
+use kafo_fmu::fmu::patient_gait::PatientGait;
 use kafo_fmu::fmu::registry;
 use kafo_fmu::fmu::slave::FmuModel;
 use kafo_fmu::fmu::variables::Access;

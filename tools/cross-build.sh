@@ -142,7 +142,11 @@ build_win() {
   local envs=(RUSTC="$rustc" RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1
     "CARGO_TARGET_${T}_LINKER=x86_64-w64-mingw32-gcc"
     "CC_${t//-/_}=x86_64-w64-mingw32-gcc" "AR_${t//-/_}=x86_64-w64-mingw32-ar")
-  local args=(build --profile "$PROFILE" -Zbuild-std=std,panic_abort --target "$t"
+  # std without its `backtrace` feature: no symbolizer (gimli, addr2line, miniz_oxide) in
+  # the DLL — a panic inside the FMU is caught at the C boundary and logged anyway — which
+  # keeps the .fmu under 1 MB.
+  local args=(build --profile "$PROFILE" -Zbuild-std=std,panic_abort
+    -Zbuild-std-features=panic-unwind --target "$t"
     --target-dir "$WIN_TARGET_DIR" "${STRIP_CFG[@]}")
   local out=$WIN_TARGET_DIR/$t/$PROFILE
   run env "${envs[@]}" "$cargo" "${args[@]}" -p "$PKG" --lib || die "windows cdylib build failed"

@@ -99,7 +99,12 @@ struct ModelDescriptionArgs {
 #[derive(Args)]
 struct SimulateArgs {
     /// The .fmu to run.
-    #[arg(long, value_name = "PATH", required_unless_present = "ssp", conflicts_with = "ssp")]
+    #[arg(
+        long,
+        value_name = "PATH",
+        required_unless_present = "ssp",
+        conflicts_with = "ssp"
+    )]
     fmu: Option<PathBuf>,
     /// An SSP package to run instead (its components through the system master).
     #[arg(long, value_name = "FILE.ssp")]

@@ -67,6 +67,7 @@ pub fn write_fmu(contents: &FmuContents, out_dir: &Path) -> Result<PathBuf, Stri
     let mut zip = ZipWriter::new(file);
     let options = SimpleFileOptions::default()
         .compression_method(CompressionMethod::Deflated)
+        .compression_level(Some(9))
         .unix_permissions(0o644);
     let mut files: Vec<(String, &[u8], u32)> = vec![
         (

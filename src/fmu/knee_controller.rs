@@ -69,7 +69,10 @@ pub const TEXT: ModelText = ModelText {
 master can couple it with its own motor, or replace it by its own controller. Connector
 names and units are those of KneeMotor and PatientGait. The default integrator start is the
 fair patient's periodic orbit at t = 0 (the state KafoOrthosis starts from by default).</p>"#,
-    equations: &[("PI controller (SPEC §7)", crate::model::controller::EQUATIONS)],
+    equations: &[(
+        "PI controller (SPEC §7)",
+        crate::model::controller::EQUATIONS,
+    )],
     notes: "",
 };
 

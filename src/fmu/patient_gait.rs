@@ -51,12 +51,24 @@ the passive moments are subtracted and the rest is shared between the (weakened)
 and the orthosis, exactly as in KafoOrthosis (same code, same parameters). MISE and J
 are integrated with the received knee. Default inputs: the reference knee at t = 0.</p>"#,
     equations: &[
-        ("Knee input and frames", crate::model::patient_gait::EQUATIONS),
-        ("Inverse dynamics (SPEC §4)", crate::model::mechanics::EQUATIONS),
-        ("Passive moments (SPEC §5)", crate::model::passive::EQUATIONS),
+        (
+            "Knee input and frames",
+            crate::model::patient_gait::EQUATIONS,
+        ),
+        (
+            "Inverse dynamics (SPEC §4)",
+            crate::model::mechanics::EQUATIONS,
+        ),
+        (
+            "Passive moments (SPEC §5)",
+            crate::model::passive::EQUATIONS,
+        ),
         ("Muscles (SPEC §5)", crate::model::muscle::EQUATIONS),
         ("Load sharing (SPEC §6)", crate::model::sharing::EQUATIONS),
-        ("MISE and cost J (SPEC §8)", crate::model::metrics::EQUATIONS),
+        (
+            "MISE and cost J (SPEC §8)",
+            crate::model::metrics::EQUATIONS,
+        ),
     ],
     notes: "",
 };
