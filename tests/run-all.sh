@@ -52,6 +52,10 @@ valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,i
 fuzz_seconds=${KAFO_FUZZ_SECONDS:-60}
 if [ "$fuzz_seconds" -gt 0 ]; then
   command -v cargo-fuzz >/dev/null 2>&1 || cargo install cargo-fuzz --locked --version 0.13.2
+  # The fuzz targets depend on kafo-fmu alone (no master, CLI or report crates).
+  fuzz_build_start=$(date +%s)
+  RUSTC_BOOTSTRAP=1 cargo fuzz build --sanitizer none -O
+  echo "fuzz build: $(( $(date +%s) - fuzz_build_start )) s"
   for target in fmi_calls deserialize_state; do
     echo "fuzzing $target for ${fuzz_seconds} s"
     mkdir -p fuzz/corpus-new/"$target"

@@ -344,6 +344,13 @@ pub fn write_ssp(path: &Path, ssd: &SystemStructure, files: &[(String, Vec<u8>)]
         z.write_all(bytes).map_err(|e| io("cannot write", e))?;
     }
     z.finish().map_err(zerr)?;
+    // The temporary file is private (0600); the package is as readable as the FMUs.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))
+            .map_err(|e| io("cannot set the permissions of", e))?;
+    }
     tmp.persist(path)
         .map_err(|e| io("cannot replace", e.error))?;
     Ok(())
