@@ -27,11 +27,15 @@ use kafo_master::{Causality, Fmu, Instance, ScalarVariable, VarType, Variability
 const STOP: f64 = 1.0;
 const H: f64 = 1e-3;
 
+/// Every FMU the binary serves (KafoOrthosis, LoadSharing and the composable ones).
 fn fmus() -> Vec<Fmu> {
-    vec![
-        Fmu::open(common::kafo_fmu()).expect("open KafoOrthosis.fmu"),
-        Fmu::open(common::load_sharing_fmu()).expect("open LoadSharing.fmu"),
-    ]
+    kafo_fmu::fmu::registry()
+        .iter()
+        .map(|e| {
+            let path = common::fmu_dir().join(format!("{}.fmu", e.model_identifier));
+            Fmu::open(&path).unwrap_or_else(|err| panic!("open {}: {err}", path.display()))
+        })
+        .collect()
 }
 
 fn model(fmu: &Fmu) -> &str {
@@ -336,7 +340,7 @@ fn every_function_in_every_state_follows_the_spec_table() {
             }
         }
     }
-    assert_eq!(checked, 2 * TABLE.len() * STATES.len());
+    assert_eq!(checked, fmus().len() * TABLE.len() * STATES.len());
 }
 
 #[test]

@@ -126,3 +126,25 @@ fn load_sharing_over_winter_gait_is_all_ok() {
         cycle(&fmu, &w, feed);
     }
 }
+
+#[test]
+fn composable_fmus_default_cycles_are_all_ok() {
+    for id in ["KneeController", "KneeMotor"] {
+        let fmu = Fmu::open(common::fmu_dir().join(format!("{id}.fmu"))).unwrap();
+        cycle(&fmu, &[], |_, _| {});
+    }
+    // The patient with a knee that walks (Winter's reference knee as its inputs); a knee
+    // held still while the gait goes on is, rightly, infeasible at times.
+    let fmu = Fmu::open(common::fmu_dir().join("PatientGait.fmu")).unwrap();
+    let gait = GaitTrajectory::winter();
+    cycle(&fmu, &[], |i, k| {
+        let knee = gait.sample(k as f64 * H, CYCLE).knee;
+        for (n, x) in [
+            ("knee.angle", knee.q),
+            ("knee.velocity", knee.dq),
+            ("knee.acceleration", knee.ddq),
+        ] {
+            ok(i.set_real_by_name(n, x), n);
+        }
+    });
+}
