@@ -13,6 +13,15 @@ from lxml import etree
 import fmpy
 from fmpy.ssp.ssd import read_ssd
 from fmpy.ssp.simulation import simulate_ssp
+import fmpy.fmi1
+
+# fmpy unloads each FMU's library after fmi2FreeInstance. A pythonfmu FMU embeds Python;
+# unloading it inside this (Python) process runs its teardown in the host interpreter and
+# now and then corrupts the heap ("corrupted double-linked list"; cppfmu/PythonFMU in a
+# Python host, NTNU-IHB/PythonFMU#213 and viproma/cppfmu#3). Every instance is still
+# terminated and freed; the libraries stay loaded until the process ends, which skips
+# their teardown with os._exit.
+fmpy.fmi1._FMU.freeLibrary = lambda self: None
 
 ssp = sys.argv[1]
 schema_dir = os.path.join(os.path.dirname(fmpy.__file__), 'ssp', 'schema')
@@ -43,3 +52,5 @@ if len(sys.argv) > 2 and sys.argv[2] == '--simulate':
         f.write(','.join(result.dtype.names) + '\n')
         for row in result:
             f.write(','.join(repr(float(v)) for v in row) + '\n')
+    sys.stdout.flush()
+    os._exit(0)
