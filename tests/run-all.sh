@@ -25,7 +25,7 @@ if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib, scipy, pythonfmu' >/dev
 fi
 export KAFO_PYTHON="$PWD/.venv/bin/python"
 
-# Portable binaries (tests/../cli/tests/portable.rs checks them): linux64 against glibc 2.17
+# Portable binaries (cli/tests/portable.rs checks them): linux64 against glibc 2.17
 # (ziglang + cargo-zigbuild into .venv), win64 FMU binary and kafo.exe with Debian's rustc-web
 # and mingw-w64, smoke-tested under wine64 (apt packages installed by the script).
 bash tools/cross-build.sh --only linux --package kafo-fmu --lib-name kafo_fmu

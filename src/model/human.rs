@@ -86,11 +86,6 @@ impl InfeasibleEpisode {
         self.active = infeasible;
         starts
     }
-
-    /// Inside an episode.
-    pub fn active(&self) -> bool {
-        self.active
-    }
 }
 
 /// Contraction-dynamics state plus the sharing solver of one patient.
