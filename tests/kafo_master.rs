@@ -270,3 +270,92 @@ fn debug_logging_categories() {
     i.exit_initialization_mode().unwrap();
     assert!(i.take_log().iter().any(|r| r.category == "logEvents"));
 }
+
+#[test]
+fn a_discarded_step_is_undone_exactly() {
+    // Before each step the instance checkpoints only what a step changes
+    // (KafoModel::copy_step_state_into); a step that fails after it ran must leave every
+    // output, and every later step, as if it had never been tried.
+    let disturb = |slave: &mut ModelSlave<KafoOrthosis>, v: f64| {
+        let (vr, _) = KafoOrthosis::table()
+            .by_name("motor.voltage_disturbance")
+            .unwrap();
+        slave
+            .set_reals(&[vr], &[v], SetContext::StepComplete)
+            .unwrap();
+    };
+    let start = || {
+        let mut s = ModelSlave::<KafoOrthosis>::new(None).unwrap();
+        s.setup_experiment(0.0, None);
+        s.exit_initialization().unwrap();
+        s
+    };
+    let encoded = |slave: &ModelSlave<KafoOrthosis>| {
+        let mut bytes = Vec::new();
+        slave.encode_state(&slave.save_state(), &mut bytes).unwrap();
+        bytes
+    };
+    let h = 1e-3;
+    let (mut plain, mut tried) = (start(), start());
+    let mut checkpoint = None;
+    let mut failures = 0;
+    for k in 0..400 {
+        let t = k as f64 * h;
+        if k % 50 == 25 {
+            // A disturbance that the knee loop integrates but no joint can take.
+            disturb(&mut tried, 1e150);
+            let before = encoded(&tried);
+            tried.checkpoint(&mut checkpoint).unwrap();
+            // The loop and the muscles advance, then the sharing refuses the frame.
+            let outcome = tried.do_step(t, h);
+            assert!(
+                matches!(outcome, StepOutcome::Discard(_)),
+                "{outcome:?} at t = {t}"
+            );
+            assert_ne!(
+                encoded(&tried),
+                before,
+                "the failed step changed nothing to undo"
+            );
+            tried.rollback(checkpoint.as_ref().unwrap()).unwrap();
+            assert_eq!(
+                encoded(&tried),
+                before,
+                "state after the rollback at t = {t}"
+            );
+            disturb(&mut tried, 0.0);
+            failures += 1;
+        }
+        tried.checkpoint(&mut checkpoint).unwrap();
+        assert!(matches!(plain.do_step(t, h), StepOutcome::Ok));
+        assert!(matches!(tried.do_step(t, h), StepOutcome::Ok));
+        assert_eq!(encoded(&tried), encoded(&plain), "t = {}", t + h);
+    }
+    assert_eq!(failures, 8);
+
+    // Through the FMI functions: fmi2Discard, and the outputs of before the step.
+    let f = fmu();
+    let mut i = f.instantiate("x", false, false).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i.do_step(0.0, h, true).unwrap();
+    i.set_real_by_name("motor.voltage_disturbance", f64::MAX)
+        .unwrap();
+    let names: Vec<&str> = KafoOrthosis::table()
+        .variables
+        .iter()
+        .filter(|v| v.causality == kafo_fmu::fmu::variables::Causality::Output)
+        .filter(|v| matches!(v.access, kafo_fmu::fmu::variables::Access::Real { .. }))
+        .map(|v| v.name.as_str())
+        .collect();
+    let before: Vec<u64> = names
+        .iter()
+        .map(|n| i.get_real_by_name(n).unwrap().to_bits())
+        .collect();
+    assert_eq!(i.raw_do_step(h, h, fmi2True), fmi2Discard);
+    let after: Vec<u64> = names
+        .iter()
+        .map(|n| i.get_real_by_name(n).unwrap().to_bits())
+        .collect();
+    assert_eq!(after, before);
+}

@@ -248,13 +248,8 @@ impl Instance {
             }
         }
         // The model before the step, so that a failed step leaves the last good values.
-        match self.pre_step.as_mut() {
-            Some(saved) => {
-                if let Err(e) = self.slave.save_state_into(saved) {
-                    return self.error(F, &format!("internal error: {e}"));
-                }
-            }
-            None => self.pre_step = Some(self.slave.save_state()),
+        if let Err(e) = self.slave.checkpoint(&mut self.pre_step) {
+            return self.error(F, &format!("internal error: {e}"));
         }
         let mut outcome = self.slave.do_step(t, h);
         if matches!(
@@ -294,8 +289,8 @@ impl Instance {
     /// Back to the model as it was before the step that failed.
     fn restore_pre_step(&mut self) {
         if let Some(saved) = self.pre_step.as_ref() {
-            // Cannot fail: the snapshot was made by this slave.
-            let _ = self.slave.restore_state(saved);
+            // Cannot fail: the checkpoint was made by this slave.
+            let _ = self.slave.rollback(saved);
         }
     }
 

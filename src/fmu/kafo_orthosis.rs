@@ -784,6 +784,15 @@ impl FmuModel for KafoOrthosis {
         }
     }
 
+    /// A step changes the model's step state only (see `KafoModel::copy_step_state_into`).
+    fn checkpoint(&self, checkpoint: &mut Self) {
+        self.model.copy_step_state_into(&mut checkpoint.model);
+    }
+
+    fn rollback(&mut self, checkpoint: &Self) {
+        checkpoint.model.copy_step_state_into(&mut self.model);
+    }
+
     fn time(&self) -> f64 {
         self.model.time()
     }

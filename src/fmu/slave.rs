@@ -47,6 +47,16 @@ pub trait FmuModel: Clone + Send + 'static {
     fn exit_initialization(&mut self) -> Result<Vec<String>, String>;
     /// Advance from the master's time `t` by `h` (> 0, already checked).
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome;
+    /// Before each step: makes `checkpoint` (an earlier clone of this model) hold what the
+    /// step can change, so that [`FmuModel::rollback`] undoes a failed step. The default
+    /// copies the whole model; a model whose steps change a small part copies that part.
+    fn checkpoint(&self, checkpoint: &mut Self) {
+        checkpoint.clone_from(self);
+    }
+    /// After a failed step: back to the model of the [`FmuModel::checkpoint`] before it.
+    fn rollback(&mut self, checkpoint: &Self) {
+        self.clone_from(checkpoint);
+    }
     fn time(&self) -> f64;
     /// What a serialized FMU state carries: everything that affects future outputs
     /// (parameters included, so that a state decoded into a fresh instance reproduces the
@@ -97,6 +107,10 @@ pub trait Slave: Send {
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>);
     fn exit_initialization(&mut self) -> Result<Vec<String>, String>;
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome;
+    /// Before a step: a checkpoint of what it can change, in `into` (made on first use).
+    fn checkpoint(&self, into: &mut Option<SavedModel>) -> Result<(), String>;
+    /// After a failed step: back to the checkpoint made before it.
+    fn rollback(&mut self, checkpoint: &SavedModel) -> Result<(), String>;
     /// The first Real output (name, value) that is NaN or infinite, if any.
     fn non_finite_output(&self) -> Option<(&'static str, f64)>;
     fn time(&self) -> f64;
@@ -228,6 +242,20 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
     }
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
         self.model.do_step(t, h)
+    }
+    fn checkpoint(&self, into: &mut Option<SavedModel>) -> Result<(), String> {
+        match into {
+            Some(saved) => self
+                .model
+                .checkpoint(saved.downcast_mut::<M>().ok_or(FOREIGN)?),
+            None => *into = Some(Box::new(self.model.clone())),
+        }
+        Ok(())
+    }
+    fn rollback(&mut self, checkpoint: &SavedModel) -> Result<(), String> {
+        self.model
+            .rollback(checkpoint.downcast_ref::<M>().ok_or(FOREIGN)?);
+        Ok(())
     }
     fn non_finite_output(&self) -> Option<(&'static str, f64)> {
         let t = M::table();

@@ -113,6 +113,14 @@ impl Clone for HumanModel {
 }
 
 impl HumanModel {
+    /// Copies into `other` (a model with the same parameters) what advancing and sharing
+    /// change: the muscle state, the sharing's warm start and counters, the last frame.
+    pub fn copy_step_state_into(&self, other: &mut Self) {
+        self.tracker.copy_step_state_into(&mut other.tracker);
+        self.sharer.copy_step_state_into(&mut other.sharer);
+        other.frame = self.frame;
+    }
+
     /// Muscles in static equilibrium at `angles0` (rad).
     pub fn new(params: HumanParameters, angles0: [f64; 3]) -> Result<Self, String> {
         let sharer = LoadSharer::with_moment_arms(

@@ -317,6 +317,29 @@ impl KafoModel {
         }
     }
 
+    /// Copies into `other` everything [`KafoModel::step`] changes — time, loop, muscles,
+    /// sharing warm start, integrals, episode and outputs — and nothing else (parameters,
+    /// inputs, gait, body and solver settings stay `other`'s). With `other` a model of the
+    /// same instance, this is a checkpoint before a step, and the reverse copy undoes the
+    /// step: a few hundred bytes instead of the whole model (≈ 20 KiB) on every step. If
+    /// `other`'s human model is not of the same kind (one side has none), it becomes a
+    /// full copy.
+    pub fn copy_step_state_into(&self, other: &mut Self) {
+        match (&self.human, &mut other.human) {
+            (Some(mine), Some(theirs)) => mine.copy_step_state_into(theirs),
+            (None, None) => {}
+            _ => {
+                other.clone_from(self);
+                return;
+            }
+        }
+        other.time = self.time;
+        self.knee_loop.copy_step_state_into(&mut other.knee_loop);
+        other.squared_power_integral = self.squared_power_integral;
+        other.infeasible = self.infeasible;
+        other.outputs = self.outputs;
+    }
+
     /// Puts the model at its initial condition at time t0 (SPEC §7: knee on the reference
     /// in angle and velocity, integrator 0, unless the start offsets say otherwise; muscles
     /// in static equilibrium). Parameters are not checked here (see

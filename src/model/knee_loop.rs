@@ -331,6 +331,14 @@ pub struct StepStats {
 }
 
 impl KneeLoop {
+    /// Copies into `other` (a loop with the same parameters) what a step changes: the
+    /// state and ∫e². The branch matrices and discretization caches are derived from the
+    /// parameters (and keyed by step size), so they need no copy.
+    pub fn copy_step_state_into(&self, other: &mut Self) {
+        other.state = self.state;
+        other.squared_error_integral = self.squared_error_integral;
+    }
+
     pub fn new(controller: PiController, motor: Motor, state: LoopState) -> Self {
         Self::with_max_substep(controller, motor, state, MAX_SUBSTEP)
     }

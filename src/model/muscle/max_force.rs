@@ -63,6 +63,15 @@ fn sanitize_activation(p: f64) -> f64 {
 }
 
 impl MaxForceTracker {
+    /// Copies into `other` the state a step changes (l_ce, F, v_ce); the muscles,
+    /// paths, activations and substep are left as they are (see
+    /// `KafoModel::copy_step_state_into`).
+    pub fn copy_step_state_into(&self, other: &mut Self) {
+        other.l_ce = self.l_ce;
+        other.force = self.force;
+        other.v_ce = self.v_ce;
+    }
+
     /// Starts in static equilibrium (v_ce = 0) at joint angles `angles0` (rad).
     pub fn new(params: &MuscleSet, weakness: [f64; MUSCLE_COUNT], angles0: [f64; 3]) -> Self {
         let mut tracker = Self {

@@ -96,6 +96,13 @@ impl Clone for LoadSharer {
 }
 
 impl LoadSharer {
+    /// Copies into `other` what solving a frame changes: the warm start and the fallback
+    /// count (the clarabel workspace is scratch, refreshed on every solve).
+    pub fn copy_step_state_into(&self, other: &mut Self) {
+        other.warm = self.warm;
+        other.fallbacks = self.fallbacks;
+    }
+
     /// Creates the block with the SPEC §5 moment arms (sets up clarabel once).
     pub fn new(weights: SharingWeights, choice: SolverChoice) -> Result<Self, SharingError> {
         Self::with_moment_arms(weights, choice, MOMENT_ARMS)
