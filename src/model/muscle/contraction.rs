@@ -109,9 +109,9 @@ impl MuscleDynamics {
         let lo = l_mt - self.tendon.length_at_force(2.0 * self.f_max);
         let residual = |l: f64| {
             let l_se = l_mt - l;
-            let r = self.tendon.force(l_se) / self.f_max - a * self.force_length.f_iso(l);
-            let dr =
-                -self.tendon.stiffness(l_se) / self.f_max - a * self.force_length.derivative(l);
+            let (f_iso, df_iso) = self.force_length.value_and_derivative(l);
+            let r = self.tendon.force(l_se) / self.f_max - a * f_iso;
+            let dr = -self.tendon.stiffness(l_se) / self.f_max - a * df_iso;
             (r, dr)
         };
         solve_decreasing(residual, lo, slack, slack)
@@ -127,15 +127,14 @@ impl MuscleDynamics {
         let velocity_scale = 1.0 / (kh * self.l_opt());
         let residual = |l: f64| {
             let l_se = l_mt - l;
-            let fv = self.force_velocity.eval(
-                a,
-                self.force_length.f_iso(l),
-                (l - l_base) * velocity_scale,
-            );
+            let (f_iso, df_iso) = self.force_length.value_and_derivative(l);
+            let fv = self
+                .force_velocity
+                .eval(a, f_iso, (l - l_base) * velocity_scale);
             let r = self.tendon.force(l_se) / self.f_max - fv.force;
             let dr = -self.tendon.stiffness(l_se) / self.f_max
                 - fv.d_dv * velocity_scale
-                - fv.d_dfiso * self.force_length.derivative(l);
+                - fv.d_dfiso * df_iso;
             (r, dr)
         };
         let lo = l_base.min(l_mt - self.tendon.length_at_force(2.0 * self.f_max));
@@ -200,6 +199,8 @@ fn solve_decreasing(
     guess: f64,
 ) -> f64 {
     let mut x = guess.clamp(lo.min(hi), hi.max(lo));
+    // |Δ| of the previous step when it was a Newton step (for the convergence-rate test).
+    let mut last_newton: Option<f64> = None;
     for _ in 0..MAX_NEWTON_ITERATIONS {
         let (r, dr) = residual(x);
         // The residual is a force / F_max: 1e-13 is far below any physical resolution and
@@ -213,15 +214,26 @@ fn solve_decreasing(
             hi = x;
         }
         let newton = x - r / dr;
-        let next = if newton.is_finite() && newton > lo.min(hi) && newton < hi.max(lo) {
-            newton
-        } else {
-            0.5 * (lo + hi)
-        };
+        let is_newton = newton.is_finite() && newton > lo.min(hi) && newton < hi.max(lo);
+        let next = if is_newton { newton } else { 0.5 * (lo + hi) };
+        let step = (next - x).abs();
         let tol = LENGTH_TOL + LENGTH_TOL_ULPS * x.abs();
-        if (next - x).abs() <= tol || (hi - lo).abs() <= tol {
+        if step <= tol || (hi - lo).abs() <= tol {
             return next;
         }
+        // Quadratic convergence: the error of `next` is ≈ C·step² with C ≈ step/previous²
+        // (measured from the last two Newton steps). When that prediction is a tenth of the
+        // tolerance, `next` is converged and the residual evaluation that would only
+        // confirm it is skipped (about one of three or four evaluations per solve).
+        if is_newton {
+            if let Some(previous) = last_newton {
+                let ratio = step / previous;
+                if ratio < 0.5 && step * ratio * ratio <= 0.1 * tol {
+                    return next;
+                }
+            }
+        }
+        last_newton = is_newton.then_some(step);
         x = next;
     }
     x

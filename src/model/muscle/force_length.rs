@@ -18,8 +18,17 @@ impl ForceLength {
 
     /// df_iso/dl_ce in 1/m.
     pub fn derivative(&self, l_ce: f64) -> f64 {
+        self.value_and_derivative(l_ce).1
+    }
+
+    /// (f_iso, df_iso/dl_ce) with one exponential (the Newton solves need both at every
+    /// iterate; the same operations as [`ForceLength::f_iso`] and
+    /// [`ForceLength::derivative`], so the same bits).
+    #[inline]
+    pub fn value_and_derivative(&self, l_ce: f64) -> (f64, f64) {
         let x = (l_ce / self.l_opt - 1.0) / self.width;
-        -2.0 * x / (self.width * self.l_opt) * (-x * x).exp()
+        let f = (-x * x).exp();
+        (f, -2.0 * x / (self.width * self.l_opt) * f)
     }
 }
 
