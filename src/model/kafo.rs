@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 use super::controller::PiController;
-use super::gait::{CoordinateSample, GaitTrajectory};
+use super::gait::{wrap_phase, CoordinateSample, GaitTrajectory};
 use super::human::{HumanFrame, HumanModel, HumanParameters, InfeasibleEpisode};
 use super::knee_loop::{KneeLoop, LoopState, Reference};
 use super::mechanics::inverse_dynamics::joint_torques;
@@ -300,7 +300,7 @@ impl KafoModel {
 
     /// Phase s = frac(t / t_f) of the gait cycle at time t (0 = right toe-off).
     pub fn phase(&self, t: f64) -> f64 {
-        (t / self.params.cycle_duration).rem_euclid(1.0)
+        wrap_phase(t / self.params.cycle_duration)
     }
 
     /// Knee reference θ_ref and θ̇_ref at time t from the gait series.
@@ -444,7 +444,7 @@ impl KafoModel {
         }
         let gait = Arc::clone(&self.gait);
         let duration = self.params.cycle_duration;
-        let f = move |t: f64| gait.knee.value((t / duration).rem_euclid(1.0));
+        let f = move |t: f64| gait.knee.value(wrap_phase(t / duration));
         self.knee_loop
             .periodic_state(t0, duration, &Reference::Function(&f), d)
     }
@@ -497,7 +497,7 @@ impl KafoModel {
             )?;
         } else {
             let gait = Arc::clone(&self.gait);
-            let r = move |t: f64| gait.knee.value((t / duration).rem_euclid(1.0));
+            let r = move |t: f64| gait.knee.value(wrap_phase(t / duration));
             self.knee_loop.step(
                 a,
                 b - a,
@@ -521,7 +521,7 @@ impl KafoModel {
         let reference = if self.params.use_external_reference {
             self.inputs.knee_angle_ref_in
         } else {
-            gait.knee.value((b / duration).rem_euclid(1.0))
+            gait.knee.value(wrap_phase(b / duration))
         };
         let knee_b = CoordinateSample {
             q: after.angle,
@@ -550,8 +550,12 @@ impl KafoModel {
     /// Sets the time without integrating (the FMI layer snaps to the master's clock
     /// within its tolerance).
     pub fn set_time(&mut self, t: f64) {
-        self.time = t;
-        self.refresh_outputs();
+        // Usually the master's clock is exactly ours, and the outputs are current (every
+        // change of state, inputs or parameters refreshes them): nothing to recompute.
+        if t.to_bits() != self.time.to_bits() {
+            self.time = t;
+            self.refresh_outputs();
+        }
     }
 
     pub fn outputs(&self) -> &KafoOutputs {
@@ -617,8 +621,9 @@ impl KafoModel {
     }
 }
 
+#[inline(always)]
 fn sample(series: &super::gait::FourierSeries, duration: f64, t: f64) -> CoordinateSample {
-    let (v, d1, d2) = series.eval((t / duration).rem_euclid(1.0));
+    let (v, d1, d2) = series.eval(wrap_phase(t / duration));
     CoordinateSample {
         q: v,
         dq: d1 / duration,
@@ -627,6 +632,8 @@ fn sample(series: &super::gait::FourierSeries, duration: f64, t: f64) -> Coordin
 }
 
 /// Hip and ankle (q, q̇, q̈) of the gait reference at time t for a cycle of `duration`.
+/// Inlined, so that the two series share one `sin_cos` of the phase (LLVM merges them).
+#[inline(always)]
 pub fn hip_ankle(
     gait: &GaitTrajectory,
     duration: f64,

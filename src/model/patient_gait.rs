@@ -30,7 +30,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::gait::{CoordinateSample, GaitTrajectory};
+use super::gait::{wrap_phase, CoordinateSample, GaitTrajectory};
 use super::human::{HumanFrame, HumanModel, InfeasibleEpisode};
 use super::kafo::{
     hip_ankle, human_piece, knee_sample, reference_muscle_power, share_frame, KafoParameters,
@@ -340,7 +340,7 @@ fn squared_error(
     const X: f64 = 0.774_596_669_241_483_4; // sqrt(3/5)
     let (m, r) = (0.5 * (a + b), 0.5 * (b - a));
     let e2 = |t: f64| {
-        let e = gait.knee.value((t / duration).rem_euclid(1.0)) - knee.at(t - t_c).q;
+        let e = gait.knee.value(wrap_phase(t / duration)) - knee.at(t - t_c).q;
         e * e
     };
     r * (5.0 / 9.0 * e2(m - r * X) + 8.0 / 9.0 * e2(m) + 5.0 / 9.0 * e2(m + r * X))

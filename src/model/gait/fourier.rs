@@ -10,6 +10,15 @@ use std::f64::consts::TAU;
 
 use nalgebra::{DMatrix, DVector};
 
+/// x mod 1 in [0, 1] — the phase of x cycles — as x − ⌊x⌋: the same value as
+/// `x.rem_euclid(1.0)` for every finite x (both round the exact x − ⌊x⌋ once; only at
+/// non-positive integers the zero's sign differs), without its software `fmod` (a few percent
+/// of a co-simulation step, where the reference is sampled about ten times).
+#[inline]
+pub fn wrap_phase(x: f64) -> f64 {
+    x - x.floor()
+}
+
 /// A periodic series in the phase (period 1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FourierSeries {
@@ -136,6 +145,35 @@ impl FourierSeries {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wrap_phase_is_rem_euclid() {
+        // Bit for bit, except the sign of zero at non-positive integers (-0 vs +0).
+        let same = |v: f64| {
+            let (a, b) = (wrap_phase(v), v.rem_euclid(1.0));
+            a.to_bits() == b.to_bits() || (v <= 0.0 && v.fract() == 0.0 && a == b)
+        };
+        let mut checked = 0;
+        let mut x = -7.3_f64;
+        while x < 7.3 {
+            assert!(same(x) && same(x.next_up()) && same(x.next_down()), "{x}");
+            checked += 3;
+            x += 0.000_731;
+        }
+        for v in [
+            -3.0,
+            -1e-20,
+            -0.0,
+            0.0,
+            1e-300,
+            0.987 * 3.0,
+            1.0 - 1e-17,
+            1e17 + 0.5,
+        ] {
+            assert!(same(v), "{v}");
+        }
+        assert!(checked > 50_000);
+    }
 
     fn example() -> FourierSeries {
         FourierSeries::new(

@@ -17,7 +17,7 @@ pub mod fit;
 pub mod fourier;
 pub mod winter;
 
-pub use fourier::FourierSeries;
+pub use fourier::{wrap_phase, FourierSeries};
 
 /// Names of the six generalized coordinates, in [`GaitTrajectory::series`] order.
 pub const COORDINATE_NAMES: [&str; 6] = ["hip_x", "hip_y", "hat", "hip", "knee", "ankle"];
