@@ -129,4 +129,5 @@ pub const WINTER: GaitTrajectory = GaitTrajectory {
             toe: [0.17086029911603673, -0.03478417626383767],
         },
     },
+    measured_grf: None,
 };

@@ -114,6 +114,57 @@ fn mean(v: impl Iterator<Item = f64>) -> f64 {
     s / n as f64
 }
 
+/// The RMS tolerance of coordinate `c` (in [`COORDINATE_NAMES`] order).
+pub fn tolerance(c: usize) -> f64 {
+    if c < 2 {
+        POSITION_TOLERANCE
+    } else {
+        ANGLE_TOLERANCE
+    }
+}
+
+/// One coordinate fitted by the harmonic rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RuleFit {
+    pub series: FourierSeries,
+    /// The chosen N.
+    pub harmonics: usize,
+    /// RMS residual over the samples for N = 0..=MAX_HARMONICS.
+    pub rms_by_harmonics: Vec<f64>,
+}
+
+impl RuleFit {
+    /// RMS residual of the chosen series.
+    pub fn rms(&self) -> f64 {
+        self.rms_by_harmonics[self.harmonics]
+    }
+}
+
+/// The harmonic rule (module documentation): least-squares fits for N = 0..=MAX_HARMONICS,
+/// the smallest N whose RMS residual is ≤ `tol`. Also used for users' trials
+/// ([`super::trial`]), whose phases need not be uniform.
+pub fn fit_by_harmonic_rule(phase: &[f64], value: &[f64], tol: f64) -> Result<RuleFit, String> {
+    let fits = (0..=MAX_HARMONICS)
+        .map(|n| FourierSeries::fit(phase, value, n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let rms_by_harmonics: Vec<f64> = fits.iter().map(|s| rms_residual(s, phase, value)).collect();
+    let n = rms_by_harmonics
+        .iter()
+        .position(|&r| r <= tol)
+        .ok_or_else(|| {
+            format!(
+                "no fit up to {MAX_HARMONICS} harmonics reaches the RMS tolerance {tol:e} \
+                 (best {:e}); the data do not look like a smooth stride",
+                rms_by_harmonics[MAX_HARMONICS]
+            )
+        })?;
+    Ok(RuleFit {
+        series: fits[n].clone(),
+        harmonics: n,
+        rms_by_harmonics,
+    })
+}
+
 /// Runs the pipeline on the text of the raw marker table.
 pub fn fit_gait(raw_text: &str) -> Result<GaitFit, String> {
     let raw = parse_marker_table(raw_text)?;
@@ -156,31 +207,11 @@ pub fn fit_gait(raw_text: &str) -> Result<GaitFit, String> {
     let mut rms_by_harmonics: [Vec<f64>; 6] = Default::default();
     let mut series: Vec<FourierSeries> = Vec::with_capacity(6);
     for c in 0..6 {
-        let tol = if c < 2 {
-            POSITION_TOLERANCE
-        } else {
-            ANGLE_TOLERANCE
-        };
-        let fits = (0..=MAX_HARMONICS)
-            .map(|n| FourierSeries::fit(&phase, &values[c], n))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| format!("fitting {}: {e}", COORDINATE_NAMES[c]))?;
-        rms_by_harmonics[c] = fits
-            .iter()
-            .map(|s| rms_residual(s, &phase, &values[c]))
-            .collect();
-        let n = rms_by_harmonics[c]
-            .iter()
-            .position(|&r| r <= tol)
-            .ok_or_else(|| {
-                format!(
-                    "{}: no fit up to {MAX_HARMONICS} harmonics reaches the RMS tolerance {tol:e} \
-                     (best {:e}); the data do not look like a smooth stride",
-                    COORDINATE_NAMES[c], rms_by_harmonics[c][MAX_HARMONICS]
-                )
-            })?;
-        harmonics[c] = n;
-        series.push(fits[n].clone());
+        let fit = fit_by_harmonic_rule(&phase, &values[c], tolerance(c))
+            .map_err(|e| format!("{}: {e}", COORDINATE_NAMES[c]))?;
+        harmonics[c] = fit.harmonics;
+        rms_by_harmonics[c] = fit.rms_by_harmonics;
+        series.push(fit.series);
     }
 
     // Segment lengths and foot geometry: means over the fitted stride frames.
@@ -232,6 +263,7 @@ pub fn fit_gait(raw_text: &str) -> Result<GaitFit, String> {
         forward_speed,
         heel_contact_phase,
         segments,
+        measured_grf: None,
     };
     Ok(GaitFit {
         trajectory,
@@ -415,6 +447,7 @@ pub fn generate_rust_source(fit: &GaitFit) -> String {
     }
     let _ = writeln!(o, "        }},");
     let _ = writeln!(o, "    }},");
+    let _ = writeln!(o, "    measured_grf: None,");
     let _ = writeln!(o, "}};");
     o
 }

@@ -9,9 +9,10 @@ use std::borrow::Cow;
 use std::f64::consts::TAU;
 
 use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
 
 /// A periodic series in the phase (period 1).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FourierSeries {
     pub mean: f64,
     pub cos: Cow<'static, [f64]>,

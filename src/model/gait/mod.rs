@@ -15,7 +15,12 @@ pub mod butterworth;
 pub mod coefficients;
 pub mod fit;
 pub mod fourier;
+pub mod trial;
 pub mod winter;
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::mechanics::measured_grf::MeasuredGrf;
 
 pub use fourier::FourierSeries;
 
@@ -25,7 +30,7 @@ pub const COORDINATE_NAMES: [&str; 6] = ["hip_x", "hip_y", "hat", "hip", "knee",
 /// Foot landmarks relative to the ankle marker, in the foot frame: x along the heel → 5th
 /// metatarsal line (the foot segment direction), y perpendicular to it, counter-clockwise
 /// (upward for a flat foot). Metres. Used for a foot-roll centre of pressure.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FootGeometry {
     pub heel: [f64; 2],
     pub mt5: [f64; 2],
@@ -33,7 +38,7 @@ pub struct FootGeometry {
 }
 
 /// Mean marker distances over the stride (m), and the foot geometry.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SegmentLengths {
     /// Knee → hip marker.
     pub thigh: f64,
@@ -45,7 +50,7 @@ pub struct SegmentLengths {
 }
 
 /// One stride of reference gait.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GaitTrajectory {
     /// Hip-marker x minus forward_speed × t (m), t = phase × stride_duration.
     pub hip_x: FourierSeries,
@@ -66,6 +71,9 @@ pub struct GaitTrajectory {
     /// Phase of right heel contact.
     pub heel_contact_phase: f64,
     pub segments: SegmentLengths,
+    /// Measured ground reaction of the right foot, used in stance instead of the estimate
+    /// (a user trial with `grf_x`, `grf_y`, `cop_x`; `None` for the embedded stride).
+    pub measured_grf: Option<MeasuredGrf>,
 }
 
 /// Position, velocity and acceleration of one coordinate.

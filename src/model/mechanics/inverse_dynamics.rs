@@ -28,6 +28,7 @@ use nalgebra::Vector2;
 
 use super::ground_reaction::{self, CopModel, GroundReaction, HorizontalModel};
 use super::kinematics::{body_kinematics, BodyState, Geometry, LegKinematics, SegmentKinematics};
+use super::measured_grf::MeasuredGrf;
 use super::segments::{BodyParameters, SegmentFractions, FOOT, GRAVITY, LEG, THIGH};
 use crate::model::gait::{CoordinateSample, GaitTrajectory};
 
@@ -156,17 +157,36 @@ pub fn joint_torques_for_state(
         gait.heel_contact_phase,
         cop_model,
     );
-    let ground = (grf.right_share > 0.0).then_some(&grf.right);
+    // The stance force source: the estimate, or the trial's measured samples in its place.
+    let right = match &gait.measured_grf {
+        Some(m) if grf.right_share > 0.0 => measured_reaction(m, state, &grf.right),
+        _ => grf.right,
+    };
+    let ground = (grf.right_share > 0.0).then_some(&right);
     let [hip, knee, ankle] =
         clinical_torques(&leg_joint_loads(&kin.right, body, &geometry, ground));
     JointTorques {
         hip,
         knee,
         ankle,
-        grf: [grf.right.force.x, grf.right.force.y],
-        cop_x: grf.right.cop.x,
+        grf: [right.force.x, right.force.y],
+        cop_x: right.cop.x,
         right_share: grf.right_share,
         phase: state.phase,
+    }
+}
+
+/// The measured ground reaction at the state's phase: force as measured, CoP x relative to
+/// the hip marker, on the floor height of the estimate.
+fn measured_reaction(
+    measured: &MeasuredGrf,
+    state: &BodyState,
+    estimate: &GroundReaction,
+) -> GroundReaction {
+    let m = measured.at(state.phase);
+    GroundReaction {
+        force: Vector2::new(m.force[0], m.force[1]),
+        cop: Vector2::new(state.hip_x.q + m.cop_from_hip, estimate.cop.y),
     }
 }
 
@@ -317,23 +337,31 @@ pub const WINTER_FRAME_RATE: f64 = 69.9;
 /// One row per original trial frame of the stride (frames 1–70; time = (frame − 1)/69.9 s,
 /// phase = (frame − 1)/69), SI units, for `kafo inverse-dynamics`.
 pub fn inverse_dynamics_csv(body_mass: f64) -> String {
+    inverse_dynamics_csv_for(&GaitTrajectory::winter(), body_mass, 70)
+}
+
+/// `frames` rows evenly over one stride of `gait` at its own duration, the first at phase
+/// 0 and the last at phase 1 (the same instant of the next stride), SI units.
+pub fn inverse_dynamics_csv_for(gait: &GaitTrajectory, body_mass: f64, frames: usize) -> String {
     use std::fmt::Write;
-    let gait = GaitTrajectory::winter();
     let body = BodyParameters::new(body_mass);
     let duration = gait.stride_duration;
+    let frames = frames.max(2);
+    let last = (frames - 1) as f64;
     let mut out = String::from(
         "frame,time,phase,hip_angle,knee_angle,ankle_angle,grf_x,grf_y,cop_x,\
          hip_torque,knee_torque,ankle_torque\n",
     );
-    for frame in 1..=70u32 {
-        let time = f64::from(frame - 1) / WINTER_FRAME_RATE;
-        let phase = f64::from(frame - 1) / 69.0;
-        let state = BodyState::from_gait(&gait, time, duration);
-        let tq = joint_torques_for_state(&gait, &body, &state, CopModel::FootRoll);
+    for k in 0..frames {
+        let phase = k as f64 / last;
+        let time = phase * duration;
+        let state = BodyState::from_gait(gait, time, duration);
+        let tq = joint_torques_for_state(gait, &body, &state, CopModel::FootRoll);
         // Writing to a String cannot fail.
         let _ = writeln!(
             out,
-            "{frame},{time:.6},{phase:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.5},{:.4},{:.4},{:.4}",
+            "{},{time:.6},{phase:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.5},{:.4},{:.4},{:.4}",
+            k + 1,
             state.right.hip.q,
             state.right.knee.q,
             state.right.ankle.q,

@@ -30,6 +30,7 @@ net torques      planar Newton-Euler foot -> leg -> thigh: T_hip = M_hip, T_knee
 pub mod ground_reaction;
 pub mod inverse_dynamics;
 pub mod kinematics;
+pub mod measured_grf;
 pub mod segments;
 
 pub use ground_reaction::{GroundReaction, GroundReactionEstimate, HorizontalModel};

@@ -1,0 +1,850 @@
+//! A user's own gait trial (SPEC §3, last bullet): the CSV text of `gait.trial_file`
+//! parsed into a typed [`Trial`], then one stride fitted by the same Fourier pipeline and
+//! harmonic rule as Winter's ([`super::fit::fit_by_harmonic_rule`]) into a
+//! [`GaitTrajectory`]. Every error names the line and, where there is one, the column
+//! (1-based, as a spreadsheet counts them). The format is documented in
+//! docs/gait-trials.md; in short:
+//!
+//! ```text
+//! # free comment
+//! # heel_contact = 0.386
+//! time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg],grf_x [N],grf_y [N],cop_x [m]
+//! 0.000,19.8,47.2,-9.6,...
+//! ```
+//!
+//! Required: `time` (s), `hip`, `knee`, `ankle` (deg or rad, SPEC §2 signs). Optional:
+//! `hip_x`/`hip_y` (together; m or mm: the hip marker, x forward in any lab origin, y above
+//! the floor) and `hat` (deg or rad, the HAT segment angle CCW from +X): otherwise these
+//! coordinates are the embedded trial's series in phase (so time-scaled to the stride) and
+//! the embedded stride length is kept. Optional `grf_x`, `grf_y` (N) and `cop_x` (m or mm),
+//! all three together and only with `hip_x`: the right foot's measured ground reaction
+//! ([`MeasuredGrf`]). The segment lengths are always the embedded trial's.
+//!
+//! Settings (comment lines `# key = value`, times in s): `toe_off` (start of the stride,
+//! a right toe-off; default the first time), `stride_duration` (default: last time −
+//! toe_off, i.e. the last row is the next toe-off), `heel_contact` (time of right heel
+//! contact within the stride; default the embedded trial's phase, 0.391 of the stride).
+//! A comment line of the form `# word = ...` with an unknown word is an error (a misspelt
+//! setting must not be ignored); other comment lines are free text.
+//!
+//! **Fit.** The samples with toe_off ≤ t < toe_off + stride_duration, at phase
+//! s = (t − toe_off)/stride_duration, are fitted per coordinate by least squares (SVD: the
+//! phases need not be uniform) with the smallest number of harmonics N ≤ 8 whose RMS
+//! residual is ≤ 0.5° (angles) or 0.5 mm (hip position). The data are not low-pass filtered
+//! first (they are joint angles, not raw markers; the truncation at ≤ 8 harmonics is itself
+//! a low-pass at 8/T); a stride the rule cannot reproduce is an error. The hip x is
+//! detrended by the endpoint difference x(toe_off + T) − x(toe_off) (linear interpolation),
+//! as for Winter's stride.
+
+use std::f64::consts::PI;
+use std::fmt;
+use std::fmt::Write as _;
+
+use csv::{ReaderBuilder, StringRecord, Trim};
+
+use super::fit::{fit_by_harmonic_rule, tolerance, MAX_HARMONICS};
+use super::{FourierSeries, GaitTrajectory, COORDINATE_NAMES};
+use crate::model::mechanics::measured_grf::MeasuredGrf;
+
+/// Fewest samples a stride must have: enough for every N ≤ [`MAX_HARMONICS`].
+pub const MIN_STRIDE_SAMPLES: usize = 2 * MAX_HARMONICS + 1;
+
+/// Why a trial was refused: where (line, column) and what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialError {
+    /// 1-based line of the text, when the error is at one place.
+    pub line: Option<u64>,
+    /// 1-based column and its header name.
+    pub column: Option<(usize, String)>,
+    pub message: String,
+}
+
+impl TrialError {
+    fn at(line: Option<u64>, column: Option<(usize, &str)>, message: impl Into<String>) -> Self {
+        TrialError {
+            line,
+            column: column.map(|(c, n)| (c, n.to_string())),
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for TrialError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (&self.line, &self.column) {
+            (Some(l), Some((c, n))) => write!(f, "line {l}, column {c} ({n}): {}", self.message),
+            (Some(l), None) => write!(f, "line {l}: {}", self.message),
+            (None, Some((c, n))) => write!(f, "column {c} ({n}): {}", self.message),
+            (None, None) => f.write_str(&self.message),
+        }
+    }
+}
+
+impl std::error::Error for TrialError {}
+
+/// What a column measures, and so which units it accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Quantity {
+    Time,
+    Angle,
+    Position,
+    Force,
+}
+
+impl Quantity {
+    /// Factor to SI of a unit, `None` if the unit is not accepted.
+    fn factor(self, unit: &str) -> Option<f64> {
+        match (self, unit) {
+            (Quantity::Time, "s") => Some(1.0),
+            (Quantity::Angle, "deg") => Some(PI / 180.0),
+            (Quantity::Angle, "rad") => Some(1.0),
+            (Quantity::Position, "m") => Some(1.0),
+            (Quantity::Position, "mm") => Some(1e-3),
+            (Quantity::Force, "N") => Some(1.0),
+            _ => None,
+        }
+    }
+
+    fn units(self) -> &'static str {
+        match self {
+            Quantity::Time => "s",
+            Quantity::Angle => "deg or rad",
+            Quantity::Position => "m or mm",
+            Quantity::Force => "N",
+        }
+    }
+}
+
+/// The columns a trial may have.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Column {
+    Time,
+    Hip,
+    Knee,
+    Ankle,
+    HipX,
+    HipY,
+    Hat,
+    GrfX,
+    GrfY,
+    CopX,
+}
+
+const COLUMNS: [(Column, &str, Quantity); 10] = [
+    (Column::Time, "time", Quantity::Time),
+    (Column::Hip, "hip", Quantity::Angle),
+    (Column::Knee, "knee", Quantity::Angle),
+    (Column::Ankle, "ankle", Quantity::Angle),
+    (Column::HipX, "hip_x", Quantity::Position),
+    (Column::HipY, "hip_y", Quantity::Position),
+    (Column::Hat, "hat", Quantity::Angle),
+    (Column::GrfX, "grf_x", Quantity::Force),
+    (Column::GrfY, "grf_y", Quantity::Force),
+    (Column::CopX, "cop_x", Quantity::Position),
+];
+
+impl Column {
+    pub fn name(self) -> &'static str {
+        COLUMNS[self as usize].1
+    }
+}
+
+/// A setting of a comment line, with the line it came from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setting {
+    pub value: f64,
+    pub line: u64,
+}
+
+/// The `# key = value` settings (times in s).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TrialSettings {
+    pub toe_off: Option<Setting>,
+    pub stride_duration: Option<Setting>,
+    pub heel_contact: Option<Setting>,
+}
+
+/// A parsed trial: every value in SI units (s, rad, m, N).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trial {
+    /// Per [`Column`], its values and its 1-based column in the file.
+    columns: [Option<(Vec<f64>, usize)>; 10],
+    /// The text line of each row.
+    pub lines: Vec<u64>,
+    /// The header's line.
+    pub header_line: u64,
+    pub settings: TrialSettings,
+}
+
+impl Trial {
+    /// The values of a column, if the trial has it.
+    pub fn column(&self, c: Column) -> Option<&[f64]> {
+        self.columns[c as usize].as_ref().map(|(v, _)| v.as_slice())
+    }
+
+    /// The 1-based file column of a column, if present.
+    pub fn file_column(&self, c: Column) -> Option<usize> {
+        self.columns[c as usize].as_ref().map(|(_, k)| *k)
+    }
+
+    pub fn time(&self) -> &[f64] {
+        self.column(Column::Time).unwrap_or(&[])
+    }
+
+    pub fn rows(&self) -> usize {
+        self.lines.len()
+    }
+
+    pub fn has_measured_grf(&self) -> bool {
+        self.column(Column::GrfX).is_some()
+    }
+}
+
+fn is_setting_key(s: &str) -> bool {
+    !s.is_empty() && s.chars().all(|c| c.is_ascii_lowercase() || c == '_')
+}
+
+/// Reads the `# key = value` settings.
+fn parse_settings(text: &str) -> Result<TrialSettings, TrialError> {
+    let mut settings = TrialSettings::default();
+    for (k, raw) in text.lines().enumerate() {
+        let line = k as u64 + 1;
+        let Some(rest) = raw.strip_prefix('#') else {
+            continue;
+        };
+        let Some((key, value)) = rest.split_once('=') else {
+            continue;
+        };
+        let key = key.trim();
+        if !is_setting_key(key) {
+            continue;
+        }
+        let slot = match key {
+            "toe_off" => &mut settings.toe_off,
+            "stride_duration" => &mut settings.stride_duration,
+            "heel_contact" => &mut settings.heel_contact,
+            _ => {
+                return Err(TrialError::at(
+                    Some(line),
+                    None,
+                    format!(
+                        "unknown setting '{key}' (known: toe_off, stride_duration, heel_contact)"
+                    ),
+                ))
+            }
+        };
+        if slot.is_some() {
+            return Err(TrialError::at(
+                Some(line),
+                None,
+                format!("setting '{key}' given twice"),
+            ));
+        }
+        // An optional trailing unit: the settings are times, in s.
+        let value = value.trim();
+        let number = value.strip_suffix('s').map_or(value, str::trim_end);
+        let v: f64 = number.parse().map_err(|_| {
+            TrialError::at(
+                Some(line),
+                None,
+                format!("setting '{key}': '{value}' is not a time in s"),
+            )
+        })?;
+        if !v.is_finite() {
+            return Err(TrialError::at(
+                Some(line),
+                None,
+                format!("setting '{key}' must be finite, got {value}"),
+            ));
+        }
+        *slot = Some(Setting { value: v, line });
+    }
+    Ok(settings)
+}
+
+/// Splits a header field `name [unit]`.
+fn split_header(field: &str) -> (&str, Option<&str>) {
+    match field.split_once('[') {
+        Some((name, rest)) => (
+            name.trim(),
+            Some(rest.strip_suffix(']').unwrap_or(rest).trim()),
+        ),
+        None => (field.trim(), None),
+    }
+}
+
+fn csv_error(e: &csv::Error) -> TrialError {
+    let line = e.position().map(|p| p.line());
+    let message = match e.kind() {
+        csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => format!("{len} fields, but the header has {expected_len}"),
+        csv::ErrorKind::Utf8 { .. } => "not valid UTF-8".to_string(),
+        _ => e.to_string(),
+    };
+    TrialError::at(line, None, message)
+}
+
+/// Parses the CSV text of a trial (see the module documentation).
+pub fn parse_trial(text: &str) -> Result<Trial, TrialError> {
+    let settings = parse_settings(text)?;
+    let mut reader = ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(Trim::All)
+        .from_reader(text.as_bytes());
+    let header: StringRecord = reader.headers().map_err(|e| csv_error(&e))?.clone();
+    // csv's header position does not count the comment lines before it (csv 1.4).
+    let header_line = text
+        .lines()
+        .position(|l| !(l.starts_with('#') || l.trim_end_matches('\r').is_empty()))
+        .map_or(1, |k| k as u64 + 1);
+    if header.is_empty() || header.iter().all(str::is_empty) {
+        return Err(TrialError::at(
+            Some(header_line),
+            None,
+            "no header line (expected e.g. 'time [s],hip [deg],knee [deg],ankle [deg]')",
+        ));
+    }
+    // Which Column each file column is, with its factor to SI.
+    let mut layout: Vec<(Column, f64)> = Vec::with_capacity(header.len());
+    let mut seen: [Option<usize>; 10] = [None; 10];
+    for (k, field) in header.iter().enumerate() {
+        let col = k + 1;
+        let (name, unit) = split_header(field);
+        let Some(&(c, _, q)) = COLUMNS.iter().find(|(_, n, _)| *n == name) else {
+            let known: Vec<&str> = COLUMNS.iter().map(|(_, n, _)| *n).collect();
+            return Err(TrialError::at(
+                Some(header_line),
+                Some((col, field)),
+                format!("unknown column '{name}' (known: {})", known.join(", ")),
+            ));
+        };
+        if let Some(first) = seen[c as usize] {
+            return Err(TrialError::at(
+                Some(header_line),
+                Some((col, name)),
+                format!("duplicate column '{name}' (also column {first})"),
+            ));
+        }
+        let Some(unit) = unit else {
+            return Err(TrialError::at(
+                Some(header_line),
+                Some((col, name)),
+                format!(
+                    "no unit: write '{name} [{}]'",
+                    q.units().split(' ').next().unwrap_or("")
+                ),
+            ));
+        };
+        let Some(factor) = q.factor(unit) else {
+            return Err(TrialError::at(
+                Some(header_line),
+                Some((col, name)),
+                format!("unknown unit '{unit}' (accepted: {})", q.units()),
+            ));
+        };
+        seen[c as usize] = Some(col);
+        layout.push((c, factor));
+    }
+    for required in [Column::Time, Column::Hip, Column::Knee, Column::Ankle] {
+        if seen[required as usize].is_none() {
+            return Err(TrialError::at(
+                Some(header_line),
+                None,
+                format!("missing column '{}'", required.name()),
+            ));
+        }
+    }
+    let present = |c: Column| seen[c as usize].is_some();
+    let group = |cols: &[Column]| {
+        let n = cols.iter().filter(|&&c| present(c)).count();
+        if n == 0 || n == cols.len() {
+            Ok(())
+        } else {
+            let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
+            let missing: Vec<&str> = cols
+                .iter()
+                .filter(|&&c| !present(c))
+                .map(|c| c.name())
+                .collect();
+            Err(TrialError::at(
+                Some(header_line),
+                None,
+                format!(
+                    "columns {} go together: missing column '{}'",
+                    names.join(", "),
+                    missing.join("', '")
+                ),
+            ))
+        }
+    };
+    group(&[Column::HipX, Column::HipY])?;
+    group(&[Column::GrfX, Column::GrfY, Column::CopX])?;
+    if present(Column::CopX) && !present(Column::HipX) {
+        return Err(TrialError::at(
+            Some(header_line),
+            None,
+            "missing column 'hip_x': measured ground reaction needs hip_x and hip_y \
+             (cop_x is taken in their frame)",
+        ));
+    }
+
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); layout.len()];
+    let mut lines = Vec::new();
+    let time_index = layout
+        .iter()
+        .position(|(c, _)| *c == Column::Time)
+        .unwrap_or(0);
+    let mut record = StringRecord::new();
+    loop {
+        match reader.read_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(csv_error(&e)),
+        }
+        let line = record.position().map_or(0, |p| p.line());
+        for (k, field) in record.iter().enumerate() {
+            let name = layout[k].0.name();
+            let here = Some((k + 1, name));
+            if field.is_empty() {
+                return Err(TrialError::at(Some(line), here, "empty value"));
+            }
+            let v: f64 = field.parse().map_err(|_| {
+                TrialError::at(Some(line), here, format!("'{field}' is not a number"))
+            })?;
+            if !v.is_finite() {
+                return Err(TrialError::at(
+                    Some(line),
+                    here,
+                    format!("'{field}' is not a finite number"),
+                ));
+            }
+            values[k].push(v * layout[k].1);
+        }
+        let t = &values[time_index];
+        if let [.., prev, now] = t.as_slice() {
+            if now <= prev {
+                return Err(TrialError::at(
+                    Some(line),
+                    Some((time_index + 1, "time")),
+                    format!("time {now} s is not after the previous row's {prev} s"),
+                ));
+            }
+        }
+        lines.push(line);
+    }
+    if lines.len() < 2 {
+        return Err(TrialError::at(
+            Some(header_line),
+            None,
+            format!(
+                "too short: {} data rows, a stride needs at least {MIN_STRIDE_SAMPLES}",
+                lines.len()
+            ),
+        ));
+    }
+    let mut columns: [Option<(Vec<f64>, usize)>; 10] = Default::default();
+    for ((c, _), (v, k)) in layout.iter().zip(values.into_iter().zip(1..)) {
+        columns[*c as usize] = Some((v, k));
+    }
+    Ok(Trial {
+        columns,
+        lines,
+        header_line,
+        settings,
+    })
+}
+
+/// How a coordinate of a fitted trial was obtained.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CoordinateSource {
+    /// Fitted from the trial: N harmonics, RMS residual (m or rad).
+    Fitted { harmonics: usize, rms: f64 },
+    /// The embedded trial's series (column absent).
+    Embedded,
+}
+
+/// A trial fitted into a gait trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialFit {
+    pub trajectory: GaitTrajectory,
+    /// Per coordinate in [`COORDINATE_NAMES`] order.
+    pub sources: [CoordinateSource; 6],
+    /// Rows inside the fitted stride.
+    pub stride_samples: usize,
+    /// Start (a right toe-off) and duration of the stride (s).
+    pub stride_start: f64,
+    pub stride_duration: f64,
+    /// Text lines of the first and last fitted row.
+    pub stride_lines: (u64, u64),
+}
+
+impl TrialFit {
+    /// The fit error, one line per coordinate, for the log.
+    pub fn report(&self) -> String {
+        let mut r = format!(
+            "stride {:.4} s from t = {:.4} s (lines {}-{}, {} samples), heel contact at phase {:.4}, \
+             forward speed {:.4} m/s; fit (RMS residual, smallest N <= {MAX_HARMONICS} within 0.5 deg / 0.5 mm):",
+            self.stride_duration,
+            self.stride_start,
+            self.stride_lines.0,
+            self.stride_lines.1,
+            self.stride_samples,
+            self.trajectory.heel_contact_phase,
+            self.trajectory.forward_speed,
+        );
+        for (c, s) in self.sources.iter().enumerate() {
+            let _ = match s {
+                CoordinateSource::Fitted { harmonics, rms } if c < 2 => {
+                    write!(
+                        r,
+                        " {} N={harmonics} {:.4} mm;",
+                        COORDINATE_NAMES[c],
+                        rms * 1e3
+                    )
+                }
+                CoordinateSource::Fitted { harmonics, rms } => write!(
+                    r,
+                    " {} N={harmonics} {:.4} deg;",
+                    COORDINATE_NAMES[c],
+                    rms.to_degrees()
+                ),
+                CoordinateSource::Embedded => write!(r, " {} embedded;", COORDINATE_NAMES[c]),
+            };
+        }
+        if self.trajectory.measured_grf.is_some() {
+            r.push_str(" measured GRF used in stance");
+        } else {
+            r.push_str(" GRF estimated");
+        }
+        r
+    }
+}
+
+/// Linear interpolation of samples `v` at `t` (`time` increasing, t inside its range).
+fn interpolate(time: &[f64], v: &[f64], t: f64) -> f64 {
+    let k = time.partition_point(|&x| x <= t).clamp(1, time.len() - 1);
+    let (t0, t1) = (time[k - 1], time[k]);
+    v[k - 1] + (t - t0) / (t1 - t0) * (v[k] - v[k - 1])
+}
+
+/// Fits one stride of a parsed trial; `embedded` supplies what the trial does not (segment
+/// lengths, and the hip position and HAT series when absent).
+pub fn fit_trial(trial: &Trial, embedded: &GaitTrajectory) -> Result<TrialFit, TrialError> {
+    let time = trial.time();
+    let n = time.len();
+    let (first, last) = (time[0], time[n - 1]);
+    let s = &trial.settings;
+    let t0 = s.toe_off.map_or(first, |x| x.value);
+    if let Some(x) = s.toe_off {
+        if !(first..last).contains(&t0) {
+            return Err(TrialError::at(
+                Some(x.line),
+                None,
+                format!("toe_off {t0} s is outside the trial's times [{first}, {last}) s"),
+            ));
+        }
+    }
+    let duration = s.stride_duration.map_or(last - t0, |x| x.value);
+    let end = t0 + duration;
+    // Round-off slack when the last row is meant to be the stride's end.
+    let slack = 1e-9 * duration.abs().max(1e-3);
+    if let Some(x) = s.stride_duration {
+        if duration <= 0.0 {
+            return Err(TrialError::at(
+                Some(x.line),
+                None,
+                format!("stride_duration must be > 0, got {duration} s"),
+            ));
+        }
+    }
+    if end > last + slack {
+        return Err(TrialError::at(
+            Some(trial.lines[n - 1]),
+            Some((trial.file_column(Column::Time).unwrap_or(1), "time")),
+            format!(
+                "too short: the stride ends at {end} s but the last row is at {last} s \
+                 (the trial must cover one whole stride, toe-off to toe-off)"
+            ),
+        ));
+    }
+    let rows: Vec<usize> = (0..n)
+        .filter(|&k| time[k] >= t0 - slack && time[k] < end - slack)
+        .collect();
+    let line_of = |k: usize| trial.lines[k];
+    let (r0, r1) = (rows.first().copied(), rows.last().copied());
+    let (Some(r0), Some(r1)) = (r0, r1) else {
+        return Err(TrialError::at(
+            Some(trial.header_line),
+            None,
+            "too short: no row inside the stride",
+        ));
+    };
+    if rows.len() < MIN_STRIDE_SAMPLES {
+        return Err(TrialError::at(
+            Some(line_of(r1)),
+            None,
+            format!(
+                "too short: {} rows in the stride (lines {}-{}), at least {MIN_STRIDE_SAMPLES} needed \
+                 to fit up to {MAX_HARMONICS} harmonics",
+                rows.len(),
+                line_of(r0),
+                line_of(r1)
+            ),
+        ));
+    }
+    let heel_contact_phase = match s.heel_contact {
+        Some(x) => {
+            let p = (x.value - t0) / duration;
+            if !(p > 0.0 && p < 1.0) {
+                return Err(TrialError::at(
+                    Some(x.line),
+                    None,
+                    format!(
+                        "heel_contact {} s is not inside the stride ({t0}, {end}) s",
+                        x.value
+                    ),
+                ));
+            }
+            p
+        }
+        None => embedded.heel_contact_phase,
+    };
+    let phase: Vec<f64> = rows.iter().map(|&k| (time[k] - t0) / duration).collect();
+    let pick = |v: &[f64]| -> Vec<f64> { rows.iter().map(|&k| v[k]).collect() };
+
+    let fit = |c: Column, coordinate: usize, values: &[f64]| {
+        fit_by_harmonic_rule(&phase, values, tolerance(coordinate)).map_err(|e| {
+            TrialError::at(
+                None,
+                Some((trial.file_column(c).unwrap_or(0), c.name())),
+                format!(
+                    "the stride (lines {}-{}) cannot be reproduced by the Fourier fit: {e}",
+                    line_of(r0),
+                    line_of(r1)
+                ),
+            )
+        })
+    };
+    let mut sources = [CoordinateSource::Embedded; 6];
+    let mut fitted = |c: Column, coordinate: usize, values: &[f64]| {
+        let f = fit(c, coordinate, values)?;
+        sources[coordinate] = CoordinateSource::Fitted {
+            harmonics: f.harmonics,
+            rms: f.rms(),
+        };
+        Ok::<FourierSeries, TrialError>(f.series)
+    };
+    let (hip_x, hip_y, forward_speed, hip_x_of_row) =
+        match (trial.column(Column::HipX), trial.column(Column::HipY)) {
+            (Some(x), Some(y)) => {
+                let length = interpolate(time, x, end) - interpolate(time, x, t0);
+                let speed = length / duration;
+                let detrended: Vec<f64> = rows
+                    .iter()
+                    .map(|&k| x[k] - speed * (time[k] - t0))
+                    .collect();
+                let sx = fitted(Column::HipX, 0, &detrended)?;
+                let sy = fitted(Column::HipY, 1, &pick(y))?;
+                (sx, sy, speed, Some(x))
+            }
+            _ => (
+                embedded.hip_x.clone(),
+                embedded.hip_y.clone(),
+                embedded.stride_length() / duration,
+                None,
+            ),
+        };
+    let hat = match trial.column(Column::Hat) {
+        Some(v) => fitted(Column::Hat, 2, &pick(v))?,
+        None => embedded.hat.clone(),
+    };
+    let mut joint = |c: Column, coordinate: usize| {
+        let v = trial.column(c).unwrap_or(&[]);
+        fitted(c, coordinate, &pick(v))
+    };
+    let hip = joint(Column::Hip, 3)?;
+    let knee = joint(Column::Knee, 4)?;
+    let ankle = joint(Column::Ankle, 5)?;
+
+    let measured_grf = match (
+        trial.column(Column::GrfX),
+        trial.column(Column::GrfY),
+        trial.column(Column::CopX),
+        hip_x_of_row,
+    ) {
+        (Some(fx), Some(fy), Some(cop), Some(x)) => Some(
+            MeasuredGrf::new(
+                phase.clone(),
+                pick(fx),
+                pick(fy),
+                rows.iter().map(|&k| cop[k] - x[k]).collect(),
+            )
+            .map_err(|e| TrialError::at(None, None, e))?,
+        ),
+        _ => None,
+    };
+    Ok(TrialFit {
+        trajectory: GaitTrajectory {
+            hip_x,
+            hip_y,
+            hat,
+            hip,
+            knee,
+            ankle,
+            stride_duration: duration,
+            forward_speed,
+            heel_contact_phase,
+            segments: embedded.segments,
+            measured_grf,
+        },
+        sources,
+        stride_samples: rows.len(),
+        stride_start: t0,
+        stride_duration: duration,
+        stride_lines: (line_of(r0), line_of(r1)),
+    })
+}
+
+/// Parses and fits the CSV text of a trial.
+pub fn load_trial(text: &str, embedded: &GaitTrajectory) -> Result<TrialFit, TrialError> {
+    fit_trial(&parse_trial(text)?, embedded)
+}
+
+/// The ground reaction columns of an exported trial, per row: grf_x, grf_y (N), cop_x (m,
+/// in the frame of the exported hip_x).
+pub type GrfRows = Vec<[f64; 3]>;
+
+/// Writes one stride of `gait` as a trial CSV of this format: `samples` intervals, the last
+/// row the next toe-off (so no `stride_duration` setting is needed), angles in deg, the hip
+/// position and HAT angle included, and the ground reaction columns when `grf` gives one
+/// row per sample (`samples + 1` rows). `title` becomes the first comment line.
+pub fn export_csv(
+    gait: &GaitTrajectory,
+    samples: usize,
+    grf: Option<&GrfRows>,
+    title: &str,
+) -> Result<String, String> {
+    if samples < MIN_STRIDE_SAMPLES {
+        return Err(format!(
+            "at least {MIN_STRIDE_SAMPLES} samples per stride are needed, got {samples}"
+        ));
+    }
+    if let Some(g) = grf {
+        if g.len() != samples + 1 {
+            return Err(format!(
+                "{} ground reaction rows for {} samples",
+                g.len(),
+                samples + 1
+            ));
+        }
+    }
+    let d = gait.stride_duration;
+    let mut out = String::new();
+    for line in title.lines() {
+        let _ = writeln!(out, "# {line}");
+    }
+    let _ = writeln!(out, "# heel_contact = {:.9}", gait.heel_contact_phase * d);
+    out.push_str("time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg]");
+    if grf.is_some() {
+        out.push_str(",grf_x [N],grf_y [N],cop_x [m]");
+    }
+    out.push('\n');
+    for k in 0..=samples {
+        let t = d * k as f64 / samples as f64;
+        let g = gait.sample(t, d);
+        let _ = write!(
+            out,
+            "{t:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9}",
+            g.hip.q.to_degrees(),
+            g.knee.q.to_degrees(),
+            g.ankle.q.to_degrees(),
+            g.hip_x.q,
+            g.hip_y.q,
+            g.hat.q.to_degrees()
+        );
+        if let Some(rows) = grf {
+            let [fx, fy, cx] = rows[k];
+            let _ = write!(out, ",{fx:.9},{fy:.9},{cx:.9}");
+        }
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn minimal(rows: usize) -> String {
+        let mut s = String::from("time [s],hip [deg],knee [deg],ankle [deg]\n");
+        for k in 0..=rows {
+            let p = k as f64 / rows as f64;
+            let w = std::f64::consts::TAU * p;
+            let _ = writeln!(
+                s,
+                "{},{},{},{}",
+                p,
+                10.0 * w.cos(),
+                30.0 - 30.0 * w.cos(),
+                5.0 * w.sin()
+            );
+        }
+        s
+    }
+
+    #[test]
+    fn a_smooth_stride_fits_exactly_with_its_harmonics() {
+        let fit = load_trial(&minimal(40), &GaitTrajectory::winter()).expect("valid");
+        assert_eq!(fit.stride_samples, 40);
+        for c in 3..6 {
+            match fit.sources[c] {
+                CoordinateSource::Fitted { harmonics, rms } => {
+                    assert_eq!(harmonics, 1);
+                    assert!(rms < 1e-9, "{rms}");
+                }
+                CoordinateSource::Embedded => panic!("fitted expected"),
+            }
+        }
+        let k = &fit.trajectory.knee;
+        assert!((k.value(0.5) - 60f64.to_radians()).abs() < 1e-9);
+        assert_eq!(fit.trajectory.hip_x, GaitTrajectory::winter().hip_x);
+    }
+
+    #[test]
+    fn errors_name_line_and_column() {
+        let mut text = minimal(40);
+        text = text.replacen("\n0.05,", "\n0.05x,", 1);
+        let e = parse_trial(&text).expect_err("bad number");
+        assert_eq!(e.line, Some(4));
+        assert_eq!(e.column, Some((1, "time".to_string())));
+        let e = parse_trial("# c\ntime [s],knee [deg],knee [rad]\n").expect_err("duplicate");
+        assert_eq!((e.line, e.column.map(|c| c.0)), (Some(2), Some(3)));
+        let e = parse_trial("time [s],hip [deg],knee [grad],ankle [deg]\n").expect_err("unit");
+        assert!(
+            e.to_string()
+                .starts_with("line 1, column 3 (knee): unknown unit 'grad'"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn comments_do_not_shift_line_numbers() {
+        let rows: Vec<String> = minimal(40)
+            .lines()
+            .enumerate()
+            .map(|(k, l)| {
+                if k == 3 {
+                    "0.05,NaN,1,2".to_string()
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect();
+        let text = format!("# one\n#two\n\n{}\n", rows.join("\n"));
+        let e = parse_trial(&text).expect_err("NaN");
+        assert_eq!(e.line, Some(7), "{e}");
+        assert_eq!(e.column, Some((2, "hip".to_string())), "{e}");
+        assert!(e.message.contains("not a finite number"), "{e}");
+    }
+}
