@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PatientGait" guid="{384bb3c0-3848-f763-81cd-4d2eac677063}" description="Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PatientGait" guid="{01bb9dd6-f66d-9574-92e9-bd75687dab8a}" description="Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PatientGait" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -309,6 +309,10 @@
     <!-- index 66 -->
     <ScalarVariable name="metrics.cost_tracking" valueReference="65" description="Tracking term of J: (1-beta) * integral of (e/e_ref)^2" causality="output" variability="continuous">
       <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="gait.trial_file" valueReference="66" description="User gait trial: a CSV file (path or file: URI; a relative path is resolved against the FMU&apos;s resources directory) of time [s] and hip, knee, ankle angles [deg or rad], optional hip_x/hip_y [m], HAT angle and the right foot&apos;s measured grf_x, grf_y [N], cop_x [m] (used in stance instead of the estimate); one stride is fitted at initialization (format: docs/gait-trials.md in the kafo repository). Empty = Winter&apos;s embedded stride" causality="parameter" variability="fixed">
+      <String start=""/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

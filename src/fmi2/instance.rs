@@ -207,6 +207,13 @@ impl Instance {
                 for w in &warnings {
                     self.log_status(fmi2Warning, &format!("fmi2ExitInitializationMode: {w}"));
                 }
+                for n in self.slave.init_notes() {
+                    self.log(
+                        fmi2OK,
+                        "logEvents",
+                        &format!("fmi2ExitInitializationMode: {n}"),
+                    );
+                }
                 self.log(fmi2OK, "logEvents", "initialization done");
                 if warnings.is_empty() {
                     fmi2OK

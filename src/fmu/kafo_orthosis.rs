@@ -1,10 +1,12 @@
 //! `KafoOrthosis`: the closed-loop model as an FMU — its variable table and life cycle.
 
-use std::sync::OnceLock;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
 
 use super::documentation::ModelText;
+use super::gait_trial::{self, AppliedTrial};
 use super::model_description::{self, DefaultExperiment, FmuInfo};
 use super::slave::{condition_outcome, FmuModel, StepOutcome};
 use super::variables::{
@@ -22,6 +24,12 @@ pub struct KafoOrthosis {
     initialized: bool,
     /// `fmi.warning_status`: infeasible episodes as fmi2Warning instead of fmi2OK.
     warning_status: bool,
+    /// `gait.trial_file` as set (applied at fmi2ExitInitializationMode).
+    trial_file: String,
+    /// The trial in use (None: Winter's embedded stride).
+    trial: Option<Arc<AppliedTrial>>,
+    /// The decoded resource directory, for relative trial names.
+    resources: Option<PathBuf>,
 }
 
 pub const INFO: FmuInfo = FmuInfo {
@@ -720,6 +728,15 @@ fn build_table() -> VariableTable<M> {
         |m, _| m.warning_status,
         Some(|m, _, v| m.warning_status = v),
     );
+    t.string(
+        78,
+        "gait.trial_file",
+        gait_trial::DESCRIPTION,
+        C::Parameter,
+        V::Fixed,
+        |m, _| m.trial_file.clone(),
+        Some(|m, _, v| m.trial_file = v.to_string()),
+    );
     t.build()
 }
 
@@ -744,7 +761,17 @@ impl FmuModel for KafoOrthosis {
             stop_time: None,
             initialized: false,
             warning_status: false,
+            trial_file: String::new(),
+            trial: None,
+            resources: None,
         }
+    }
+
+    fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
+        Ok(KafoOrthosis {
+            resources: resources.map(Path::to_path_buf),
+            ..Self::defaults()
+        })
     }
 
     fn model_description() -> &'static (String, String) {
@@ -771,9 +798,19 @@ impl FmuModel for KafoOrthosis {
     }
 
     fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
-        self.model.initialize(self.start_time)?;
-        self.initialized = true;
+        // On a copy: a refused trial or a failed start leaves the instance as it was.
+        let mut next = self.clone();
+        let applied = gait_trial::load(&next.trial_file, next.resources.as_deref())?;
+        next.model.set_gait(gait_trial::gait_of(applied.as_ref()));
+        next.trial = applied.map(Arc::new);
+        next.model.initialize(next.start_time)?;
+        next.initialized = true;
+        *self = next;
         Ok(Vec::new())
+    }
+
+    fn init_notes(&self) -> Vec<String> {
+        self.trial.iter().map(|t| t.report.clone()).collect()
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
@@ -797,12 +834,17 @@ impl FmuModel for KafoOrthosis {
             stop_time,
             initialized,
             warning_status,
+            trial_file,
+            trial,
+            resources: _,
         } = self;
         SavedKafoOrthosis {
             start_time: *start_time,
             stop_time: *stop_time,
             initialized: *initialized,
             warning_status: *warning_status,
+            trial_file: trial_file.clone(),
+            trial: trial.as_deref().cloned(),
             model: model.save(),
         }
     }
@@ -812,6 +854,11 @@ impl FmuModel for KafoOrthosis {
         self.stop_time = saved.stop_time;
         self.initialized = saved.initialized;
         self.warning_status = saved.warning_status;
+        self.trial_file = saved.trial_file;
+        self.trial = saved.trial.map(Arc::new);
+        // The saved gait (the trial's, or the embedded one), not the instance's.
+        self.model
+            .set_gait(gait_trial::gait_of(self.trial.as_deref()));
         self.model.restore(saved.model);
         Ok(())
     }
@@ -824,6 +871,9 @@ pub struct SavedKafoOrthosis {
     stop_time: Option<f64>,
     initialized: bool,
     warning_status: bool,
+    trial_file: String,
+    /// The applied trial, fitted gait included (a decoding instance need not read the file).
+    trial: Option<AppliedTrial>,
     model: KafoState,
 }
 

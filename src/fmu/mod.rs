@@ -1,5 +1,6 @@
 //! FMU definitions without C types: variable tables, modelDescription.xml, packaging.
 pub mod documentation;
+pub mod gait_trial;
 pub mod kafo_orthosis;
 pub mod knee_controller;
 pub mod knee_motor;

@@ -3,11 +3,13 @@
 //! muscles, load sharing, MISE and J. Its variable table and life cycle; the physics is
 //! [`crate::model::patient_gait::PatientGaitModel`], which runs KafoOrthosis's human code.
 
-use std::sync::OnceLock;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
 
 use super::documentation::ModelText;
+use super::gait_trial::{self, AppliedTrial};
 use super::model_description::{self, DefaultExperiment, FmuInfo};
 use super::slave::{condition_outcome, FmuModel, StepOutcome};
 use super::variables::{
@@ -26,6 +28,12 @@ pub struct PatientGait {
     warning_status: bool,
     /// A failure of the frame shared again after new inputs (reported by the next step).
     pending_error: Option<String>,
+    /// `gait.trial_file` as set (applied at fmi2ExitInitializationMode).
+    trial_file: String,
+    /// The trial in use (None: Winter's embedded stride).
+    trial: Option<Arc<AppliedTrial>>,
+    /// The decoded resource directory, for relative trial names.
+    resources: Option<PathBuf>,
 }
 
 pub const INFO: FmuInfo = FmuInfo {
@@ -538,6 +546,15 @@ fn build_table() -> VariableTable<M> {
         0,
         vec![],
     );
+    t.string(
+        66,
+        "gait.trial_file",
+        gait_trial::DESCRIPTION,
+        C::Parameter,
+        V::Fixed,
+        |m, _| m.trial_file.clone(),
+        Some(|m, _, v| m.trial_file = v.to_string()),
+    );
     t.build()
 }
 
@@ -562,7 +579,17 @@ impl FmuModel for PatientGait {
             initialized: false,
             warning_status: false,
             pending_error: None,
+            trial_file: String::new(),
+            trial: None,
+            resources: None,
         }
+    }
+
+    fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
+        Ok(PatientGait {
+            resources: resources.map(Path::to_path_buf),
+            ..Self::defaults()
+        })
     }
 
     fn model_description() -> &'static (String, String) {
@@ -589,9 +616,19 @@ impl FmuModel for PatientGait {
     }
 
     fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
-        self.model.initialize(self.start_time)?;
-        self.initialized = true;
+        // On a copy: a refused trial or a failed start leaves the instance as it was.
+        let mut next = self.clone();
+        let applied = gait_trial::load(&next.trial_file, next.resources.as_deref())?;
+        next.model.set_gait(gait_trial::gait_of(applied.as_ref()));
+        next.trial = applied.map(Arc::new);
+        next.model.initialize(next.start_time)?;
+        next.initialized = true;
+        *self = next;
         Ok(Vec::new())
+    }
+
+    fn init_notes(&self) -> Vec<String> {
+        self.trial.iter().map(|t| t.report.clone()).collect()
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
@@ -618,6 +655,9 @@ impl FmuModel for PatientGait {
             initialized,
             warning_status,
             pending_error,
+            trial_file,
+            trial,
+            resources: _,
         } = self;
         let (params, inputs, state) = model.save();
         SavedPatientGait {
@@ -625,6 +665,8 @@ impl FmuModel for PatientGait {
             initialized: *initialized,
             warning_status: *warning_status,
             pending_error: pending_error.clone(),
+            trial_file: trial_file.clone(),
+            trial: trial.as_deref().cloned(),
             params,
             inputs,
             state,
@@ -636,6 +678,11 @@ impl FmuModel for PatientGait {
         self.initialized = s.initialized;
         self.warning_status = s.warning_status;
         self.pending_error = s.pending_error;
+        self.trial_file = s.trial_file;
+        self.trial = s.trial.map(Arc::new);
+        // The saved gait (the trial's, or the embedded one), not the instance's.
+        self.model
+            .set_gait(gait_trial::gait_of(self.trial.as_deref()));
         self.model.restore((s.params, s.inputs, s.state));
         Ok(())
     }
@@ -648,6 +695,9 @@ pub struct SavedPatientGait {
     initialized: bool,
     warning_status: bool,
     pending_error: Option<String>,
+    trial_file: String,
+    /// The applied trial, fitted gait included (a decoding instance need not read the file).
+    trial: Option<AppliedTrial>,
     params: KafoParameters,
     inputs: KneeInputs,
     state: PatientState,

@@ -45,6 +45,11 @@ pub trait FmuModel: Clone + Send + 'static {
     /// Called after each batch of set calls, to keep outputs consistent with inputs.
     fn after_set(&mut self, ctx: SetContext);
     fn exit_initialization(&mut self) -> Result<Vec<String>, String>;
+    /// Informational messages of the last initialization (e.g. a trial's fit error), logged
+    /// under logEvents.
+    fn init_notes(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// Advance from the master's time `t` by `h` (> 0, already checked).
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome;
     fn time(&self) -> f64;
@@ -96,6 +101,7 @@ pub trait Slave: Send {
     ) -> Result<(), VariableError>;
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>);
     fn exit_initialization(&mut self) -> Result<Vec<String>, String>;
+    fn init_notes(&self) -> Vec<String>;
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome;
     /// The first Real output (name, value) that is NaN or infinite, if any.
     fn non_finite_output(&self) -> Option<(&'static str, f64)>;
@@ -225,6 +231,9 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
     }
     fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
         self.model.exit_initialization()
+    }
+    fn init_notes(&self) -> Vec<String> {
+        self.model.init_notes()
     }
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
         self.model.do_step(t, h)

@@ -298,6 +298,12 @@ impl KafoModel {
         &self.gait
     }
 
+    /// Replaces the gait reference (a user trial); [`KafoModel::restart`] or
+    /// [`KafoModel::initialize`] then derive the start (periodic orbit, P_ref) from it.
+    pub fn set_gait(&mut self, gait: Arc<GaitTrajectory>) {
+        self.gait = gait;
+    }
+
     /// Phase s = frac(t / t_f) of the gait cycle at time t (0 = right toe-off).
     pub fn phase(&self, t: f64) -> f64 {
         (t / self.params.cycle_duration).rem_euclid(1.0)

@@ -317,6 +317,12 @@ impl PatientGaitModel {
         };
     }
 
+    /// Replaces the gait reference (a user trial); [`PatientGaitModel::initialize`] then
+    /// starts from it.
+    pub fn set_gait(&mut self, gait: Arc<GaitTrajectory>) {
+        self.gait = gait;
+    }
+
     pub fn save(&self) -> (KafoParameters, KneeInputs, PatientState) {
         (self.params.clone(), self.inputs, self.state.clone())
     }
