@@ -51,8 +51,13 @@ pub fn load(name: &str, resources: Option<&Path>) -> Result<Option<AppliedTrial>
     let path = resolve(name, resources).map_err(fail)?;
     let text = std::fs::read_to_string(&path)
         .map_err(|e| fail(format!("cannot read {}: {e}", path.display())))?;
-    let fit = load_trial(&text, &GaitTrajectory::winter())
-        .map_err(|e| fail(format!("{}: {e}", path.display())))?;
+    let shown = if path == Path::new(name) {
+        String::new()
+    } else {
+        format!("{}: ", path.display())
+    };
+    let fit =
+        load_trial(&text, &GaitTrajectory::winter()).map_err(|e| fail(format!("{shown}{e}")))?;
     Ok(Some(AppliedTrial {
         report: format!("gait.trial_file {}: {}", path.display(), fit.report()),
         gait: fit.trajectory,
