@@ -45,7 +45,12 @@ enum Command {
     /// coefficients (defaults: ../shared/data, src/model/gait/coefficients.rs).
     #[command(args_override_self = true)]
     FitGait(FitGaitArgs),
-    /// Net joint torques of Winter's stride, one row per trial frame 1-70.
+    /// Write Winter's embedded stride as a gait-trial CSV (docs/gait-trials.md), the format
+    /// of `gait.trial_file` and of --trial.
+    #[command(args_override_self = true, allow_negative_numbers = true)]
+    ExportTrial(ExportTrialArgs),
+    /// Net joint torques of Winter's stride, one row per trial frame 1-70 (with --trial: of
+    /// the trial's fitted stride, one row per sample of it, and the next toe-off).
     ///
     /// Columns: frame,time,phase,hip_angle,knee_angle,ankle_angle,grf_x,grf_y,cop_x,
     /// hip_torque,knee_torque,ankle_torque; SI units; default M: 57.75 kg.
@@ -87,6 +92,10 @@ struct BuildArgs {
     /// `cargo run --release`, the cross build where its tools are installed).
     #[arg(long, value_name = "PATH")]
     win64_library: Option<PathBuf>,
+    /// A gait trial CSV to pack as resources/gait_trial.csv into KafoOrthosis.fmu and
+    /// PatientGait.fmu, whose gait.trial_file then starts as "gait_trial.csv".
+    #[arg(long, value_name = "FILE.csv")]
+    trial: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -125,7 +134,9 @@ struct SimulateArgs {
     /// Start time [s] (default 0, or the SSD's).
     #[arg(long, value_name = "T0", value_parser = finite)]
     start_time: Option<f64>,
-    /// Start value of a parameter or (constant) input; repeatable.
+    /// Start value of a parameter or (constant) input; repeatable. A relative
+    /// gait.trial_file that exists in the working directory is passed as its absolute path
+    /// (the FMU resolves relative names against its resources/).
     #[arg(long = "set", value_name = "NAME=VALUE", action = clap::ArgAction::Append, conflicts_with = "ssp")]
     set: Vec<String>,
     /// The CSV written: time and every output.
@@ -152,6 +163,9 @@ struct InverseDynamicsArgs {
     /// Body mass [kg] (default 57.75).
     #[arg(long, value_name = "M", value_parser = finite)]
     body_mass: Option<f64>,
+    /// A gait trial CSV (docs/gait-trials.md) instead of Winter's stride.
+    #[arg(long, value_name = "FILE.csv")]
+    trial: Option<PathBuf>,
     /// The CSV written.
     #[arg(long, value_name = "FILE.csv")]
     out: PathBuf,
@@ -173,6 +187,28 @@ struct StudyArgs {
     /// KafoOrthosis.fmu to run (default: fmu-out/KafoOrthosis.fmu, from `kafo build`).
     #[arg(long, value_name = "PATH")]
     fmu: Option<PathBuf>,
+    /// A gait trial CSV (docs/gait-trials.md) as the reference instead of Winter's stride
+    /// (gait.trial_file of every simulation).
+    #[arg(long, value_name = "FILE.csv")]
+    trial: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct ExportTrialArgs {
+    /// The CSV written.
+    #[arg(long, value_name = "FILE.csv")]
+    out: PathBuf,
+    /// Sample intervals over the stride (≥ 17; default 200); the last row is the next
+    /// toe-off.
+    #[arg(long, value_name = "N")]
+    samples: Option<usize>,
+    /// Add grf_x, grf_y, cop_x: the right foot's estimated ground reaction (for a body of
+    /// --body-mass kg).
+    #[arg(long)]
+    grf: bool,
+    /// Body mass [kg] of the exported ground reaction (default 57.75).
+    #[arg(long, value_name = "M", value_parser = finite)]
+    body_mass: Option<f64>,
 }
 
 #[derive(Args)]
@@ -240,6 +276,7 @@ fn main() -> ExitCode {
         Some(Command::ModelDescription(a)) => write_model_descriptions(&a),
         Some(Command::Simulate(a)) => simulate(&a),
         Some(Command::FitGait(a)) => fit_gait(&a),
+        Some(Command::ExportTrial(a)) => export_trial(&a),
         Some(Command::InverseDynamics(a)) => inverse_dynamics(&a),
         Some(Command::Tune(a)) => tune(&a),
         Some(Command::FinalTime(a)) => final_time(&a),
@@ -273,22 +310,67 @@ fn build(a: &BuildArgs) -> Result<Vec<PathBuf>, String> {
     if let Some(p) = &a.win64_library {
         binaries.push((Platform::Win64, p.clone()));
     }
+    let trial = match &a.trial {
+        Some(f) => {
+            kafo::study::check_trial(f)?;
+            let bytes =
+                std::fs::read(f).map_err(|e| format!("cannot read {}: {e}", f.display()))?;
+            Some(vec![(
+                kafo_fmu::fmu::gait_trial::PACKED_TRIAL.to_string(),
+                bytes,
+            )])
+        }
+        None => None,
+    };
     let mut paths = fmu::registry()
         .iter()
         .map(|entry| {
             let documentation = (entry.documentation)();
+            let description = (entry.model_description)();
+            // Only the FMUs with the parameter get the trial.
+            let (description, resources) = match &trial {
+                Some(r) if description.contains(TRIAL_VARIABLE) => {
+                    (with_packed_trial_start(description)?, r.as_slice())
+                }
+                _ => (description.to_string(), &[][..]),
+            };
             let contents = FmuContents {
                 model_identifier: entry.model_identifier,
-                model_description: (entry.model_description)(),
+                model_description: &description,
                 documentation: &documentation,
                 binaries: &binaries,
-                resources: &[],
+                resources,
             };
             write_fmu(&contents, &a.out_dir)
         })
         .collect::<Result<Vec<_>, _>>()?;
     paths.push(kafo::ssp::write_kafo_system(&a.out_dir)?);
     Ok(paths)
+}
+
+const TRIAL_VARIABLE: &str = "name=\"gait.trial_file\"";
+
+/// The model description with gait.trial_file starting as the packed trial's name. The
+/// GUID stays the binary's: it identifies the variables, which are unchanged, and the
+/// binary starts gait.trial_file with that name itself when resources/ holds the trial.
+fn with_packed_trial_start(description: &str) -> Result<String, String> {
+    let at = description
+        .find(TRIAL_VARIABLE)
+        .ok_or("model description without gait.trial_file")?;
+    let empty = "<String start=\"\"/>";
+    let k = description[at..]
+        .find(empty)
+        .map(|k| at + k)
+        .ok_or("gait.trial_file has no empty String start")?;
+    let packed = format!(
+        "<String start=\"{}\"/>",
+        kafo_fmu::fmu::gait_trial::PACKED_TRIAL
+    );
+    Ok(format!(
+        "{}{packed}{}",
+        &description[..k],
+        &description[k + empty.len()..]
+    ))
 }
 
 fn write_model_descriptions(a: &ModelDescriptionArgs) -> Result<(), String> {
@@ -328,8 +410,19 @@ fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let fmu = Fmu::open(fmu_path).map_err(|e| e.to_string())?;
     let mut parameters = Vec::new();
     for s in &a.set {
-        parameters
-            .push(master::parse_assignment(s, fmu.model_description()).map_err(|e| e.to_string())?);
+        let (name, mut value) =
+            master::parse_assignment(s, fmu.model_description()).map_err(|e| e.to_string())?;
+        if name == "gait.trial_file" {
+            if let Value::String(v) = &value {
+                let p = std::path::Path::new(v);
+                if p.is_relative() && !v.is_empty() && p.is_file() {
+                    let abs =
+                        std::path::absolute(p).map_err(|e| format!("gait.trial_file {v}: {e}"))?;
+                    value = Value::String(abs.to_string_lossy().into_owned());
+                }
+            }
+        }
+        parameters.push((name, value));
     }
     let opts = SimulationOptions {
         start_time: start,
@@ -391,6 +484,7 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
     if let Some(p) = a.study.periodic_start {
         opts.periodic_start = p;
     }
+    opts.trial = a.study.trial.clone();
     let fmu = open_kafo_fmu(&a.study)?;
     let r = study::tune(&fmu, &patient, &opts).map_err(|e| e.to_string())?;
     if a.study.json {
@@ -449,6 +543,7 @@ fn final_time(a: &FinalTimeArgs) -> Result<(), String> {
     if let Some(p) = a.study.periodic_start {
         opts.periodic_start = p;
     }
+    opts.trial = a.study.trial.clone();
     let fmu = open_kafo_fmu(&a.study)?;
     let r = study::final_time(&fmu, &patient, kp, ki, &opts).map_err(|e| e.to_string())?;
     if a.study.json {
@@ -492,10 +587,55 @@ fn fit_gait(a: &FitGaitArgs) -> Result<(), String> {
 fn inverse_dynamics(a: &InverseDynamicsArgs) -> Result<(), String> {
     let mass = a.body_mass.unwrap_or(mechanics::DEFAULT_BODY_MASS);
     mechanics::BodyParameters::new(mass).validate()?;
-    std::fs::write(&a.out, mechanics::inverse_dynamics_csv(mass))
-        .map_err(|e| format!("cannot write {}: {e}", a.out.display()))?;
+    let (csv, frames) = match &a.trial {
+        Some(f) => {
+            let text = std::fs::read_to_string(f)
+                .map_err(|e| format!("cannot read {}: {e}", f.display()))?;
+            let fit = gait::trial::load_trial(&text, &gait::GaitTrajectory::winter())
+                .map_err(|e| format!("{}: {e}", f.display()))?;
+            println!("{}", fit.report());
+            let frames = fit.stride_samples + 1;
+            (
+                mechanics::inverse_dynamics::inverse_dynamics_csv_for(
+                    &fit.trajectory,
+                    mass,
+                    frames,
+                ),
+                frames,
+            )
+        }
+        None => (mechanics::inverse_dynamics_csv(mass), 70),
+    };
+    std::fs::write(&a.out, csv).map_err(|e| format!("cannot write {}: {e}", a.out.display()))?;
     println!(
-        "70 frames of inverse dynamics ({mass} kg) written to {}",
+        "{frames} frames of inverse dynamics ({mass} kg) written to {}",
+        a.out.display()
+    );
+    Ok(())
+}
+
+fn export_trial(a: &ExportTrialArgs) -> Result<(), String> {
+    let samples = a.samples.unwrap_or(200);
+    let mass = a.body_mass.unwrap_or(mechanics::DEFAULT_BODY_MASS);
+    mechanics::BodyParameters::new(mass).validate()?;
+    let w = gait::GaitTrajectory::winter();
+    let rows = a
+        .grf
+        .then(|| mechanics::measured_grf::estimated_rows(&w, mass, samples));
+    let mut title = String::from(
+        "Winter's stride (Biomechanics and Motor Control of Human Movement, Appendix A), \
+         right toe-off to toe-off, as embedded in kafo (kafo export-trial)",
+    );
+    if a.grf {
+        title.push_str(&format!(
+            "\ngrf_x, grf_y, cop_x: the right foot's estimated ground reaction for {mass} kg"
+        ));
+    }
+    let csv = gait::trial::export_csv(&w, samples, rows.as_ref(), &title)?;
+    std::fs::write(&a.out, csv).map_err(|e| format!("cannot write {}: {e}", a.out.display()))?;
+    println!(
+        "{} rows of Winter's stride written to {}",
+        samples + 1,
         a.out.display()
     );
     Ok(())
@@ -514,6 +654,7 @@ fn main_job() -> Result<(), String> {
         out_dir: PathBuf::from("fmu-out"),
         library: None,
         win64_library: None,
+        trial: None,
     })?;
     for p in &paths {
         println!("built {}", p.display());

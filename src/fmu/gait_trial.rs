@@ -17,6 +17,19 @@ use crate::model::gait::GaitTrajectory;
 /// The description of the parameter in modelDescription.xml and the documentation.
 pub const DESCRIPTION: &str = "User gait trial: a CSV file (path or file: URI; a relative path is resolved against the FMU's resources directory) of time [s] and hip, knee, ankle angles [deg or rad], optional hip_x/hip_y [m], HAT angle and the right foot's measured grf_x, grf_y [N], cop_x [m] (used in stance instead of the estimate); one stride is fitted at initialization (format: docs/gait-trials.md in the kafo repository). Empty = Winter's embedded stride";
 
+/// The name under resources/ of a trial packed by `kafo build --trial FILE`: when an
+/// instance's resources hold it, `gait.trial_file` starts as this relative name (the
+/// start value `kafo build --trial` writes into that FMU's modelDescription.xml).
+pub const PACKED_TRIAL: &str = "gait_trial.csv";
+
+/// The start value of `gait.trial_file` for an instance with these resources.
+pub fn start_value(resources: Option<&Path>) -> String {
+    match resources {
+        Some(dir) if dir.join(PACKED_TRIAL).is_file() => PACKED_TRIAL.to_string(),
+        _ => String::new(),
+    }
+}
+
 /// A trial in use: the gait it gave and the fit report that was logged.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AppliedTrial {

@@ -770,6 +770,7 @@ impl FmuModel for KafoOrthosis {
     fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
         Ok(KafoOrthosis {
             resources: resources.map(Path::to_path_buf),
+            trial_file: gait_trial::start_value(resources),
             ..Self::defaults()
         })
     }

@@ -588,6 +588,7 @@ impl FmuModel for PatientGait {
     fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
         Ok(PatientGait {
             resources: resources.map(Path::to_path_buf),
+            trial_file: gait_trial::start_value(resources),
             ..Self::defaults()
         })
     }

@@ -51,6 +51,8 @@ pub struct FinalTimeOptions {
     pub grid_points: usize,
     /// Width of the final bracket [s].
     pub tolerance: f64,
+    /// A user gait trial (`gait.trial_file`) instead of Winter's stride.
+    pub trial: Option<std::path::PathBuf>,
     /// `controller.periodic_start` of the simulations.
     pub periodic_start: bool,
 }
@@ -63,6 +65,7 @@ impl Default for FinalTimeOptions {
             grid_points: 60,
             tolerance: 1e-4,
             periodic_start: true,
+            trial: None,
         }
     }
 }
@@ -161,6 +164,10 @@ pub fn final_time_with_cache(
     opts.validate()?;
     // Only MISE is needed, and the knee loop does not depend on the human model.
     let runner = CycleRunner::new(fmu, patient, opts.periodic_start)?.with_human(false);
+    let runner = match &opts.trial {
+        Some(f) => runner.with_trial(f)?,
+        None => runner,
+    };
     let mise = |t: f64| runner.evaluate(kp, ki, t, cache).map(|(e, _)| e.mise);
     let passes = |m: f64| m < opts.threshold; // NaN fails
     let (t0, t1) = opts.range;

@@ -220,6 +220,8 @@ struct TrajectoryKey {
     duration: u64,
     kp: u64,
     ki: u64,
+    /// `gait.trial_file` and the FNV-1a of its text when the runner was made.
+    trial: Option<(String, u64)>,
 }
 
 /// Evaluations of cycles shared between studies of one run (the three presets' tunings,
@@ -277,6 +279,8 @@ pub struct CycleRunner<'a> {
     periodic_start: bool,
     human: bool,
     vr_metrics: [u32; 5],
+    /// `gait.trial_file` (absolute) and the FNV-1a of its text.
+    trial: Option<(String, u64)>,
     simulations: AtomicUsize,
     /// P_ref the FMU computed at initialization, per cycle duration (bits): it depends on
     /// the patient and t_f only, not on the gains, so [`CycleRunner::evaluate`] passes it as
@@ -317,9 +321,29 @@ impl<'a> CycleRunner<'a> {
                 vr("metrics.mise")?,
                 vr("cost.p_ref_used")?,
             ],
+            trial: None,
             simulations: AtomicUsize::new(0),
             p_ref: Default::default(),
         })
+    }
+
+    /// Runs the cycles on a user gait trial (`gait.trial_file`, docs/gait-trials.md)
+    /// instead of Winter's stride. The file is read and fitted here, so that a bad trial is
+    /// reported (line and column) before any simulation; the FMU gets its absolute path.
+    pub fn with_trial(mut self, file: &std::path::Path) -> StudyResult<Self> {
+        let (name, fnv) = check_trial(file).map_err(StudyError::Invalid)?;
+        if self
+            .fmu
+            .model_description()
+            .require("gait.trial_file")
+            .is_err()
+        {
+            return Err(StudyError::Invalid(
+                "this FMU has no gait.trial_file parameter".to_string(),
+            ));
+        }
+        self.trial = Some((name, fnv));
+        Ok(self)
     }
 
     /// Sets `human.enabled` of the simulations. The knee loop does not depend on the human
@@ -372,6 +396,7 @@ impl<'a> CycleRunner<'a> {
             duration: duration.to_bits(),
             kp: kp.to_bits(),
             ki: ki.to_bits(),
+            trial: self.trial.clone(),
         };
         if let Some(e) = cache.map.lock().ok().and_then(|m| m.get(&key).copied()) {
             cache.hits.fetch_add(1, Ordering::Relaxed);
@@ -456,6 +481,9 @@ impl<'a> CycleRunner<'a> {
             &[self.vr_periodic, self.vr_human],
             &[self.periodic_start, self.human],
         )?;
+        if let Some((file, _)) = &self.trial {
+            inst.set_string_by_name("gait.trial_file", file)?;
+        }
         inst.exit_initialization_mode()?;
         if p_ref.is_none() && self.human {
             let mut p = [0.0];
@@ -473,4 +501,23 @@ impl<'a> CycleRunner<'a> {
         inst.free();
         Ok(m)
     }
+}
+
+/// Reads and fits a gait trial as the FMU will (errors name the file, line and column);
+/// returns its absolute path (the FMU resolves relative names against its resources, not
+/// the working directory) and the FNV-1a of its text.
+pub fn check_trial(file: &std::path::Path) -> Result<(String, u64), String> {
+    let abs = std::path::absolute(file).map_err(|e| format!("trial {}: {e}", file.display()))?;
+    let text = std::fs::read_to_string(&abs)
+        .map_err(|e| format!("cannot read trial {}: {e}", abs.display()))?;
+    kafo_fmu::model::gait::trial::load_trial(
+        &text,
+        &kafo_fmu::model::gait::GaitTrajectory::winter(),
+    )
+    .map_err(|e| format!("trial {}: {e}", abs.display()))?;
+    let name = abs
+        .to_str()
+        .ok_or_else(|| format!("trial path {} is not UTF-8", abs.display()))?
+        .to_string();
+    Ok((name, kafo_fmu::model::gait::fit::fnv1a64(text.as_bytes())))
 }

@@ -57,6 +57,8 @@ pub struct TuneOptions {
     pub max_local_simulations: usize,
     /// Cycle duration t_f [s].
     pub duration: f64,
+    /// A user gait trial (`gait.trial_file`) instead of Winter's stride.
+    pub trial: Option<std::path::PathBuf>,
     /// `controller.periodic_start` of the tuning simulations.
     pub periodic_start: bool,
 }
@@ -72,6 +74,7 @@ impl Default for TuneOptions {
             max_local_simulations: 200,
             duration: super::NOMINAL_DURATION,
             periodic_start: true,
+            trial: None,
         }
     }
 }
@@ -181,6 +184,10 @@ pub fn tune_with_cache(
 ) -> StudyResult<TuneResult> {
     opts.validate()?;
     let runner = CycleRunner::new(fmu, patient, opts.periodic_start)?;
+    let runner = match &opts.trial {
+        Some(f) => runner.with_trial(f)?,
+        None => runner,
+    };
     let infeasible = AtomicUsize::new(0);
     let evaluations = AtomicUsize::new(0);
     let eval = |u: [f64; 2]| {
