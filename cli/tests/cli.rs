@@ -117,11 +117,12 @@ fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-const SUBCOMMANDS: [&str; 8] = [
+const SUBCOMMANDS: [&str; 9] = [
     "build",
     "model-description",
     "simulate",
     "fit-gait",
+    "export-trial",
     "inverse-dynamics",
     "tune",
     "final-time",
@@ -235,4 +236,58 @@ fn repeated_options_keep_the_last_value() {
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(&out).expect("csv written");
     assert_eq!(csv, kafo_fmu::model::mechanics::inverse_dynamics_csv(60.0));
+}
+
+/// export-trial writes Winter's stride in the trial format; inverse-dynamics --trial reads
+/// it back (one row per stride sample and the next toe-off), and refuses a bad trial with
+/// its line and column and a non-zero exit.
+#[test]
+fn export_trial_round_trips_through_inverse_dynamics() {
+    let dir = scratch("trial");
+    let trial = dir.join("winter.csv");
+    let o = kafo(&[
+        "export-trial",
+        "--grf",
+        "--samples",
+        "100",
+        "--out",
+        trial.to_str().expect("utf-8 path"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&trial).expect("trial written");
+    assert!(text.contains(
+        "time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg],grf_x [N],grf_y [N],cop_x [m]"
+    ));
+    let out = dir.join("id.csv");
+    let o = kafo(&[
+        "inverse-dynamics",
+        "--trial",
+        trial.to_str().expect("utf-8 path"),
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("measured GRF used in stance"),
+        "{}",
+        stdout(&o)
+    );
+    let rows = std::fs::read_to_string(&out).expect("csv").lines().count();
+    assert_eq!(rows, 1 + 101);
+
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, text.replace("ankle [deg]", "ankle [degrees]")).expect("write");
+    let o = kafo(&[
+        "inverse-dynamics",
+        "--trial",
+        bad.to_str().expect("utf-8 path"),
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("line 4, column 4 (ankle): unknown unit 'degrees'"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -52,6 +52,8 @@ HosseinNia, Romero, Vinagre, Alonso and Tejado, "Controller design for a stance-
 knee-ankle-foot orthosis based on optimization techniques" (BIODEVICES 2012). The knee
 reference is Winter's normal-gait stride (Appendix A, toe-off to toe-off, 0.987 s) as a
 periodic Fourier series per coordinate; <code>gait.duration</code> rescales it in time.
+<code>gait.trial_file</code> replaces it by a user trial (a CSV of joint angles, optionally
+hip position, trunk angle and measured ground reaction), fitted at initialization.
 The orthosis motor drives the knee under a PI controller; hip and ankle follow the
 reference. Alternatively the knee reference can come from the input
 <code>knee.angle_ref_in</code>.</p>
