@@ -45,6 +45,11 @@ pub trait FmuModel: Clone + Send + 'static {
     /// Called after each batch of set calls, to keep outputs consistent with inputs.
     fn after_set(&mut self, ctx: SetContext);
     fn exit_initialization(&mut self) -> Result<Vec<String>, String>;
+    /// Informational messages of the last initialization (e.g. a trial's fit error), logged
+    /// under logEvents.
+    fn init_notes(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// Advance from the master's time `t` by `h` (> 0, already checked).
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome;
     /// Before each step: makes `checkpoint` (an earlier clone of this model) hold what the
@@ -106,6 +111,7 @@ pub trait Slave: Send {
     ) -> Result<(), VariableError>;
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>);
     fn exit_initialization(&mut self) -> Result<Vec<String>, String>;
+    fn init_notes(&self) -> Vec<String>;
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome;
     /// Before a step: a checkpoint of what it can change, in `into` (made on first use).
     fn checkpoint(&self, into: &mut Option<SavedModel>) -> Result<(), String>;
@@ -239,6 +245,9 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
     }
     fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
         self.model.exit_initialization()
+    }
+    fn init_notes(&self) -> Vec<String> {
+        self.model.init_notes()
     }
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
         self.model.do_step(t, h)

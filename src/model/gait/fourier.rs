@@ -9,6 +9,7 @@ use std::borrow::Cow;
 use std::f64::consts::TAU;
 
 use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
 
 /// x mod 1 in [0, 1] — the phase of x cycles — as x − ⌊x⌋: the same value as
 /// `x.rem_euclid(1.0)` for every finite x (both round the exact x − ⌊x⌋ once; only at
@@ -20,7 +21,7 @@ pub fn wrap_phase(x: f64) -> f64 {
 }
 
 /// A periodic series in the phase (period 1).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FourierSeries {
     pub mean: f64,
     pub cos: Cow<'static, [f64]>,
