@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="KafoOrthosis" guid="{9740af30-8786-0c8a-cd94-52712a7fabf1}" description="Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="KafoOrthosis" guid="{e6139e79-fee3-a24b-1990-873c65d02870}" description="Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="KafoOrthosis" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -38,6 +38,9 @@
     <Unit name="rad2">
       <BaseUnit rad="2"/>
     </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
     <Unit name="rad/(V.s)">
       <BaseUnit kg="-1" m="-2" s="2" A="1" rad="1"/>
     </Unit>
@@ -46,6 +49,12 @@
     </Unit>
     <Unit name="V/(rad.s)">
       <BaseUnit kg="1" m="2" s="-4" A="-1" rad="-1"/>
+    </Unit>
+    <Unit name="rad2.s">
+      <BaseUnit s="1" rad="2"/>
+    </Unit>
+    <Unit name="W2.s">
+      <BaseUnit kg="2" m="4" s="-5"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -367,6 +376,22 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 78 -->
+    <ScalarVariable name="muscle.b_r" valueReference="90" description="Hill constant B_r of the muscles&apos; force-velocity relation, &gt; 0 (default 5.2, van Soest &amp; Bobbert; the paper prints 0.52)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="5.2"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="metrics.squared_error_integral" valueReference="91" description="Running integral of e^2 from the start time (the tracking term without 1-beta and e_ref)" causality="output" variability="continuous">
+      <Real unit="rad2.s"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="metrics.squared_power_integral" valueReference="92" description="Running integral of P_m^2 (the muscle term without beta and P_ref; 0 with the human model off)" causality="output" variability="continuous">
+      <Real unit="W2.s"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="metrics.squared_power_sum_integral" valueReference="93" description="Running integral of sum_j (F_j v_ce,j)^2, the muscle power squared per muscle (0 with the human model off)" causality="output" variability="continuous">
+      <Real unit="W2.s"/>
+    </ScalarVariable>
+    <!-- index 82 -->
     <ScalarVariable name="fmi.warning_status" valueReference="77" description="Return fmi2Warning from the fmi2DoStep that starts an infeasible load-sharing episode (default false: such a step returns fmi2OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on fmi2Warning)" causality="parameter" variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
@@ -415,6 +440,9 @@
       <Unknown index="75" dependencies="34 35"/>
       <Unknown index="76" dependencies="34 35"/>
       <Unknown index="77" dependencies="34 35"/>
+      <Unknown index="79" dependencies=""/>
+      <Unknown index="80" dependencies=""/>
+      <Unknown index="81" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="32"/>
@@ -461,6 +489,9 @@
       <Unknown index="75"/>
       <Unknown index="76"/>
       <Unknown index="77"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

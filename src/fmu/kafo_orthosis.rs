@@ -711,6 +711,57 @@ fn build_table() -> VariableTable<M> {
         ),
         0,
     );
+    par(
+        &mut t,
+        bounded(
+            real(
+                90,
+                "muscle.b_r",
+                "Hill constant B_r of the muscles' force-velocity relation, > 0 (default 5.2, van Soest & Bobbert; the paper prints 0.52)",
+                Some("1/s"),
+                |m, _| m.model.params.muscle_b_r,
+                Some(|m, _, v| m.model.params.muscle_b_r = v),
+            ),
+            Some(0.0),
+            None,
+        ),
+    );
+    out(
+        &mut t,
+        real(
+            91,
+            "metrics.squared_error_integral",
+            "Running integral of e^2 from the start time (the tracking term without 1-beta and e_ref)",
+            Some("rad2.s"),
+            |m, _| m.model.outputs().squared_error_integral,
+            None,
+        ),
+        vec![],
+    );
+    out(
+        &mut t,
+        real(
+            92,
+            "metrics.squared_power_integral",
+            "Running integral of P_m^2 (the muscle term without beta and P_ref; 0 with the human model off)",
+            Some("W2.s"),
+            |m, _| m.model.outputs().squared_power_integral,
+            None,
+        ),
+        vec![],
+    );
+    out(
+        &mut t,
+        real(
+            93,
+            "metrics.squared_power_sum_integral",
+            "Running integral of sum_j (F_j v_ce,j)^2, the muscle power squared per muscle (0 with the human model off)",
+            Some("W2.s"),
+            |m, _| m.model.outputs().squared_power_sum_integral,
+            None,
+        ),
+        vec![],
+    );
     t.boolean(
         77,
         "fmi.warning_status",

@@ -59,6 +59,9 @@ pub const UNITS: &[UnitDefinition] = &[
     unit("V/(rad.s)", 1, 2, -4, -1, -1, None),
     // the PI integrator z = integral of e dt
     unit("rad.s", 0, 0, 1, 0, 1, None),
+    // the raw integrals of J: integral of e^2 dt and of (muscle power)^2 dt
+    unit("rad2.s", 0, 0, 1, 0, 2, None),
+    unit("W2.s", 2, 4, -5, 0, 0, None),
 ];
 
 pub fn find(name: &str) -> Option<&'static UnitDefinition> {

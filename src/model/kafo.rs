@@ -13,6 +13,7 @@ use super::mechanics::inverse_dynamics::joint_torques;
 use super::mechanics::segments::BodyParameters;
 use super::metrics::{self, CostWeights};
 use super::motor::Motor;
+use super::muscle::params::{MuscleSet, B_R_VAN_SOEST};
 use super::passive::PassiveMoments;
 use super::sharing::{SharingWeights, SolverChoice};
 
@@ -65,6 +66,9 @@ pub struct KafoParameters {
     /// Start on the periodic orbit of the loop (a patient already walking; SPEC §7's
     /// default) instead of on the reference with the integrator at 0.
     pub periodic_start: bool,
+    /// Hill constant B_r of the force–velocity relation [1/s] (default 5.2, van Soest &
+    /// Bobbert; the paper prints 0.52).
+    pub muscle_b_r: f64,
 }
 
 impl Default for KafoParameters {
@@ -75,6 +79,7 @@ impl Default for KafoParameters {
             ki: pi.ki,
             use_voltage_limit: false,
             voltage_max: 24.0,
+            muscle_b_r: B_R_VAN_SOEST,
             motor: Motor::default(),
             beta: 0.5,
             e_ref: 0.0,
@@ -140,6 +145,12 @@ impl KafoParameters {
                 self.e_ref
             ));
         }
+        if !(self.muscle_b_r.is_finite() && self.muscle_b_r > 0.0) {
+            return Err(format!(
+                "muscle.b_r must be finite and > 0, got {}",
+                self.muscle_b_r
+            ));
+        }
         if !(self.cycle_duration.is_finite()
             && self.cycle_duration > 0.0
             && self.cycle_duration <= MAX_CYCLE_DURATION)
@@ -178,7 +189,10 @@ impl KafoParameters {
     }
 
     pub fn human(&self) -> HumanParameters {
+        let mut muscles = MuscleSet::gait2d();
+        muscles.hill.b_r = self.muscle_b_r;
         HumanParameters {
+            muscles,
             weakness: self.weakness,
             passive: PassiveMoments {
                 scale: self.passive_scale,
@@ -225,6 +239,10 @@ pub struct KafoOutputs {
     pub e_ref: f64,
     /// P_ref actually used [W].
     pub p_ref: f64,
+    /// ∫ P_m² dt [W²·s] (the muscle term without β and P_ref).
+    pub squared_power_integral: f64,
+    /// ∫ Σ_j (F_j v_ce,j)² dt [W²·s] (muscle power squared per muscle, then summed).
+    pub squared_power_sum_integral: f64,
     /// The human frame at the current time (zeros when the human model is off).
     pub human: HumanFrame,
 }
@@ -249,6 +267,8 @@ pub struct KafoModel {
     body: BodyParameters,
     /// ∫ P_m² dt since the start [W²·s] (trapezoid on the human grid).
     squared_power_integral: f64,
+    /// ∫ Σ_j (F_j v_ce,j)² dt since the start [W²·s] (same trapezoid).
+    squared_power_sum_integral: f64,
     /// P_ref in use (from the parameter or the reference run at initialization).
     p_ref: f64,
     /// Inside an infeasible episode (residual above the threshold).
@@ -280,6 +300,7 @@ impl KafoModel {
             knee_loop,
             human: None,
             squared_power_integral: 0.0,
+            squared_power_sum_integral: 0.0,
             p_ref: 1.0,
             infeasible: InfeasibleEpisode::default(),
             human_error: None,
@@ -348,6 +369,7 @@ impl KafoModel {
         }
         self.body = BodyParameters::new(self.params.body_mass);
         self.squared_power_integral = 0.0;
+        self.squared_power_sum_integral = 0.0;
         self.infeasible = InfeasibleEpisode::default();
         self.human = None;
         self.human_error = None;
@@ -516,6 +538,7 @@ impl KafoModel {
             &|t| knee.at(t),
             knee_b,
             &mut self.squared_power_integral,
+            Some(&mut self.squared_power_sum_integral),
             &mut self.infeasible,
         )?;
         if report.infeasible.is_none() {
@@ -579,6 +602,8 @@ impl KafoModel {
             cost_muscle,
             e_ref,
             p_ref: self.p_ref,
+            squared_power_integral: self.squared_power_integral,
+            squared_power_sum_integral: self.squared_power_sum_integral,
             human: self.human.as_ref().map(|h| *h.frame()).unwrap_or_default(),
         };
     }
@@ -665,8 +690,8 @@ pub fn share_frame<'h>(
 
 /// The human side of one piece [a, b] of a step (KafoOrthosis and PatientGait): the
 /// muscles' contraction dynamics along the hip/ankle reference and `knee_path`, the frame
-/// at b with the knee at `knee_b`, the trapezoid of ∫P_m² dt and the infeasible-episode
-/// bookkeeping. Returns the message of an episode that starts at b.
+/// at b with the knee at `knee_b`, the trapezoids of ∫P_m² dt and (if asked) of
+/// ∫Σ_j (F_j v_ce,j)² dt, and the infeasible-episode bookkeeping. Returns the message of an episode that starts at b.
 #[allow(clippy::too_many_arguments)]
 pub fn human_piece(
     human: &mut HumanModel,
@@ -677,9 +702,18 @@ pub fn human_piece(
     knee_path: &dyn Fn(f64) -> f64,
     knee_b: CoordinateSample,
     squared_power_integral: &mut f64,
+    squared_power_sum_integral: Option<&mut f64>,
     infeasible: &mut InfeasibleEpisode,
 ) -> Result<Option<String>, String> {
+    let sum_of_squares = |f: &HumanFrame| {
+        f.muscle_force
+            .iter()
+            .zip(&f.fiber_velocity)
+            .map(|(force, v)| (force * v) * (force * v))
+            .sum::<f64>()
+    };
     let p_before = human.frame().muscle_power;
+    let s_before = sum_of_squares(human.frame());
     human.advance(a, b - a, &|t| {
         let (hip, ankle) = hip_ankle(gait, duration, t);
         [hip.q, knee_path(t), ankle.q]
@@ -687,6 +721,9 @@ pub fn human_piece(
     let frame = share_frame(human, gait, body, duration, b, knee_b)?;
     let p = frame.muscle_power;
     *squared_power_integral += 0.5 * (b - a) * (p_before * p_before + p * p);
+    if let Some(i) = squared_power_sum_integral {
+        *i += 0.5 * (b - a) * (s_before + sum_of_squares(&frame));
+    }
     Ok(infeasible.update(frame.residual).then(|| {
         format!(
             "at t = {b:.6} s the torque demand exceeds muscles and orthosis: reserve torques (hip, knee, ankle) = ({:.3}, {:.3}, {:.3}) N·m; reported as sharing.residual until it is feasible again",
@@ -806,6 +843,7 @@ pub struct KafoState {
     human: Option<HumanModel>,
     body_mass: f64,
     squared_power_integral: f64,
+    squared_power_sum_integral: f64,
     p_ref: f64,
     infeasible: InfeasibleEpisode,
     human_error: Option<String>,
@@ -826,6 +864,7 @@ impl KafoModel {
             human,
             body,
             squared_power_integral,
+            squared_power_sum_integral,
             p_ref,
             infeasible,
             human_error,
@@ -841,6 +880,7 @@ impl KafoModel {
             human: human.clone(),
             body_mass: body.mass,
             squared_power_integral: *squared_power_integral,
+            squared_power_sum_integral: *squared_power_sum_integral,
             p_ref: *p_ref,
             infeasible: *infeasible,
             human_error: human_error.clone(),
@@ -861,6 +901,7 @@ impl KafoModel {
             human: s.human,
             body: BodyParameters::new(s.body_mass),
             squared_power_integral: s.squared_power_integral,
+            squared_power_sum_integral: s.squared_power_sum_integral,
             p_ref: s.p_ref,
             infeasible: s.infeasible,
             human_error: s.human_error,

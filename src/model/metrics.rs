@@ -18,6 +18,11 @@ cost (eq. 13)    J = integral [beta (P_m/P_ref)^2 + (1 - beta) (e/e_ref)^2] dt  
                  metrics.cost_muscle   = beta * integral (P_m/P_ref)^2 dt   (trapezoid on the 1 ms grid)
                  metrics.cost_tracking = (1 - beta) * integral (e/e_ref)^2 dt
                  metrics.cost          = metrics.cost_muscle + metrics.cost_tracking
+raw integrals    metrics.squared_error_integral     = integral e^2 dt          [rad^2 s]
+                 metrics.squared_power_integral     = integral P_m^2 dt        [W^2 s]
+                 metrics.squared_power_sum_integral = integral sum_j (F_j v_ce,j)^2 dt   [W^2 s]
+                 (same trapezoids; the paper's literal J = beta * squared_power_integral
+                  + (1 - beta) * squared_error_integral, i.e. P_ref = e_ref = 1)
 normalizers      e_ref = cost.e_ref, or (0) the RMS of the reference knee angle about its mean
                  P_ref = cost.p_ref, or (0) the RMS muscle power of one cycle of the same
                          patient following the reference exactly (computed at initialization)

@@ -263,6 +263,7 @@ impl PatientGaitModel {
                     &|t| knee.at(t - t_c).q,
                     knee.at(b - t_c),
                     &mut s.squared_power_integral,
+                    None,
                     &mut s.infeasible,
                 )?;
                 if message.is_none() {

@@ -8,9 +8,12 @@
 //! free), so independent simulations run in parallel with rayon, one instance per task.
 
 pub mod final_time;
+pub mod heat_map;
 pub mod patient_file;
 pub mod report;
+pub mod sensitivity;
 pub mod svg_plot;
+pub mod sweep;
 pub mod tune;
 
 use std::fmt;
@@ -142,6 +145,32 @@ impl StudyPatient {
     }
 }
 
+/// Model settings of a study besides the patient: the sensitivity study's changes that alter
+/// the trajectory (none by default: the FMU's defaults).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ModelSettings {
+    /// `motor.use_voltage_limit` = true with `motor.voltage_max` = this [V] (clamping
+    /// anti-windup of the controller, src/model/controller.rs).
+    pub voltage_limit: Option<f64>,
+    /// `muscle.b_r` [1/s] (default 5.2; the paper prints 0.52).
+    pub muscle_b_r: Option<f64>,
+}
+
+/// Which form of J a study minimizes; every form is a recombination of the integrals one
+/// simulation reports ([`CycleEvaluation`]), so changing it needs no other trajectories.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum CostForm {
+    /// SPEC §8: J = β ∫(P_m/P_ref)² dt + (1 − β) ∫(e/e_ref)² dt (`metrics.cost`).
+    #[default]
+    Normalized,
+    /// The paper's eq. 13 as printed: P_ref = e_ref = 1, J = β ∫P_m² dt + (1 − β) ∫e² dt
+    /// (W²·s and rad²·s added unnormalized).
+    Literal,
+    /// Muscle power as Σ_j (F_j v_j)² instead of (Σ_j F_j v_j)², same P_ref:
+    /// J = β ∫Σ_j (F_j v_j)² dt / P_ref² + (1 − β) ∫(e/e_ref)² dt.
+    PowerSumOfSquares,
+}
+
 /// The metrics of one simulated cycle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CycleMetrics {
@@ -173,13 +202,30 @@ pub struct CycleEvaluation {
     pub tracking: f64,
     /// MISE over the cycle [rad²].
     pub mise: f64,
-    /// The FMU discarded a step (load sharing infeasible): J = +∞ for every β.
+    /// ∫ e² dt [rad²·s] (`metrics.squared_error_integral`).
+    pub squared_error: f64,
+    /// ∫ P_m² dt [W²·s] (`metrics.squared_power_integral`).
+    pub squared_power: f64,
+    /// ∫ Σ_j (F_j v_ce,j)² dt [W²·s] (`metrics.squared_power_sum_integral`).
+    pub squared_power_sum: f64,
+    /// P_ref the FMU used [W] (`cost.p_ref_used`).
+    pub p_ref: f64,
+    /// The FMU discarded a step (load sharing infeasible), or (`no_orbit`) found no periodic
+    /// orbit to start from: J = +∞ for every β.
     pub discarded: bool,
+    /// With the voltage limit the periodic start failed (fmi2ExitInitializationMode: "no
+    /// periodic orbit found"; the limited loop oscillates off the reference's period).
+    pub no_orbit: bool,
 }
 
 impl CycleEvaluation {
     /// The metrics with weight β; a discarded cycle gives J = +∞ and NaN terms.
     pub fn metrics(&self, beta: f64) -> CycleMetrics {
+        self.metrics_for(beta, CostForm::Normalized)
+    }
+
+    /// The metrics with weight β and J of the given form.
+    pub fn metrics_for(&self, beta: f64, form: CostForm) -> CycleMetrics {
         if self.discarded {
             return CycleMetrics {
                 kp: self.kp,
@@ -191,8 +237,15 @@ impl CycleEvaluation {
                 mise: f64::NAN,
             };
         }
-        let cost_muscle = beta * self.muscle;
-        let cost_tracking = (1.0 - beta) * self.tracking;
+        let (cost_muscle, cost_tracking) = match form {
+            CostForm::Normalized => (beta * self.muscle, (1.0 - beta) * self.tracking),
+            CostForm::Literal => (beta * self.squared_power, (1.0 - beta) * self.squared_error),
+            // As the FMU forms its muscle term: β · integral / (P_ref · P_ref).
+            CostForm::PowerSumOfSquares => (
+                beta * self.squared_power_sum / (self.p_ref * self.p_ref),
+                (1.0 - beta) * self.tracking,
+            ),
+        };
         CycleMetrics {
             kp: self.kp,
             ki: self.ki,
@@ -217,6 +270,8 @@ struct TrajectoryKey {
     orthosis_max_torque: [u64; 3],
     periodic_start: bool,
     human: bool,
+    voltage_limit: Option<u64>,
+    muscle_b_r: Option<u64>,
     duration: u64,
     kp: u64,
     ki: u64,
@@ -258,6 +313,21 @@ impl EvaluationCache {
     }
 }
 
+/// Whether the FMU refused to start because the voltage-limited loop has no periodic orbit
+/// (its documented fmi2ExitInitializationMode error).
+fn no_orbit(e: &MasterError) -> bool {
+    matches!(
+        e,
+        MasterError::Status {
+            function: "fmi2ExitInitializationMode",
+            ..
+        }
+    ) && e
+        .log()
+        .iter()
+        .any(|r| r.message.contains("no periodic orbit found"))
+}
+
 /// The β used when simulating for the cache: 0.5, so that the unweighted integrals are
 /// exactly twice the FMU's two terms (scaling by 2 is exact in binary floating point).
 const EVALUATION_BETA: f64 = 0.5;
@@ -274,9 +344,13 @@ pub struct CycleRunner<'a> {
     vr_periodic: u32,
     vr_human: u32,
     vr_p_ref: u32,
+    vr_voltage_limit: u32,
+    vr_voltage_max: u32,
+    vr_b_r: u32,
     periodic_start: bool,
     human: bool,
-    vr_metrics: [u32; 5],
+    model: ModelSettings,
+    vr_metrics: [u32; 8],
     simulations: AtomicUsize,
     /// P_ref the FMU computed at initialization, per cycle duration (bits): it depends on
     /// the patient and t_f only, not on the gains, so [`CycleRunner::evaluate`] passes it as
@@ -308,14 +382,21 @@ impl<'a> CycleRunner<'a> {
             vr_periodic: vr("controller.periodic_start")?,
             vr_human: vr("human.enabled")?,
             vr_p_ref: vr("cost.p_ref")?,
+            vr_voltage_limit: vr("motor.use_voltage_limit")?,
+            vr_voltage_max: vr("motor.voltage_max")?,
+            vr_b_r: vr("muscle.b_r")?,
             periodic_start,
             human: true,
+            model: ModelSettings::default(),
             vr_metrics: [
                 vr("metrics.cost")?,
                 vr("metrics.cost_muscle")?,
                 vr("metrics.cost_tracking")?,
                 vr("metrics.mise")?,
                 vr("cost.p_ref_used")?,
+                vr("metrics.squared_error_integral")?,
+                vr("metrics.squared_power_integral")?,
+                vr("metrics.squared_power_sum_integral")?,
             ],
             simulations: AtomicUsize::new(0),
             p_ref: Default::default(),
@@ -327,6 +408,12 @@ impl<'a> CycleRunner<'a> {
     /// (cli/tests/studies.rs), the muscle term is 0, and no step is discarded.
     pub fn with_human(mut self, human: bool) -> Self {
         self.human = human;
+        self
+    }
+
+    /// Sets the model settings of the simulations (voltage limit, B_r).
+    pub fn with_model(mut self, model: ModelSettings) -> Self {
+        self.model = model;
         self
     }
 
@@ -369,6 +456,8 @@ impl<'a> CycleRunner<'a> {
             orthosis_max_torque: p.orthosis_max_torque.map(f64::to_bits),
             periodic_start: self.periodic_start,
             human: self.human,
+            voltage_limit: self.model.voltage_limit.map(f64::to_bits),
+            muscle_b_r: self.model.muscle_b_r.map(f64::to_bits),
             duration: duration.to_bits(),
             kp: kp.to_bits(),
             ki: ki.to_bits(),
@@ -391,11 +480,18 @@ impl<'a> CycleRunner<'a> {
                 muscle: 2.0 * m[1],
                 tracking: 2.0 * m[2],
                 mise: m[3],
+                squared_error: m[5],
+                squared_power: m[6],
+                squared_power_sum: m[7],
+                p_ref: m[4],
                 discarded: false,
+                no_orbit: false,
             },
             // The FMU discards a step when the load sharing has no solution (the QP is
             // infeasible at these kinematics).
-            Err(StudyError::Master(e)) if e.status() == Some(kafo_master::types::fmi2Discard) => {
+            Err(StudyError::Master(e))
+                if e.status() == Some(kafo_master::types::fmi2Discard) || no_orbit(&e) =>
+            {
                 CycleEvaluation {
                     kp,
                     ki,
@@ -403,7 +499,12 @@ impl<'a> CycleRunner<'a> {
                     muscle: f64::NAN,
                     tracking: f64::NAN,
                     mise: f64::NAN,
+                    squared_error: f64::NAN,
+                    squared_power: f64::NAN,
+                    squared_power_sum: f64::NAN,
+                    p_ref: f64::NAN,
                     discarded: true,
+                    no_orbit: no_orbit(&e),
                 }
             }
             Err(e) => return Err(e),
@@ -415,8 +516,9 @@ impl<'a> CycleRunner<'a> {
     }
 
     /// Simulates one cycle with weight `beta` (and `cost.p_ref` = `p_ref` if given, else
-    /// automatic); returns metrics.cost, .cost_muscle, .cost_tracking, .mise at the end and
-    /// cost.p_ref_used.
+    /// automatic); returns metrics.cost, .cost_muscle, .cost_tracking, .mise at the end,
+    /// cost.p_ref_used, and metrics.squared_error_integral, .squared_power_integral,
+    /// .squared_power_sum_integral.
     fn simulate(
         &self,
         kp: f64,
@@ -424,7 +526,7 @@ impl<'a> CycleRunner<'a> {
         duration: f64,
         beta: f64,
         p_ref: Option<f64>,
-    ) -> StudyResult<[f64; 5]> {
+    ) -> StudyResult<[f64; 8]> {
         if !(kp.is_finite() && kp >= 0.0 && ki.is_finite() && ki >= 0.0) {
             return Err(StudyError::Invalid(format!(
                 "gains must be finite and ≥ 0, got kp = {kp}, ki = {ki}"
@@ -452,6 +554,13 @@ impl<'a> CycleRunner<'a> {
         if let Some(p) = p_ref {
             inst.set_real(&[self.vr_p_ref], &[p])?;
         }
+        if let Some(v) = self.model.voltage_limit {
+            inst.set_boolean(&[self.vr_voltage_limit], &[true])?;
+            inst.set_real(&[self.vr_voltage_max], &[v])?;
+        }
+        if let Some(b) = self.model.muscle_b_r {
+            inst.set_real(&[self.vr_b_r], &[b])?;
+        }
         inst.set_boolean(
             &[self.vr_periodic, self.vr_human],
             &[self.periodic_start, self.human],
@@ -467,7 +576,7 @@ impl<'a> CycleRunner<'a> {
         for k in 0..n as u64 {
             inst.do_step(k as f64 * h, h, true)?;
         }
-        let mut m = [0.0; 5];
+        let mut m = [0.0; 8];
         inst.get_real(&self.vr_metrics, &mut m)?;
         inst.terminate()?;
         inst.free();

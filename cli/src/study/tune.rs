@@ -25,6 +25,11 @@
 //! main job's three presets; a β sweep). P_ref is computed by the FMU at the first
 //! simulation and then passed as `cost.p_ref` (it does not depend on the gains).
 //!
+//! `model` (voltage limit, B_r) and `cost_form` (which J) are the sensitivity study's
+//! changes ([`super::sensitivity`]); the defaults are the FMU's model and SPEC §8's J. The
+//! result keeps each local search's path (the best vertex after every iteration) for the
+//! report's cost maps ([`super::heat_map`]).
+//!
 //! `periodic_start` (default true) sets `controller.periodic_start`: the loop starts on its
 //! periodic orbit, as a patient already walking. The default start (on the reference with the
 //! integrator at 0) has a transient whose tracking error would dominate J and favour gains
@@ -35,7 +40,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rayon::prelude::*;
 
 use super::{
-    CycleMetrics, CycleRunner, EvaluationCache, Fmu, StudyError, StudyPatient, StudyResult,
+    CostForm, CycleMetrics, CycleRunner, EvaluationCache, Fmu, ModelSettings, StudyError,
+    StudyPatient, StudyResult,
 };
 
 /// Regularization c of the k_i axis [V/(rad·s)].
@@ -59,6 +65,10 @@ pub struct TuneOptions {
     pub duration: f64,
     /// `controller.periodic_start` of the tuning simulations.
     pub periodic_start: bool,
+    /// Model settings of the simulations (voltage limit, B_r).
+    pub model: ModelSettings,
+    /// The form of J minimized.
+    pub cost_form: CostForm,
 }
 
 impl Default for TuneOptions {
@@ -72,6 +82,8 @@ impl Default for TuneOptions {
             max_local_simulations: 200,
             duration: super::NOMINAL_DURATION,
             periodic_start: true,
+            model: ModelSettings::default(),
+            cost_form: CostForm::Normalized,
         }
     }
 }
@@ -96,6 +108,9 @@ pub struct TuneResult {
     pub infeasible: usize,
     /// Every grid point, in row-major order (k_p outer).
     pub grid: Vec<CycleMetrics>,
+    /// Each local search's path: its start and the best vertex after every iteration that
+    /// changed it, as (k_p, k_i).
+    pub paths: Vec<Vec<(f64, f64)>>,
 }
 
 impl TuneOptions {
@@ -157,6 +172,24 @@ impl TuneOptions {
     }
 }
 
+impl TuneOptions {
+    /// Unit coordinates of gains (the inverse of [`TuneOptions::gains`]), not clamped.
+    pub fn unit(&self, kp: f64, ki: f64) -> [f64; 2] {
+        let (kp0, kp1) = self.kp_range;
+        let (ki0, ki1) = self.ki_range;
+        [
+            (kp / kp0).ln() / (kp1 / kp0).ln(),
+            (1.0 + (ki - ki0) / KI_SCALE).ln() / (1.0 + (ki1 - ki0) / KI_SCALE).ln(),
+        ]
+    }
+
+    /// Whether gains lie on the corner k_p = max, k_i = min of the box (within 1e-9 in u).
+    pub fn at_corner(&self, kp: f64, ki: f64) -> bool {
+        let u = self.unit(kp, ki);
+        (u[0] - 1.0).abs() < 1e-9 && u[1].abs() < 1e-9
+    }
+}
+
 /// J for the search: non-finite costs rank last.
 fn score(m: &CycleMetrics) -> f64 {
     if m.cost.is_finite() {
@@ -180,7 +213,7 @@ pub fn tune_with_cache(
     cache: &EvaluationCache,
 ) -> StudyResult<TuneResult> {
     opts.validate()?;
-    let runner = CycleRunner::new(fmu, patient, opts.periodic_start)?;
+    let runner = CycleRunner::new(fmu, patient, opts.periodic_start)?.with_model(opts.model);
     let infeasible = AtomicUsize::new(0);
     let evaluations = AtomicUsize::new(0);
     let eval = |u: [f64; 2]| {
@@ -190,7 +223,7 @@ pub fn tune_with_cache(
         if e.discarded {
             infeasible.fetch_add(1, Ordering::Relaxed);
         }
-        Ok(e.metrics(patient.beta))
+        Ok(e.metrics_for(patient.beta, opts.cost_form))
     };
 
     // Global: the grid.
@@ -211,7 +244,7 @@ pub fn tune_with_cache(
     let step = [1.0 / (nkp - 1) as f64, 1.0 / (nki - 1) as f64];
 
     // Local: Nelder–Mead from the best grid points.
-    let locals: Vec<(CycleMetrics, usize)> = order
+    let locals: Vec<(CycleMetrics, Vec<[f64; 2]>)> = order
         .iter()
         .take(opts.starts)
         .collect::<Vec<_>>()
@@ -244,18 +277,23 @@ pub fn tune_with_cache(
         grid_simulations,
         infeasible: infeasible.load(Ordering::Relaxed),
         grid,
+        paths: locals
+            .iter()
+            .map(|(_, p)| p.iter().map(|&u| opts.gains(u)).collect())
+            .collect(),
     })
 }
 
 /// Nelder–Mead (reflection 1, expansion 2, contraction ½, shrink ½) in unit coordinates,
-/// trial points clamped to [0, 1]². Returns the best vertex and the simulations it ran.
+/// trial points clamped to [0, 1]². Returns the best vertex and the path of the best vertex
+/// (start, then each new best).
 fn nelder_mead(
     eval: &(dyn Fn([f64; 2]) -> StudyResult<CycleMetrics> + Sync),
     start: [f64; 2],
     start_value: CycleMetrics,
     grid_step: [f64; 2],
     opts: &TuneOptions,
-) -> StudyResult<(CycleMetrics, usize)> {
+) -> StudyResult<(CycleMetrics, Vec<[f64; 2]>)> {
     let clamp = |x: [f64; 2]| [x[0].clamp(0.0, 1.0), x[1].clamp(0.0, 1.0)];
     let used = std::cell::Cell::new(0usize);
     let f = |x: [f64; 2]| -> StudyResult<([f64; 2], CycleMetrics)> {
@@ -278,9 +316,13 @@ fn nelder_mead(
     let sort = |s: &mut Vec<([f64; 2], CycleMetrics)>| {
         s.sort_by(|a, b| score(&a.1).total_cmp(&score(&b.1)));
     };
+    let mut path = vec![start];
     loop {
         sort(&mut simplex);
         let best = simplex[0].0;
+        if path.last() != Some(&best) {
+            path.push(best);
+        }
         let size = simplex
             .iter()
             .map(|(x, _)| (x[0] - best[0]).abs().max((x[1] - best[1]).abs()))
@@ -322,5 +364,8 @@ fn nelder_mead(
         }
     }
     sort(&mut simplex);
-    Ok((simplex[0].1, used.get()))
+    if path.last() != Some(&simplex[0].0) {
+        path.push(simplex[0].0);
+    }
+    Ok((simplex[0].1, path))
 }

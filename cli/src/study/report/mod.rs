@@ -14,8 +14,9 @@
 //! | `<p>_tuned_final_time.csv`, `<p>_table1_final_time.csv` | the same at the final time of those gains |
 //! | `<p>_knee_angle.svg` | knee angle and reference at the nominal duration and at the final time (tuned and Table 1 gains) |
 //! | `<p>_knee_torques.svg` | orthosis, muscle (Σ d_knee,j F_j) and their sum at the knee, and the net knee torque (paper Fig. 4), tuned gains |
-//! | `final_time_vs_beta.svg` | final time against β for Table 1 and tuned gains (paper Fig. 5) |
-//! | `report.md` | the table of [`Report::table_markdown`] and links to the plots |
+//! | `<p>_cost_map.svg` | J over the tuning grid with the grid optimum, the Nelder–Mead paths, the tuned and the Table 1 gains ([`super::heat_map`]) |
+//! | `final_time_vs_beta.svg` | final time against β for Table 1 and tuned gains and the β sweep (paper Fig. 5, [`super::sweep`]) |
+//! | `report.md` | the table of [`Report::table_markdown`], the β sweep's and the sensitivity study's tables ([`super::sensitivity`]) and links to the plots |
 
 use std::path::{Path, PathBuf};
 
@@ -24,7 +25,10 @@ use kafo_fmu::model::muscle::params::{MuscleSet, MUSCLE_COUNT};
 use kafo_fmu::model::patient::Patient;
 use kafo_master::{self as master, Fmu, SimulationOptions, SimulationResult, Value};
 
+use super::heat_map::cost_map_svg;
+use super::sensitivity::{sensitivity, Change, Sensitivity, CHANGES};
 use super::svg_plot::{Plot, Series, PALETTE};
+use super::sweep::{beta_sweep, default_betas, gain_key, BetaSweep};
 use super::{
     final_time_with_cache, tune_with_cache, EvaluationCache, FinalTimeOptions, FinalTimeResult,
     StudyError, StudyPatient, StudyResult, TuneOptions, TuneResult, NOMINAL_DURATION, TARGET_STEP,
@@ -33,10 +37,26 @@ use super::{
 pub mod png;
 
 /// What the report runs.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ReportOptions {
     pub tune: TuneOptions,
     pub final_time: FinalTimeOptions,
+    /// β values of the sweep (none: no sweep), patient the first preset's otherwise.
+    pub sweep_betas: Vec<f64>,
+    /// Changes of the sensitivity study (none: no study).
+    pub sensitivity: Vec<Change>,
+}
+
+impl Default for ReportOptions {
+    /// The main job's: the default searches, β = 0, 0.1, …, 1 and every change.
+    fn default() -> Self {
+        ReportOptions {
+            tune: TuneOptions::default(),
+            final_time: FinalTimeOptions::default(),
+            sweep_betas: default_betas(),
+            sensitivity: CHANGES.to_vec(),
+        }
+    }
 }
 
 /// Summary numbers of one recorded cycle.
@@ -98,6 +118,10 @@ pub struct PatientReport {
 pub struct Report {
     pub patients: Vec<PatientReport>,
     pub options: ReportOptions,
+    pub sweep: Option<BetaSweep>,
+    pub sensitivity: Option<Sensitivity>,
+    /// Wall time of each part of the run [s]: presets, β sweep, sensitivity.
+    pub timings: Vec<(String, f64)>,
 }
 
 /// One cycle of duration `duration` through [`master::simulate`] recording every output,
@@ -269,7 +293,10 @@ fn run_with_cache(
     cache: &EvaluationCache,
     tuning: &mut dyn FnMut(&StudyPatient) -> StudyResult<TuneResult>,
 ) -> StudyResult<Report> {
-    let total = 3 * presets.len();
+    let started = std::time::Instant::now();
+    let total = 3 * presets.len()
+        + usize::from(!opts.sweep_betas.is_empty())
+        + usize::from(!opts.sensitivity.is_empty());
     let mut done = 0;
     let mut patients = Vec::new();
     for p in presets {
@@ -320,10 +347,67 @@ fn run_with_cache(
             tuned_run,
         });
     }
+    let mut timings = vec![("presets".to_string(), started.elapsed().as_secs_f64())];
+    let sweep = match (opts.sweep_betas.is_empty(), patients.first()) {
+        (false, Some(first)) => {
+            let started = std::time::Instant::now();
+            progress(done, total, "β sweep");
+            // Cycles the report recorded already (the orthosis share does not depend on β).
+            let mut shares = std::collections::HashMap::new();
+            for p in &patients {
+                for g in [&p.table1_run, &p.tuned_run] {
+                    let c = &g.nominal_summary;
+                    shares.insert(gain_key(c.kp, c.ki), c.orthosis_share());
+                }
+            }
+            let s = beta_sweep(
+                fmu,
+                &first.patient,
+                &opts.sweep_betas,
+                opts,
+                cache,
+                &mut shares,
+            )?;
+            done += 1;
+            timings.push(("β sweep".to_string(), started.elapsed().as_secs_f64()));
+            progress(
+                done,
+                total,
+                &format!(
+                    "β sweep: {} tuning, {} final-time simulations, {} recorded cycles",
+                    s.tuning_simulations, s.final_time_simulations, s.recorded_cycles
+                ),
+            );
+            Some(s)
+        }
+        _ => None,
+    };
+    let sensitivity = if opts.sensitivity.is_empty() {
+        None
+    } else {
+        let started = std::time::Instant::now();
+        progress(done, total, "sensitivity study");
+        let ps: Vec<StudyPatient> = patients.iter().map(|p| p.patient.clone()).collect();
+        let s = sensitivity(fmu, &ps, &opts.tune, &opts.sensitivity, cache)?;
+        done += 1;
+        timings.push(("sensitivity".to_string(), started.elapsed().as_secs_f64()));
+        progress(
+            done,
+            total,
+            &format!(
+                "sensitivity: {} simulations",
+                s.rows.iter().map(|r| r.simulations).sum::<usize>()
+            ),
+        );
+        Some(s)
+    };
     progress(done, total, "studies done");
     Ok(Report {
         patients,
         options: opts.clone(),
+        sweep,
+        sensitivity,
+        timings,
     })
 }
 
@@ -560,6 +644,25 @@ fn final_time_plot(report: &Report) -> Plot {
     };
     plot.add(Series::line("Table 1 gains", pts(|p| &p.table1_run), PALETTE[1]).with_markers());
     plot.add(Series::line("tuned gains", pts(|p| &p.tuned_run), PALETTE[0]).with_markers());
+    if let Some(sw) = &report.sweep {
+        plot.add(
+            Series::line(
+                "tuned gains, β sweep",
+                sw.rows
+                    .iter()
+                    .map(|r| {
+                        (
+                            r.beta,
+                            r.final_time.as_ref().map_or(f64::NAN, |f| f.final_time),
+                        )
+                    })
+                    .collect(),
+                PALETTE[2],
+            )
+            .dashed()
+            .with_markers(),
+        );
+    }
     plot.x_range = Some((0.0, 1.0));
     plot.zero_line = false;
     plot.legend_left = true;
@@ -581,6 +684,7 @@ pub fn file_names(report: &Report) -> Vec<String> {
         }
         v.push(format!("{}_knee_angle.svg", p.id));
         v.push(format!("{}_knee_torques.svg", p.id));
+        v.push(format!("{}_cost_map.svg", p.id));
     }
     v.push("final_time_vs_beta.svg".to_string());
     if png::AVAILABLE {
@@ -623,6 +727,18 @@ pub fn write(report: &Report, dir: &Path) -> StudyResult<Vec<PathBuf>> {
         svgs.push((
             format!("{}_knee_torques.svg", p.id),
             knee_torque_plot(p)?.to_svg(),
+        ));
+        svgs.push((
+            format!("{}_cost_map.svg", p.id),
+            cost_map_svg(
+                &format!(
+                    "{} (β = {}): J over the tuning grid",
+                    p.label, p.patient.beta
+                ),
+                &report.options.tune,
+                &p.tuned,
+                (p.table1_kp, p.table1_ki),
+            ),
         ));
     }
     svgs.push((
@@ -680,8 +796,9 @@ fn markdown(report: &Report) -> String {
     );
     for p in &report.patients {
         s.push_str(&format!(
-            "- {}: [knee angle]({id}_knee_angle.{ext}), [knee torques]({id}_knee_torques.{ext}) \
-             (SVG: [angle]({id}_knee_angle.svg), [torques]({id}_knee_torques.svg)); CSV: \
+            "- {}: [knee angle]({id}_knee_angle.{ext}), [knee torques]({id}_knee_torques.{ext}), \
+             [cost map J(k_p, k_i)]({id}_cost_map.{ext}) (SVG: [angle]({id}_knee_angle.svg), \
+             [torques]({id}_knee_torques.svg), [cost map]({id}_cost_map.svg)); CSV: \
              [tuned]({id}_tuned.csv), [Table 1]({id}_table1.csv)\n",
             p.label,
             id = p.id
@@ -693,6 +810,26 @@ fn markdown(report: &Report) -> String {
     if !png::AVAILABLE {
         s.push_str("\nPNG: not written (built without a rasterizer).\n");
     }
+    s.push_str(
+        "\nCost maps: J at every grid point of the tuning (log colour scale, grey = load sharing \
+         infeasible), the grid optimum (square) where the local searches start, each \
+         Nelder–Mead path (white; its start and every new best vertex), the tuned gains \
+         (circle) and the paper's Table 1 gains (diamond).\n",
+    );
+    if let Some(sw) = &report.sweep {
+        s.push_str(&sweep_markdown(sw));
+    }
+    if let Some(se) = &report.sensitivity {
+        s.push_str(&sensitivity_markdown(se));
+    }
+    if !report.timings.is_empty() {
+        let t: Vec<String> = report
+            .timings
+            .iter()
+            .map(|(n, t)| format!("{n} {t:.1} s"))
+            .collect();
+        s.push_str(&format!("\nWall time of the studies: {}.\n", t.join(", ")));
+    }
     for p in &report.patients {
         for (g, name) in [(&p.table1_run, "Table 1"), (&p.tuned_run, "tuned")] {
             if let Some(e) = &g.final_time_error {
@@ -700,5 +837,127 @@ fn markdown(report: &Report) -> String {
             }
         }
     }
+    s
+}
+
+/// The β sweep's table (Markdown).
+pub fn sweep_markdown(sw: &BetaSweep) -> String {
+    let mut s = String::from(
+        "\n## β sweep\n\nTuned gains, the two terms of J at them, the final time (MISE < \
+         threshold) and the orthosis share of the knee torque for β = 0, 0.1, …, 1 (the first \
+         preset's patient); plotted in [final time vs β](final_time_vs_beta.svg). ",
+    );
+    s.push_str(&format!(
+        "Simulations of the sweep: {} for the tunings (points no earlier tuning visited), {} \
+         for the final-time searches (one per distinct gain pair), {} recorded cycles.\n\n",
+        sw.tuning_simulations, sw.final_time_simulations, sw.recorded_cycles
+    ));
+    s.push_str(
+        "| β | tuned k_p | tuned k_i | J | β-term (muscle) | (1−β)-term (tracking) | MISE [rad²] | final time [s] | orthosis share |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in &sw.rows {
+        let tf = match &r.final_time {
+            Some(f) if f.at_range_start => format!("≤ {:.4}", f.final_time),
+            Some(f) => format!("{:.4}", f.final_time),
+            None => "none".to_string(),
+        };
+        s.push_str(&format!(
+            "| {} | {:.3} | {:.3} | {:.5} | {:.5} | {:.5} | {:.3e} | {tf} | {:.0} % |\n",
+            r.beta,
+            r.tuned.kp,
+            r.tuned.ki,
+            r.tuned.cost,
+            r.tuned.cost_muscle,
+            r.tuned.cost_tracking,
+            r.tuned.mise,
+            100.0 * r.orthosis_share
+        ));
+    }
+    s
+}
+
+/// The columns of the sensitivity table.
+pub const SENSITIVITY_HEADER: [&str; 6] = [
+    "change",
+    "β",
+    "tuned k_p/k_i",
+    "J",
+    "on the box corner",
+    "simulations",
+];
+
+/// The sensitivity table's cells: one row per change and patient.
+pub fn sensitivity_rows(se: &Sensitivity) -> Vec<Vec<String>> {
+    let mut rows = Vec::new();
+    for r in &se.rows {
+        for (k, (p, t)) in se.patients.iter().zip(&r.tunings).enumerate() {
+            rows.push(vec![
+                r.change.label().to_string(),
+                format!("{}", p.beta),
+                format!("{:.3}/{:.3}", t.kp, t.ki),
+                format!("{:.5}", t.cost),
+                if r.at_corner(k) { "yes" } else { "no" }.to_string(),
+                format!("{}", t.simulations),
+            ]);
+        }
+    }
+    rows
+}
+
+/// The conclusion the numbers give: which changes move optima off the corner, by how much,
+/// and which give Table 1's ordering.
+pub fn sensitivity_conclusion(se: &Sensitivity) -> String {
+    let base = se.rows.iter().find(|r| r.change == Change::None);
+    let mut lines = Vec::new();
+    for r in se.rows.iter().filter(|r| r.change != Change::None) {
+        let moved: Vec<String> = (0..r.tunings.len())
+            .filter(|&k| !r.at_corner(k) && base.is_some_and(|b| b.at_corner(k)))
+            .map(|k| {
+                let t = &r.tunings[k];
+                let b = base.map(|b| &b.tunings[k]);
+                format!(
+                    "β = {}: {:.3}/{:.3} (base {})",
+                    se.patients[k].beta,
+                    t.kp,
+                    t.ki,
+                    b.map_or("—".to_string(), |b| format!("{:.3}/{:.3}", b.kp, b.ki))
+                )
+            })
+            .collect();
+        let order = if r.ordered_like_table1() {
+            "k_p and k_i both fall with β as in Table 1"
+        } else {
+            "not Table 1's ordering (k_p and k_i not both strictly falling with β)"
+        };
+        lines.push(format!(
+            "- {}: {}; {order}.",
+            r.change.label(),
+            if moved.is_empty() {
+                "moves no base corner optimum off its box corner".to_string()
+            } else {
+                format!("off the corner at {}", moved.join(", "))
+            }
+        ));
+    }
+    lines.join("\n") + "\n"
+}
+
+/// The sensitivity study's section (Markdown).
+pub fn sensitivity_markdown(se: &Sensitivity) -> String {
+    let mut s = String::from(
+        "\n## Sensitivity of the tuning\n\nThe tuning of each preset under one change at a time \
+         (src: cli/src/study/sensitivity.rs). Gains k_p [V/rad] / k_i [V/(rad·s)]; J in the \
+         change's own form (the literal J in W²·s and rad²·s); corner: k_p at the box's upper \
+         bound and k_i = 0; simulations: the tuning's own (the J-form changes reuse the base \
+         cycles).\n\n",
+    );
+    let header: Vec<String> = SENSITIVITY_HEADER.iter().map(|h| h.to_string()).collect();
+    s.push_str(&format!("| {} |\n", header.join(" | ")));
+    s.push_str(&format!("|{}\n", "---|".repeat(SENSITIVITY_HEADER.len())));
+    for r in sensitivity_rows(se) {
+        s.push_str(&format!("| {} |\n", r.join(" | ")));
+    }
+    s.push_str("\nWhat the numbers say:\n\n");
+    s.push_str(&sensitivity_conclusion(se));
     s
 }
