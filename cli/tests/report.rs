@@ -76,8 +76,8 @@ fn report_writes_every_file_with_the_table_rows() {
     let dir = tempfile::tempdir().unwrap();
     let written = report::write(r, dir.path()).unwrap();
     let expected = report::file_names(r);
-    // 3 patients × (2 nominal + 2 final-time CSV + 2 SVG) + Fig. 5 + report.md, plus PNGs.
-    let svgs = 3 * 2 + 1;
+    // 3 patients × (2 nominal + 2 final-time CSV + 3 SVG) + Fig. 5 + report.md, plus PNGs.
+    let svgs = 3 * 3 + 1;
     let png = if report::png::AVAILABLE { svgs } else { 0 };
     assert_eq!(expected.len(), 3 * 4 + svgs + png + 1, "{expected:?}");
     assert_eq!(written.len(), expected.len());

@@ -12,8 +12,9 @@
 //! The two changes of J are recombinations of the integrals every simulation reports
 //! ([`super::CycleEvaluation`]), so they run on the report's cache and simulate only the
 //! points their own local searches visit. The four others change the trajectories and
-//! simulate their own grid, once per change (the cache is shared across β within it); the
-//! changes run in parallel.
+//! simulate their own grid, once per change (the cache is shared across β within it), on a
+//! coarser grid ([`COARSE_GRID`], 7 × 7 instead of 13 × 13, then the same Nelder–Mead
+//! local searches) to keep the main job's cost down; the changes run in parallel.
 
 use rayon::prelude::*;
 
@@ -50,6 +51,8 @@ pub const CHANGES: [Change; 7] = [
 pub const VOLTAGE_LIMIT: f64 = 24.0;
 /// The paper's printed B_r [1/s].
 pub const PAPER_B_R: f64 = kafo_fmu::model::muscle::params::B_R_PAPER;
+/// Grid of the trajectory-changing changes' tunings.
+pub const COARSE_GRID: (usize, usize) = (7, 7);
 /// Upper bound of k_p and k_i in the wide box.
 pub const WIDE_BOX: f64 = 1000.0;
 
@@ -98,6 +101,9 @@ impl Change {
                 o.ki_range.1 = WIDE_BOX;
             }
             Change::ReferenceStart => o.periodic_start = false,
+        }
+        if self.changes_trajectories() {
+            o.grid = (o.grid.0.min(COARSE_GRID.0), o.grid.1.min(COARSE_GRID.1));
         }
         o
     }

@@ -37,6 +37,9 @@ pub fn options() -> ReportOptions {
             tolerance: 1e-3,
             ..FinalTimeOptions::default()
         },
+        // The β sweep and the sensitivity study have tests of their own (landscape.rs).
+        sweep_betas: Vec::new(),
+        sensitivity: Vec::new(),
     }
 }
 
@@ -109,6 +112,11 @@ fn to_json(t: &TuneResult) -> Value {
         "tuned": metrics_to_json(&m),
         "counts": [t.simulations, t.grid_simulations, t.infeasible, t.evaluations],
         "grid": t.grid.iter().map(metrics_to_json).collect::<Vec<_>>(),
+        "paths": t
+            .paths
+            .iter()
+            .map(|p| p.iter().map(|&(a, b)| [a.to_bits(), b.to_bits()]).collect::<Vec<_>>())
+            .collect::<Vec<_>>(),
     })
 }
 
@@ -137,6 +145,20 @@ fn from_json(v: &Value) -> Option<TuneResult> {
             .as_array()?
             .iter()
             .map(metrics_from_json)
+            .collect::<Option<_>>()?,
+        paths: v["paths"]
+            .as_array()?
+            .iter()
+            .map(|p| {
+                p.as_array()?
+                    .iter()
+                    .map(|x| {
+                        let a = x.get(0)?.as_u64()?;
+                        let b = x.get(1)?.as_u64()?;
+                        Some((f64::from_bits(a), f64::from_bits(b)))
+                    })
+                    .collect::<Option<Vec<_>>>()
+            })
             .collect::<Option<_>>()?,
     })
 }

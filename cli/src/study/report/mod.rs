@@ -877,13 +877,14 @@ pub fn sweep_markdown(sw: &BetaSweep) -> String {
 }
 
 /// The columns of the sensitivity table.
-pub const SENSITIVITY_HEADER: [&str; 6] = [
+pub const SENSITIVITY_HEADER: [&str; 7] = [
     "change",
     "β",
     "tuned k_p/k_i",
     "J",
     "on the box corner",
     "simulations",
+    "change's wall time [s]",
 ];
 
 /// The sensitivity table's cells: one row per change and patient.
@@ -898,6 +899,7 @@ pub fn sensitivity_rows(se: &Sensitivity) -> Vec<Vec<String>> {
                 format!("{:.5}", t.cost),
                 if r.at_corner(k) { "yes" } else { "no" }.to_string(),
                 format!("{}", t.simulations),
+                format!("{:.1}", r.seconds),
             ]);
         }
     }
@@ -949,7 +951,9 @@ pub fn sensitivity_markdown(se: &Sensitivity) -> String {
          (src: cli/src/study/sensitivity.rs). Gains k_p [V/rad] / k_i [V/(rad·s)]; J in the \
          change's own form (the literal J in W²·s and rad²·s); corner: k_p at the box's upper \
          bound and k_i = 0; simulations: the tuning's own (the J-form changes reuse the base \
-         cycles).\n\n",
+         cycles; the trajectory-changing ones search a 7 × 7 grid, then Nelder–Mead). Grid \
+         points where the voltage-limited loop has no periodic orbit to start from count as \
+         J = +∞.\n\n",
     );
     let header: Vec<String> = SENSITIVITY_HEADER.iter().map(|h| h.to_string()).collect();
     s.push_str(&format!("| {} |\n", header.join(" | ")));
