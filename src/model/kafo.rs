@@ -201,7 +201,6 @@ impl KafoParameters {
             orthosis_max_torque: self.orthosis_max_torque,
             weights: self.sharing_weights,
             solver: self.solver,
-            ..HumanParameters::default()
         }
     }
 }
@@ -722,7 +721,7 @@ pub fn human_piece(
     let p = frame.muscle_power;
     *squared_power_integral += 0.5 * (b - a) * (p_before * p_before + p * p);
     if let Some(i) = squared_power_sum_integral {
-        *i += 0.5 * (b - a) * (s_before + sum_of_squares(&frame));
+        *i += 0.5 * (b - a) * (s_before + sum_of_squares(frame));
     }
     Ok(infeasible.update(frame.residual).then(|| {
         format!(
