@@ -395,12 +395,17 @@ fn bad_bytes_are_refused(model: Model) {
         (
             "next version",
             with_version(&good, &guid, FORMAT_VERSION + 1),
-            "format version 3 is not supported",
+            "format version 4 is not supported",
         ),
         (
             "version 1 (the hand-written codec before serde)",
             with_version(&good, &guid, 1),
             "format version 1 is not supported",
+        ),
+        (
+            "version 2 (before gait trials)",
+            with_version(&good, &guid, 2),
+            "format version 2 is not supported",
         ),
         (
             "payload short",

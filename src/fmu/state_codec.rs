@@ -29,8 +29,9 @@ use sha2::{Digest, Sha256};
 /// First eight bytes of every serialized state.
 pub const MAGIC: [u8; 8] = *b"KAFOSTAT";
 /// Version of the layout above and of both models' payloads; bump on any change.
-/// 1: hand-written field codec; 2: serde/postcard payload.
-pub const FORMAT_VERSION: u32 = 2;
+/// 1: hand-written field codec; 2: serde/postcard payload; 3: KafoOrthosis and PatientGait
+/// carry the applied gait trial, KafoOrthosis the ∫Σ(f_j v_j)² integral and B_r.
+pub const FORMAT_VERSION: u32 = 3;
 const CHECKSUM_LEN: usize = 32;
 const HEADER_LEN: usize = 8 + 4 + 8;
 
