@@ -561,10 +561,15 @@ impl KneeLoop {
     }
 
     /// With the voltage limit the loop is piecewise linear: start from the linear loop's
-    /// orbit (exact when the limit is never reached on it) and iterate x ← x(t0 + T) until
-    /// one period changes the state by less than 1e-12 (relative). The stable loop
-    /// contracts towards its orbit, at worst by e^(−0.36 T) per period at k_p = 0.1.
-    /// Without integral action z does not feed back and is reset each period.
+    /// orbit (exact when the limit is never reached on it) and solve P(x) = x for the
+    /// period map P by Newton's method, with P's Jacobian from finite differences (three
+    /// more periods per iteration; P is piecewise affine, so once the saturation pattern
+    /// of the orbit is found the step is exact). A Newton step that does not shrink the
+    /// residual is replaced by the fixed-point step x ← P(x), which the stable loop
+    /// contracts (at worst by e^(−0.36 T) per period at k_p = 0.1). Converged when one
+    /// period changes the state by less than 1e-12 (relative). Without integral action z
+    /// does not feed back and is reset each period. (Iterating x ← P(x) alone took up to
+    /// a few hundred periods near the stability limit.)
     fn periodic_state_limited(
         &self,
         t0: f64,
@@ -572,33 +577,98 @@ impl KneeLoop {
         reference: &Reference,
         disturbance: f64,
     ) -> Result<LoopState, String> {
-        const MAX_PERIODS: usize = 400;
+        const MAX_ITERATIONS: usize = 60;
+        // An unstable linear loop (k_p ≤ τ k_i, Routh) saturates into an oscillation of its
+        // own, not an orbit of period T: searching for one only costs slow saturated periods.
+        // Without integral action z is a pure integral that does not feed back (its
+        // eigenvalue 0 is no instability): only (θ, ω) count.
+        let a = &self.linear.a;
+        let unstable = if self.controller.ki != 0.0 {
+            a.complex_eigenvalues().iter().any(|l| !(l.re < 0.0))
+        } else {
+            let sub = a.fixed_view::<2, 2>(1, 1).into_owned();
+            sub.complex_eigenvalues().iter().any(|l| !(l.re < 0.0))
+        };
+        if unstable {
+            return Err(
+                "no periodic orbit found with the voltage limit: the loop is unstable for these gains"
+                    .to_string(),
+            );
+        }
         let linear = PiController {
             voltage_limit: None,
             ..self.controller
         };
-        let mut x = KneeLoop::with_max_substep(linear, self.motor, self.state, self.max_substep)
-            .periodic_state(t0, period, reference, disturbance)?;
-        for _ in 0..MAX_PERIODS {
-            let mut l =
-                KneeLoop::with_max_substep(self.controller, self.motor, x, self.max_substep);
+        let integral = self.controller.ki != 0.0;
+        let period_map = |x: &Vector3<f64>| -> Result<Vector3<f64>, String> {
+            let mut l = KneeLoop::with_max_substep(
+                self.controller,
+                self.motor,
+                LoopState::from_vector(x),
+                self.max_substep,
+            );
             l.step(t0, period, reference, disturbance)?;
-            let mut next = l.state;
-            if self.controller.ki == 0.0 {
-                next.integral = 0.0;
+            let mut next = l.state.to_vector();
+            if !integral {
+                next[0] = 0.0;
             }
-            let change = (next.to_vector() - x.to_vector()).amax();
-            let scale = 1.0 + next.to_vector().amax();
-            x = next;
+            Ok(next)
+        };
+        let mut x = KneeLoop::with_max_substep(linear, self.motor, self.state, self.max_substep)
+            .periodic_state(t0, period, reference, disturbance)?
+            .to_vector();
+        if !integral {
+            x[0] = 0.0;
+        }
+        let mut p = period_map(&x)?;
+        for _ in 0..MAX_ITERATIONS {
+            let residual = p - x;
+            let change = residual.amax();
             if !change.is_finite() {
                 break;
             }
-            if change <= 1e-12 * scale {
-                return Ok(x);
+            if change <= 1e-12 * (1.0 + p.amax()) {
+                return Ok(LoopState::from_vector(&p));
             }
+            // Newton on P(x) − x = 0 over the coordinates that feed back.
+            let mut jacobian = Matrix3::zeros();
+            for i in 0..3 {
+                if i == 0 && !integral {
+                    continue;
+                }
+                let delta = 1e-7 * (1.0 + x[i].abs());
+                let mut xi = x;
+                xi[i] += delta;
+                jacobian.set_column(i, &((period_map(&xi)? - p) / delta));
+            }
+            let m = jacobian - Matrix3::identity();
+            let step = if integral {
+                m.lu().solve(&(-residual))
+            } else {
+                let sub = m.fixed_view::<2, 2>(1, 1).into_owned();
+                let rhs = nalgebra::Vector2::new(-residual[1], -residual[2]);
+                sub.lu().solve(&rhs).map(|y| Vector3::new(0.0, y[0], y[1]))
+            };
+            let newton = step
+                .map(|d| x + d)
+                .filter(|n| n.iter().all(|v| v.is_finite()));
+            let accepted = match newton {
+                Some(n) => {
+                    let pn = period_map(&n)?;
+                    ((pn - n).amax() < change).then_some((n, pn))
+                }
+                None => None,
+            };
+            (x, p) = match accepted {
+                Some(pair) => pair,
+                None => {
+                    let next = period_map(&p)?;
+                    (p, next)
+                }
+            };
         }
         Err(format!(
-            "no periodic orbit found with the voltage limit within {MAX_PERIODS} periods"
+            "no periodic orbit found with the voltage limit within {MAX_ITERATIONS} iterations"
         ))
     }
 }
@@ -710,6 +780,28 @@ mod tests {
                 x0.angle
             );
             assert!((l.state.velocity - x0.velocity).abs() < 1e-7);
+        }
+    }
+
+    #[test]
+    fn an_unstable_loop_has_no_limited_orbit() {
+        // k_p ≤ τ k_i (Routh): the linear loop is unstable, the limited one oscillates on
+        // its own; refused at once instead of after a search of saturated periods.
+        let r = |t: f64| 0.6 + 0.4 * (2.0 * std::f64::consts::PI * t / 0.987).sin();
+        let tau = Motor::default().time_constant;
+        for (kp, ki, refused) in [
+            (0.32, 45.8, true),
+            (0.9 * tau * 45.8, 45.8, true),
+            (1.1 * tau * 45.8, 45.8, false),
+        ] {
+            let pi = PiController {
+                kp,
+                ki,
+                voltage_limit: Some(24.0),
+            };
+            let l = KneeLoop::new(pi, Motor::default(), LoopState::default_zero());
+            let x = l.periodic_state(0.0, 0.987, &Reference::Function(&r), 0.0);
+            assert_eq!(x.is_err(), refused, "k_p {kp}: {x:?}");
         }
     }
 
