@@ -39,9 +39,10 @@ fn vertical_grf_peaks_near_body_weight() {
 fn ankle_plantarflexor_peak_near_push_off() {
     let (phase, t) = min_by(&stride(2000), |r| r.ankle);
     let peak = -t / WINTER_BODY_MASS;
-    // Winter: 1.6 N·m/kg; the model's GRF estimate gives 1.3124, at phase 0.903 (README).
+    // Winter: 1.58 N·m/kg (Table A.5, frame 61, phase 0.870); the model's GRF estimate
+    // gives 1.270, at phase 0.903 (README).
     assert!(
-        (peak - 1.31).abs() <= 0.02,
+        (peak - 1.270).abs() <= 0.01,
         "ankle plantarflexor peak {peak} N·m/kg"
     );
     assert!((phase - 0.903).abs() <= 0.01, "at phase {phase}");
@@ -56,9 +57,10 @@ fn knee_extensor_peak_in_early_stance() {
         .collect();
     let (_, t) = min_by(&early, |r| r.knee);
     let peak = -t / WINTER_BODY_MASS;
-    // Winter: 0.67 N·m/kg; the model's GRF estimate gives 0.556 (README).
+    // Winter: 0.67 N·m/kg (Table A.5: 37.8 N·m / 56.7 kg at frame 37); the model's GRF
+    // estimate gives 0.705 (README).
     assert!(
-        (peak - 0.556).abs() <= 0.02,
+        (peak - 0.705).abs() <= 0.01,
         "knee extensor peak {peak} N·m/kg"
     );
 }
@@ -94,8 +96,8 @@ fn csv_table_has_the_trial_frames() {
     assert!(lines[70].starts_with("70,"));
 }
 
-/// Horizontal GRF (inverted-pendulum model): braking then propulsive (force plates ≈ ±0.2
-/// body weight; the marker-driven Σ mᵢ aᵢ,ₓ gave −0.31 … +0.67).
+/// Horizontal GRF (inverted-pendulum model, impulse-balanced aim): braking then propulsive
+/// (force plates ≈ ±0.2 body weight; the marker-driven Σ mᵢ aᵢ,ₓ gave −0.31 … +0.67).
 #[test]
 fn horizontal_grf_is_braking_then_propulsive_and_bounded() {
     let hc = GaitTrajectory::winter().heel_contact_phase;
@@ -104,11 +106,11 @@ fn horizontal_grf_is_braking_then_propulsive_and_bounded() {
     let (braking_phase, braking) = min_by(&stance, |r| r.grf[0] / weight);
     let (propulsive_phase, neg_propulsive) = min_by(&stance, |r| -r.grf[0] / weight);
     let propulsive = -neg_propulsive;
-    // Force plates ≈ ∓0.2 BW; the model gives −0.161 (phase 0.467) and +0.281 (0.918),
-    // README.
-    assert!((braking + 0.161).abs() <= 0.02, "braking {braking} BW");
+    // Winter's force plate (Table A.5): −0.205 BW (frame 35) and +0.208 BW (frame 63);
+    // the model gives −0.190 and +0.251 (README).
+    assert!((braking + 0.190).abs() <= 0.01, "braking {braking} BW");
     assert!(
-        (propulsive - 0.281).abs() <= 0.02,
+        (propulsive - 0.251).abs() <= 0.01,
         "propulsive {propulsive} BW"
     );
     assert!(braking_phase < propulsive_phase);
@@ -134,4 +136,16 @@ fn knee_and_hip_stance_torques_are_plausible() {
             );
         }
     }
+}
+
+/// The comparison with Winter's published moments (Table A.5, every third frame of the
+/// stride; `kafo_fmu::model::mechanics::winter_reference`): RMS error per joint as % of
+/// the published range. Before the impulse-balanced pendulum aim 21.4 / 14.9 / 7.6 %.
+#[test]
+fn joint_moments_compared_with_winter() {
+    use kafo_fmu::model::mechanics::winter_reference::compare_with_winter;
+    let c = compare_with_winter(&GaitTrajectory::winter());
+    let [hip, knee, ankle] = c.rms_percent_of_range;
+    println!("hip {hip:.2} %, knee {knee:.2} %, ankle {ankle:.2} %");
+    assert!((hip - 17.7).abs() < 0.1 && (knee - 12.3).abs() < 0.1 && (ankle - 8.5).abs() < 0.1);
 }

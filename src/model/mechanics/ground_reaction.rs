@@ -238,11 +238,63 @@ pub fn force_moment_and_com(
     (force, moment, first_moment / mass)
 }
 
-/// The pendulum force of a foot with vertical force `fy` at `cop`: directed at `com`.
+/// Horizontal offset (m) of the pendulum's aim point from the kinematic whole-body CoM,
+/// chosen so that the net horizontal impulse of both feet over the embedded stride vanishes
+/// (steady walking: the mean forward speed does not change from stride to stride).
+/// Aimed at the kinematic CoM itself the ground reaction pushed forward on net,
+/// +0.029 BW·s per stride (test `pendulum_impulse_balance`), i.e. the CoM estimated from the
+/// markers sits on average 2.7 cm ahead of where the forces say it is (arms, trunk mass
+/// along the hip → rib-cage line). Computed from the trial's own kinematics, not from any
+/// force-plate data.
+pub const PENDULUM_AIM_OFFSET_X: f64 = -0.0266;
+
+/// The pendulum aim point for the whole-body CoM `com`.
+#[inline]
+pub fn pendulum_aim(com: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(com.x + PENDULUM_AIM_OFFSET_X, com.y)
+}
+
+/// The pendulum force of a foot with vertical force `fy` at `cop`: directed at the aim
+/// point [`pendulum_aim`] of `com`.
 #[inline]
 fn pendulum_force(fy: f64, cop: Vector2<f64>, com: Vector2<f64>) -> Vector2<f64> {
-    let height = (com.y - cop.y).max(MIN_PENDULUM_HEIGHT);
-    Vector2::new(fy * (com.x - cop.x) / height, fy)
+    let aim = pendulum_aim(com);
+    let height = (aim.y - cop.y).max(MIN_PENDULUM_HEIGHT);
+    Vector2::new(fy * (aim.x - cop.x) / height, fy)
+}
+
+/// Net horizontal impulse (N·s) of both feet over one stride of `gait` at its own duration
+/// when the pendulum aims at `com + (offset, 0)`, and its derivative with respect to
+/// `offset` (the impulse is linear in it): (impulse, d impulse / d offset).
+pub fn pendulum_impulse(
+    gait: &crate::model::gait::GaitTrajectory,
+    body: &BodyParameters,
+    samples: usize,
+) -> (f64, f64) {
+    use super::kinematics::{body_kinematics, BodyState};
+    let geometry = Geometry::new(&gait.segments);
+    let d = gait.stride_duration;
+    let n = samples.max(2);
+    let (mut at_com, mut slope) = (0.0, 0.0);
+    for k in 0..n {
+        let state = BodyState::from_gait(gait, d * k as f64 / n as f64, d);
+        let kin = body_kinematics(&state, &geometry);
+        let e = estimate(
+            &kin,
+            body,
+            &geometry,
+            state.phase,
+            gait.heel_contact_phase,
+            CopModel::FootRoll,
+        );
+        for f in [&e.right, &e.left] {
+            let h = (e.com.y - f.cop.y).max(MIN_PENDULUM_HEIGHT);
+            at_com += f.force.y * (e.com.x - f.cop.x) / h;
+            slope += f.force.y / h;
+        }
+    }
+    let dt = d / n as f64;
+    (at_com * dt, slope * dt)
 }
 
 /// Ground reaction of both feet at right-leg phase `phase`, horizontal force by the
@@ -384,6 +436,23 @@ mod tests {
             let (a, b) = (right_share(s - 1e-9, hc), right_share(s + 1e-9, hc));
             assert!((a - b).abs() < 1e-6, "jump at {s}: {a} {b}");
         }
+    }
+
+    /// [`PENDULUM_AIM_OFFSET_X`] is the offset that zeroes the stride's net horizontal
+    /// impulse (to 0.2 mm), and without it the impulse would be clearly propulsive.
+    #[test]
+    fn pendulum_impulse_balance() {
+        let gait = GaitTrajectory::winter();
+        let body = BodyParameters::new(56.7);
+        let (at_com, slope) = pendulum_impulse(&gait, &body, 4000);
+        let offset = -at_com / slope;
+        let weight = 56.7 * GRAVITY;
+        println!(
+            "impulse aimed at the CoM {:.4} BW·s, balancing offset {offset:.5} m",
+            at_com / weight
+        );
+        assert!((offset - PENDULUM_AIM_OFFSET_X).abs() < 2e-4, "{offset}");
+        assert!(at_com / weight > 0.02);
     }
 
     #[test]

@@ -31,6 +31,7 @@ pub mod ground_reaction;
 pub mod inverse_dynamics;
 pub mod kinematics;
 pub mod segments;
+pub mod winter_reference;
 
 pub use ground_reaction::{GroundReaction, GroundReactionEstimate, HorizontalModel};
 pub use inverse_dynamics::{inverse_dynamics_csv, joint_torques, JointTorques};
