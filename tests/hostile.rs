@@ -901,10 +901,12 @@ fn stepping_past_the_stop_time_is_discarded_and_terminates() {
         inst.terminate().unwrap();
         // Exactly to the stop time is fine.
         let mut inst = instance_in(&fmu, StepComplete);
-        assert!(matches!(
-            inst.raw_do_step(0.0, STOP, fmi2True),
-            fmi2OK | fmi2Warning
-        ));
+        let st = inst.raw_do_step(0.0, STOP, fmi2True);
+        assert!(
+            matches!(st, fmi2OK | fmi2Warning),
+            "{st:?}: {}",
+            messages(&inst)
+        );
     }
 }
 

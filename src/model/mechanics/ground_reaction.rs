@@ -47,15 +47,24 @@
 //! ≈ 17° per stride (±14 rad/s²), so F_ext,x swung by −0.31 … +0.67 body weight in stance
 //! (force plates: about ±0.2) and the knee (−1.7 … +2.4 N·m/kg) and hip (−3.4 … +2.8 N·m/kg)
 //! stance torques were implausible. Instead each foot's force is directed from its CoP to
-//! the whole-body centre of mass c = Σ mᵢ rᵢ / M (inverted pendulum / zero moment about the
-//! CoM):
+//! an aim point a = c + (δ, 0) near the whole-body centre of mass c = Σ mᵢ rᵢ / M
+//! (inverted pendulum / zero moment about a):
 //!
-//!   F_foot,x = F_foot,y (c_x − x_cop)/(c_y − y_cop),   F_foot,y = share · Σ mᵢ (aᵢ,y + g).
+//!   F_foot,x = F_foot,y (c_x + δ − x_cop)/(c_y − y_cop),   F_foot,y = share · Σ mᵢ (aᵢ,y + g).
+//!
+//! *Impulse balance fixes δ.* In steady walking the forward speed is the same at the start
+//! of every stride, so the horizontal ground reaction of both feet has zero net impulse
+//! over a stride. Aimed at the kinematic CoM itself (δ = 0) the estimate pushed forward on
+//! net, +0.029 BW·s per stride, braking too little (−0.16 BW) and propelling too much
+//! (+0.28 BW), its zero crossing ≈ 6 frames before the force plate's. The impulse is linear
+//! in δ; [`PENDULUM_AIM_OFFSET_X`] = −2.66 cm zeroes it (test `pendulum_impulse_balance`,
+//! computed from the trial's kinematics alone). It gives braking −0.19 / propulsion
+//! +0.25 BW (Winter's force plate: −0.205 / +0.208).
 //!
 //! *Which balances hold exactly.* (i) Vertical: F_R,y + F_L,y = Σ mᵢ (aᵢ,y + g), to
-//! round-off. (ii) Moment about the whole-body CoM: each foot's force line passes through c,
-//! so the ground reaction has zero moment about c (the model's assumption: no change of
-//! centroidal angular momentum). (iii) Horizontal: F_R,x + F_L,x ≠ Σ mᵢ aᵢ,ₓ in general;
+//! round-off. (ii) Moment about the aim point: each foot's force line passes through a, so
+//! the ground reaction has zero moment about a (the model's assumption: no change of the
+//! angular momentum about a). (iii) Horizontal: F_R,x + F_L,x ≠ Σ mᵢ aᵢ,ₓ in general;
 //! the legs' Newton–Euler chains are exact, so the whole difference
 //! ΔFₓ = F_R,x + F_L,x − Σ mᵢ aᵢ,ₓ lands on the HAT: the hip forces leave on it exactly
 //! m_HAT a_HAT,y in y and m_HAT a_HAT,x + ΔFₓ in x (test `pendulum_balances`). In other
@@ -72,6 +81,21 @@
 //! Fₓ −0.16 … +0.28 (braking then propulsive), knee −0.56 … +0.42, hip −0.27 … +0.51.
 //! (a) is the only one near Winter's landmarks, so it is the default
 //! ([`HorizontalModel::Pendulum`]); (0) stays available as [`HorizontalModel::WholeBody`].
+//! (Figures of (a) before the impulse-balanced aim; with it: Fₓ −0.19 … +0.25, knee
+//! −0.70 … +0.25, hip −0.12 … +0.52.)
+//!
+//! **Against Winter's published moments** ([`super::winter_reference`], Table A.5 of the
+//! book, every third frame of the stride at 56.7 kg; RMS error as % of the published range
+//! per joint): δ = 0: hip 21.4 %, knee 14.9 %, ankle 7.6 %; the impulse-balanced aim: hip
+//! 17.7 %, knee 12.3 %, ankle 8.5 %. Measured but not adopted (each moves the ankle one way
+//! and the hip and knee the other, once the impulse is rebalanced): a CoP travel stretched
+//! 3 cm ahead of the toe marker (SPEC's 0.26 m): 19.6 / 15.4 / 6.0 %; a faster early roll
+//! τ^0.8: 19.2 / 14.4 / 5.4 %; a linear instead of a smoothstep double-support share:
+//! 17.9 / 12.5 / 8.8 %. What no ground-reaction estimate can remove: frames 28 and 97 are
+//! the same phase of the periodic model, but Winter's hip moment there is −54.4 and
+//! −2.9 N·m (heel-strike force at 28); with the swing frames (kinematics and segment
+//! parameters only) this alone is a floor of ≈ 11.7 % for the hip and ≈ 7 % for the knee,
+//! so the goal of 10 % per joint is not reachable for the hip with these kinematics.
 
 use nalgebra::Vector2;
 

@@ -11,8 +11,9 @@
 //! |---|---|
 //! | segment masses, CoM, radii of gyration (Table 4.1) | [`segments`] |
 //! | segment angles, joint and CoM positions, velocities, accelerations | [`kinematics`] |
-//! | vertical force Σ mᵢ(aᵢ,y + g), double-support split, CoP, horizontal force toward the CoM (inverted pendulum) | [`ground_reaction`] |
+//! | vertical force Σ mᵢ(aᵢ,y + g), double-support split, CoP, horizontal force toward an impulse-balanced point by the CoM (inverted pendulum) | [`ground_reaction`] |
 //! | Newton–Euler foot → leg → thigh, net joint torques | [`inverse_dynamics`] |
+//! | Winter's published moments (Table A.5) and the comparison with them | [`winter_reference`] |
 
 /// The inverse dynamics as the shipped documentation states them.
 pub const EQUATIONS: &str = "\
@@ -22,7 +23,8 @@ kinematics       q = (hip x - v t, hip y, HAT, hip, knee, ankle) from the Fourie
                  the right knee is the actual (orthosis) knee theta_k, theta_k', theta_k''
 ground reaction  F_y = sum_i m_i (a_i,y + g), split between the feet by a quintic smoothstep
                  in double support; CoP by foot roll (heel -> toe markers over stance);
-                 F_x from the CoP towards the whole-body centre of mass (inverted pendulum)
+                 F_x from the CoP towards the whole-body centre of mass shifted by
+                 -2.66 cm (inverted pendulum; zero net horizontal impulse per stride)
 net torques      planar Newton-Euler foot -> leg -> thigh: T_hip = M_hip, T_knee = -M_knee,
                  T_ankle = M_ankle (SPEC 2 signs: flexor / dorsiflexor positive)
 ";
