@@ -904,7 +904,8 @@ fn stepping_past_the_stop_time_is_discarded_and_terminates() {
         let st = inst.raw_do_step(0.0, STOP, fmi2True);
         assert!(
             matches!(st, fmi2OK | fmi2Warning),
-            "{st:?}: {}",
+            "{}: {st:?}: {}",
+            model(&fmu),
             messages(&inst)
         );
     }

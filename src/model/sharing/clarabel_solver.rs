@@ -15,7 +15,7 @@
 //! zeros kept, so data updating is always allowed).
 
 use super::kkt;
-use super::problem::{ScaledProblem, SharingError, N_JOINTS, N_MUSCLES, N_VARS};
+use super::problem::{ScaledProblem, SharingError, N_JOINTS, N_MUSCLES, N_VARS, TORQUE_SCALE};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
@@ -184,7 +184,17 @@ impl ClarabelSolver {
         let sol = &self.solver.solution;
         let status = sol.status;
         if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
-            return Err(SharingError::Clarabel(format!("status {status:?}")));
+            // The reserves make every finite frame feasible and the cost is bounded
+            // below, so an infeasibility status is numerical: measured for demands
+            // above ≈ 10⁸ N·m at one joint (test `huge_knee_demand_frame`), where
+            // the multipliers reach 10¹⁰ and more.
+            let demand = p.b.iter().fold(0.0f64, |m, v| m.max(v.abs())) * TORQUE_SCALE;
+            return Err(SharingError::Clarabel(match status {
+                SolverStatus::PrimalInfeasible | SolverStatus::DualInfeasible => format!(
+                    "status {status:?}, a numerical failure (the QP is feasible and bounded for every finite frame; largest joint demand {demand:.3e} N·m)"
+                ),
+                _ => format!("status {status:?} (largest joint demand {demand:.3e} N·m)"),
+            }));
         }
         if sol.x.len() != N || sol.z.len() != M {
             return Err(SharingError::Clarabel("unexpected solution size".into()));

@@ -217,3 +217,106 @@ impl LoadSharer {
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The frame PatientGait shared at t = 0.978 s of a single step 0 → 1 s (hostile test
+    /// `stepping_past_the_stop_time_is_discarded_and_terminates`): the knee inputs
+    /// extrapolated over the whole step reach −3.04 rad at −14 rad/s, and the passive knee
+    /// moment makes the knee demand −2.06·10¹² N·m. Exact data, and the warm start the
+    /// previous frame left.
+    fn huge_knee_demand() -> (SharingProblem, [f64; N_JOINTS]) {
+        let frame = SharingProblem {
+            max_force: [
+                1221.836500596483,
+                0.0,
+                2035.8740198433807,
+                798.0281556635516,
+                0.0,
+                295.08386643440275,
+                577.302537226302,
+                197.8491264893252,
+            ],
+            fibre_velocity: [
+                -0.08023939559040966,
+                -0.25390514398534186,
+                0.10597885849395251,
+                0.6216774821310779,
+                -0.07087121000988528,
+                0.2094336417149218,
+                0.07214671556250807,
+                -0.1279733425745668,
+            ],
+            joint_velocity: [1.8643268212882884, -14.054729209218845, -1.7418096853121638],
+            torque: [161.14713305264007, -2056116613442.6077, 40.24534528886407],
+            orthosis_max_torque: [100.0; N_JOINTS],
+        };
+        let warm = [
+            0.06337640862421096,
+            -364466134801227.94,
+            0.014969211642484973,
+        ];
+        (frame, warm)
+    }
+
+    /// The structured solver certifies the frame from that warm start (it stopped after one
+    /// Newton step when its convergence test was relative to ‖b‖∞, leaving 0.055 N·m of
+    /// hip demand unaccounted, and clarabel, the fallback, reported `PrimalInfeasible`),
+    /// and the answer is the physical one: every axis the knee demand reaches is saturated,
+    /// the reserves carry exactly what muscles and orthosis cannot.
+    #[test]
+    fn huge_knee_demand_frame() {
+        let (frame, warm) = huge_knee_demand();
+        let mut sharer = LoadSharer::new(SharingWeights::default(), SolverChoice::Structured)
+            .unwrap_or_else(|e| panic!("{e}"));
+        sharer.set_carried_state(StructuredSolver::default(), Some(warm), 0);
+        let s = sharer.solve(&frame).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(s.solver, SolverKind::Structured);
+        assert_eq!(sharer.fallbacks(), 0);
+        assert_eq!(s.status, SharingStatus::ReserveActive);
+        // Knee: orthosis at its extension limit, the reserve takes the rest.
+        assert_eq!(s.orthosis_torque[1], -100.0);
+        let f = s.muscle_force(&frame);
+        let mut torque = s.orthosis_torque;
+        for k in 0..N_JOINTS {
+            for j in 0..N_MUSCLES {
+                torque[k] += MOMENT_ARMS[k][j] * f[j];
+            }
+            let err = (torque[k] + s.reserve[k] - frame.torque[k]).abs();
+            assert!(
+                err <= 1e-13 * frame.torque[k].abs().max(100.0),
+                "{k}: {err}"
+            );
+        }
+        // Hip: 161.147 N·m of flexion demand against a capacity of 0.05 m · 1221.8 N
+        // (the one hip flexor with force) + 100 N·m (orthosis) = 161.092 N·m.
+        let hip_capacity = 0.05 * frame.max_force[0] + 100.0;
+        assert!((s.reserve[0] - (frame.torque[0] - hip_capacity)).abs() < 1e-9);
+        assert_eq!(s.activation[0], 1.0);
+        // Ankle: within capacity, no reserve.
+        assert_eq!(s.reserve[2], 0.0);
+        // Cold, the same answer.
+        let cold = LoadSharer::new(SharingWeights::default(), SolverChoice::Structured)
+            .and_then(|mut l| l.solve(&frame))
+            .unwrap_or_else(|e| panic!("{e}"));
+        for k in 0..N_JOINTS {
+            assert!((cold.reserve[k] - s.reserve[k]).abs() <= 1e-12 * s.reserve[k].abs());
+        }
+        // Clarabel alone either agrees or names the failure as numerical (measured:
+        // PrimalInfeasible for every knee demand above ≈ 10⁸ N·m).
+        let mut reference = LoadSharer::new(SharingWeights::default(), SolverChoice::Clarabel)
+            .unwrap_or_else(|e| panic!("{e}"));
+        match reference.solve(&frame) {
+            Ok(c) => {
+                for k in 0..N_JOINTS {
+                    assert!(
+                        (c.reserve[k] - s.reserve[k]).abs() <= 1e-9 * s.reserve[k].abs().max(1.0)
+                    );
+                }
+            }
+            Err(e) => assert!(e.to_string().contains("numerical failure"), "{e}"),
+        }
+    }
+}

@@ -275,6 +275,15 @@ fn line_search(p: &ScaledProblem, lam: &[f64; 3], d: &[f64; 3], f0: f64) -> Opti
     }
 }
 
+/// Relative rounding floor 1e-13 (1 + |b_k| + Σ_i |C_ik x_i| + |r_k|) of the dual
+/// gradient's component `k` at `pt`.
+fn row_tolerance(p: &ScaledProblem, pt: &DualPoint, k: usize) -> f64 {
+    let terms = (0..N_VARS)
+        .map(|i| (p.cols[i][k] * pt.x[i]).abs())
+        .sum::<f64>();
+    1e-13 * (1.0 + p.b[k].abs() + terms + pt.r[k].abs())
+}
+
 /// Unconstrained-dual starting point: all variables free, no reserves.
 pub fn cold_start(p: &ScaledProblem) -> [f64; N_JOINTS] {
     let m = newton_matrix(p, &[true; N_VARS], &[false; N_JOINTS]);
@@ -293,17 +302,19 @@ impl StructuredSolver {
             Some(l) if l.iter().all(|v| v.is_finite()) => l,
             _ => cold_start(p),
         };
-        let grad_tol = 1e-13 * (1.0 + norm_inf(&p.b));
         let mut pt = evaluate(p, &lam);
         let mut iterations = 0;
         while iterations < self.max_iter {
             let gnorm = norm_inf(&pt.grad);
             let m = newton_matrix(p, &pt.free, &pt.active);
-            // Rounding floor of each gradient component: free variables
-            // amplify the rounding of λ by ‖C_i‖²/h_i, i.e. by |M| |λ|.
+            // Rounding floor of each gradient component, row by row: the terms
+            // of b_k − (C x)_k − r_k, and free variables amplifying the
+            // rounding of λ by ‖C_i‖²/h_i, i.e. by |M| |λ|. Per row, not
+            // relative to ‖b‖∞: a huge demand at one joint (a knee driven far
+            // past its range, 10¹² N·m) must not hide a real residual at another.
             let converged = (0..N_JOINTS).all(|k| {
                 let ml = (0..N_JOINTS).map(|j| (m[k][j] * lam[j]).abs()).sum::<f64>();
-                pt.grad[k].abs() <= grad_tol + 16.0 * f64::EPSILON * ml
+                pt.grad[k].abs() <= row_tolerance(p, &pt, k) + 16.0 * f64::EPSILON * ml
             });
             if converged {
                 break;
