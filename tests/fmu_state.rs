@@ -247,29 +247,41 @@ fn load_sharing_state_round_trips_bit_for_bit() {
 
 #[test]
 fn load_sharing_state_with_reserve_episode_round_trips() {
-    // Without muscles the knee demand exceeds the orthosis: with fmi.warning_status a
-    // warning once per episode; the episode flag must be part of the state (statuses are
-    // compared too).
+    // Without muscles the orthosis (limit 5 N·m at the knee) carries the whole active knee
+    // demand; with fmi.warning_status a warning starts each episode beyond the limit. The
+    // episode flag must be part of the state (statuses are compared too), so the state is
+    // saved *inside* an episode (a fresh instance would otherwise warn at once) and the run
+    // after it must start a new one. With the impulse-balanced GRF estimate the knee demand
+    // (orthosis torque with an unlimited orthosis, N·m) is −5.3 … −5.4 from 0.375 to 0.40 s
+    // and −38 at 0.47 s, back within ±5 at ≈ 0.685 s, then +5 … +8.8 from ≈ 0.733 to 0.90 s:
+    // one episode over 0.375–0.685 s (the snapshot at 0.600 s sits in it, at −20 N·m) and
+    // a new one at ≈ 0.733 s. Episodes before: ≈ 0.19 s (−5.7) and ≈ 0.27 s (+9.7).
     let d = Driver::new(Model::Sharing);
     let names: Vec<String> = (1..=8).map(|j| format!("patient.weakness[{j}]")).collect();
     let mut params: Vec<(&str, f64)> = names.iter().map(|n| (n.as_str(), 0.0)).collect();
     params.push(("orthosis.max_torque[2]", 5.0));
+    let (k1, k2) = (600, 900);
     let mut a = d.initialized_with(&params, &[("fmi.warning_status", true)]);
-    let warm_up = d.run(&mut a, 0, 400);
+    let warm_up = d.run(&mut a, 0, k1);
     assert!(
         warm_up.iter().any(|r| r.0 == 1),
         "expected a reserve episode"
     );
+    let residual = a.get_real_by_name("sharing.residual").unwrap();
+    assert!(
+        residual > 1.0,
+        "the snapshot must be inside an episode: {residual}"
+    );
     let s = a.get_fmu_state().unwrap();
     let bytes = a.serialize_fmu_state(&s).unwrap();
-    let first = d.run(&mut a, 400, 700);
-    assert!(first.iter().any(|r| r.0 == 1));
+    let first = d.run(&mut a, k1, k2);
+    assert!(first.iter().any(|r| r.0 == 1), "expected a new episode");
     a.set_fmu_state(&s).unwrap();
-    assert_eq!(d.run(&mut a, 400, 700), first);
+    assert_eq!(d.run(&mut a, k1, k2), first);
     let mut b = d.initialized(&[]);
     let sb = b.deserialize_fmu_state(&bytes).unwrap();
     b.set_fmu_state(&sb).unwrap();
-    assert_eq!(d.run(&mut b, 400, 700), first);
+    assert_eq!(d.run(&mut b, k1, k2), first);
 }
 
 #[test]
