@@ -91,7 +91,11 @@
 //! and the hip and knee the other, once the impulse is rebalanced): a CoP travel stretched
 //! 3 cm ahead of the toe marker (SPEC's 0.26 m): 19.6 / 15.4 / 6.0 %; a faster early roll
 //! τ^0.8: 19.2 / 14.4 / 5.4 %; a linear instead of a smoothstep double-support share:
-//! 17.9 / 12.5 / 8.8 %. What no ground-reaction estimate can remove: frames 28 and 97 are
+//! 17.9 / 12.5 / 8.8 %; the roll point taken down to the sole along the foot's own normal
+//! instead of vertically (heel and toe markers 5.3 / 5.4 cm above the floor at mid-stance,
+//! τ = ½, which fixes the sole line in the foot frame), so that the contact moves ahead of
+//! the toe marker's projection as the foot plantarflexes in push-off, with the impulse
+//! rebalanced (δ = −3.14 cm): 17.4 / 12.3 / 10.3 %. What no ground-reaction estimate can remove: frames 28 and 97 are
 //! the same phase of the periodic model, but Winter's hip moment there is −54.4 and
 //! −2.9 N·m (heel-strike force at 28); with the swing frames (kinematics and segment
 //! parameters only) this alone is a floor of ≈ 11.7 % for the hip and ≈ 7 % for the knee,
