@@ -47,15 +47,24 @@
 //! ≈ 17° per stride (±14 rad/s²), so F_ext,x swung by −0.31 … +0.67 body weight in stance
 //! (force plates: about ±0.2) and the knee (−1.7 … +2.4 N·m/kg) and hip (−3.4 … +2.8 N·m/kg)
 //! stance torques were implausible. Instead each foot's force is directed from its CoP to
-//! the whole-body centre of mass c = Σ mᵢ rᵢ / M (inverted pendulum / zero moment about the
-//! CoM):
+//! an aim point a = c + (δ, 0) near the whole-body centre of mass c = Σ mᵢ rᵢ / M
+//! (inverted pendulum / zero moment about a):
 //!
-//!   F_foot,x = F_foot,y (c_x − x_cop)/(c_y − y_cop),   F_foot,y = share · Σ mᵢ (aᵢ,y + g).
+//!   F_foot,x = F_foot,y (c_x + δ − x_cop)/(c_y − y_cop),   F_foot,y = share · Σ mᵢ (aᵢ,y + g).
+//!
+//! *Impulse balance fixes δ.* In steady walking the forward speed is the same at the start
+//! of every stride, so the horizontal ground reaction of both feet has zero net impulse
+//! over a stride. Aimed at the kinematic CoM itself (δ = 0) the estimate pushed forward on
+//! net, +0.029 BW·s per stride, braking too little (−0.16 BW) and propelling too much
+//! (+0.28 BW), its zero crossing ≈ 6 frames before the force plate's. The impulse is linear
+//! in δ; [`PENDULUM_AIM_OFFSET_X`] = −2.66 cm zeroes it (test `pendulum_impulse_balance`,
+//! computed from the trial's kinematics alone). It gives braking −0.19 / propulsion
+//! +0.25 BW (Winter's force plate: −0.205 / +0.208).
 //!
 //! *Which balances hold exactly.* (i) Vertical: F_R,y + F_L,y = Σ mᵢ (aᵢ,y + g), to
-//! round-off. (ii) Moment about the whole-body CoM: each foot's force line passes through c,
-//! so the ground reaction has zero moment about c (the model's assumption: no change of
-//! centroidal angular momentum). (iii) Horizontal: F_R,x + F_L,x ≠ Σ mᵢ aᵢ,ₓ in general;
+//! round-off. (ii) Moment about the aim point: each foot's force line passes through a, so
+//! the ground reaction has zero moment about a (the model's assumption: no change of the
+//! angular momentum about a). (iii) Horizontal: F_R,x + F_L,x ≠ Σ mᵢ aᵢ,ₓ in general;
 //! the legs' Newton–Euler chains are exact, so the whole difference
 //! ΔFₓ = F_R,x + F_L,x − Σ mᵢ aᵢ,ₓ lands on the HAT: the hip forces leave on it exactly
 //! m_HAT a_HAT,y in y and m_HAT a_HAT,x + ΔFₓ in x (test `pendulum_balances`). In other
@@ -72,6 +81,25 @@
 //! Fₓ −0.16 … +0.28 (braking then propulsive), knee −0.56 … +0.42, hip −0.27 … +0.51.
 //! (a) is the only one near Winter's landmarks, so it is the default
 //! ([`HorizontalModel::Pendulum`]); (0) stays available as [`HorizontalModel::WholeBody`].
+//! (Figures of (a) before the impulse-balanced aim; with it: Fₓ −0.19 … +0.25, knee
+//! −0.70 … +0.25, hip −0.12 … +0.52.)
+//!
+//! **Against Winter's published moments** ([`super::winter_reference`], Table A.5 of the
+//! book, every third frame of the stride at 56.7 kg; RMS error as % of the published range
+//! per joint): δ = 0: hip 21.4 %, knee 14.9 %, ankle 7.6 %; the impulse-balanced aim: hip
+//! 17.7 %, knee 12.3 %, ankle 8.5 %. Measured but not adopted (each moves the ankle one way
+//! and the hip and knee the other, once the impulse is rebalanced): a CoP travel stretched
+//! 3 cm ahead of the toe marker (SPEC's 0.26 m): 19.6 / 15.4 / 6.0 %; a faster early roll
+//! τ^0.8: 19.2 / 14.4 / 5.4 %; a linear instead of a smoothstep double-support share:
+//! 17.9 / 12.5 / 8.8 %; the roll point taken down to the sole along the foot's own normal
+//! instead of vertically (heel and toe markers 5.3 / 5.4 cm above the floor at mid-stance,
+//! τ = ½, which fixes the sole line in the foot frame), so that the contact moves ahead of
+//! the toe marker's projection as the foot plantarflexes in push-off, with the impulse
+//! rebalanced (δ = −3.14 cm): 17.4 / 12.3 / 10.3 %. What no ground-reaction estimate can remove: frames 28 and 97 are
+//! the same phase of the periodic model, but Winter's hip moment there is −54.4 and
+//! −2.9 N·m (heel-strike force at 28); with the swing frames (kinematics and segment
+//! parameters only) this alone is a floor of ≈ 11.7 % for the hip and ≈ 7 % for the knee,
+//! so the goal of 10 % per joint is not reachable for the hip with these kinematics.
 
 use nalgebra::Vector2;
 
@@ -238,11 +266,63 @@ pub fn force_moment_and_com(
     (force, moment, first_moment / mass)
 }
 
-/// The pendulum force of a foot with vertical force `fy` at `cop`: directed at `com`.
+/// Horizontal offset (m) of the pendulum's aim point from the kinematic whole-body CoM,
+/// chosen so that the net horizontal impulse of both feet over the embedded stride vanishes
+/// (steady walking: the mean forward speed does not change from stride to stride).
+/// Aimed at the kinematic CoM itself the ground reaction pushed forward on net,
+/// +0.029 BW·s per stride (test `pendulum_impulse_balance`), i.e. the CoM estimated from the
+/// markers sits on average 2.7 cm ahead of where the forces say it is (arms, trunk mass
+/// along the hip → rib-cage line). Computed from the trial's own kinematics, not from any
+/// force-plate data.
+pub const PENDULUM_AIM_OFFSET_X: f64 = -0.0266;
+
+/// The pendulum aim point for the whole-body CoM `com`.
+#[inline]
+pub fn pendulum_aim(com: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(com.x + PENDULUM_AIM_OFFSET_X, com.y)
+}
+
+/// The pendulum force of a foot with vertical force `fy` at `cop`: directed at the aim
+/// point [`pendulum_aim`] of `com`.
 #[inline]
 fn pendulum_force(fy: f64, cop: Vector2<f64>, com: Vector2<f64>) -> Vector2<f64> {
-    let height = (com.y - cop.y).max(MIN_PENDULUM_HEIGHT);
-    Vector2::new(fy * (com.x - cop.x) / height, fy)
+    let aim = pendulum_aim(com);
+    let height = (aim.y - cop.y).max(MIN_PENDULUM_HEIGHT);
+    Vector2::new(fy * (aim.x - cop.x) / height, fy)
+}
+
+/// Net horizontal impulse (N·s) of both feet over one stride of `gait` at its own duration
+/// when the pendulum aims at `com + (offset, 0)`, and its derivative with respect to
+/// `offset` (the impulse is linear in it): (impulse, d impulse / d offset).
+pub fn pendulum_impulse(
+    gait: &crate::model::gait::GaitTrajectory,
+    body: &BodyParameters,
+    samples: usize,
+) -> (f64, f64) {
+    use super::kinematics::{body_kinematics, BodyState};
+    let geometry = Geometry::new(&gait.segments);
+    let d = gait.stride_duration;
+    let n = samples.max(2);
+    let (mut at_com, mut slope) = (0.0, 0.0);
+    for k in 0..n {
+        let state = BodyState::from_gait(gait, d * k as f64 / n as f64, d);
+        let kin = body_kinematics(&state, &geometry);
+        let e = estimate(
+            &kin,
+            body,
+            &geometry,
+            state.phase,
+            gait.heel_contact_phase,
+            CopModel::FootRoll,
+        );
+        for f in [&e.right, &e.left] {
+            let h = (e.com.y - f.cop.y).max(MIN_PENDULUM_HEIGHT);
+            at_com += f.force.y * (e.com.x - f.cop.x) / h;
+            slope += f.force.y / h;
+        }
+    }
+    let dt = d / n as f64;
+    (at_com * dt, slope * dt)
 }
 
 /// Ground reaction of both feet at right-leg phase `phase`, horizontal force by the
@@ -384,6 +464,23 @@ mod tests {
             let (a, b) = (right_share(s - 1e-9, hc), right_share(s + 1e-9, hc));
             assert!((a - b).abs() < 1e-6, "jump at {s}: {a} {b}");
         }
+    }
+
+    /// [`PENDULUM_AIM_OFFSET_X`] is the offset that zeroes the stride's net horizontal
+    /// impulse (to 0.2 mm), and without it the impulse would be clearly propulsive.
+    #[test]
+    fn pendulum_impulse_balance() {
+        let gait = GaitTrajectory::winter();
+        let body = BodyParameters::new(56.7);
+        let (at_com, slope) = pendulum_impulse(&gait, &body, 4000);
+        let offset = -at_com / slope;
+        let weight = 56.7 * GRAVITY;
+        println!(
+            "impulse aimed at the CoM {:.4} BW·s, balancing offset {offset:.5} m",
+            at_com / weight
+        );
+        assert!((offset - PENDULUM_AIM_OFFSET_X).abs() < 2e-4, "{offset}");
+        assert!(at_com / weight > 0.02);
     }
 
     #[test]
