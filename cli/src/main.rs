@@ -393,6 +393,18 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
     }
     let fmu = open_kafo_fmu(&a.study)?;
     let r = study::tune(&fmu, &patient, &opts).map_err(|e| e.to_string())?;
+    // One recorded cycle at the tuned gains for what J does not say: how the knee torque is
+    // shared and the peak muscle power (population studies report them per patient).
+    let cycle = study::report::record_cycle_from(
+        &fmu,
+        &patient,
+        r.kp,
+        r.ki,
+        opts.duration,
+        opts.periodic_start,
+    )
+    .and_then(|c| study::report::summarize(&c, r.kp, r.ki))
+    .map_err(|e| format!("recording the tuned cycle: {e}"))?;
     if a.study.json {
         let j = serde_json::json!({
             "patient": patient.name,
@@ -407,6 +419,15 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
             "evaluations": r.evaluations,
             "grid_simulations": r.grid_simulations,
             "infeasible": r.infeasible,
+            "duration": opts.duration,
+            "grid": opts.grid.0,
+            "orthosis_share": cycle.orthosis_share(),
+            "orthosis_knee_impulse": cycle.orthosis_knee_impulse,
+            "muscle_knee_impulse": cycle.muscle_knee_impulse,
+            "peak_muscle_power": cycle.peak_muscle_power,
+            "peak_orthosis_knee_torque": cycle.peak_orthosis_knee_torque,
+            "max_residual": cycle.max_residual,
+            "summary_simulations": 1,
         });
         println!("{j}");
     } else {
@@ -428,6 +449,14 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
             opts.grid.1,
             r.simulations - r.grid_simulations,
             r.infeasible
+        );
+        println!(
+            "at the tuned gains: orthosis share of the knee torque {:.1} %, peak muscle power {:.1} W, \
+             peak orthosis knee torque {:.1} N·m, max reserve torque {:.3e} N·m (1 more simulation)",
+            100.0 * cycle.orthosis_share(),
+            cycle.peak_muscle_power,
+            cycle.peak_orthosis_knee_torque,
+            cycle.max_residual
         );
     }
     Ok(())

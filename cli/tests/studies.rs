@@ -276,6 +276,21 @@ fn cli_json_outputs() {
         assert!(t[key].is_f64(), "{key}: {t}");
     }
     assert!(t["simulations"].as_u64().unwrap() > 9);
+    // The recorded cycle at the tuned gains: a share in [0, 1] made of the two impulses,
+    // muscles that do work, and a knee orthosis torque within its limit T*_o,knee = 80 N·m.
+    let share = t["orthosis_share"].as_f64().unwrap();
+    let (io, im) = (
+        t["orthosis_knee_impulse"].as_f64().unwrap(),
+        t["muscle_knee_impulse"].as_f64().unwrap(),
+    );
+    assert!((0.0..=1.0).contains(&share), "{t}");
+    assert!((share - io / (io + im)).abs() < 1e-12, "{t}");
+    assert!(t["peak_muscle_power"].as_f64().unwrap() > 0.0, "{t}");
+    let to = t["peak_orthosis_knee_torque"].as_f64().unwrap();
+    assert!(to > 0.0 && to <= 80.0 + 1e-9, "{t}");
+    assert!(t["max_residual"].as_f64().unwrap() >= 0.0, "{t}");
+    assert_eq!(t["grid"], 3);
+    assert_eq!(t["summary_simulations"], 1);
     assert_eq!(t["patient"], "test patient");
     assert_eq!(t["beta"], 0.9);
 

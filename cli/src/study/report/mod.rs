@@ -109,6 +109,19 @@ pub fn record_cycle(
     ki: f64,
     duration: f64,
 ) -> StudyResult<SimulationResult> {
+    record_cycle_from(fmu, patient, kp, ki, duration, true)
+}
+
+/// [`record_cycle`] with `controller.periodic_start` = `periodic_start` (`kafo tune` records
+/// its tuned cycle from the same start as the tuning).
+pub fn record_cycle_from(
+    fmu: &Fmu,
+    patient: &StudyPatient,
+    kp: f64,
+    ki: f64,
+    duration: f64,
+    periodic_start: bool,
+) -> StudyResult<SimulationResult> {
     patient.validate().map_err(StudyError::Invalid)?;
     if !(duration.is_finite() && duration > 0.0) {
         return Err(StudyError::Invalid(format!(
@@ -124,7 +137,10 @@ pub fn record_cycle(
     parameters.push(("controller.kp".into(), Value::Real(kp)));
     parameters.push(("controller.ki".into(), Value::Real(ki)));
     parameters.push(("gait.duration".into(), Value::Real(duration)));
-    parameters.push(("controller.periodic_start".into(), Value::Boolean(true)));
+    parameters.push((
+        "controller.periodic_start".into(),
+        Value::Boolean(periodic_start),
+    ));
     let opts = SimulationOptions {
         start_time: 0.0,
         stop_time: duration,
