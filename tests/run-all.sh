@@ -2,6 +2,7 @@
 # The README's test command: installs what the tests need, then runs every test.
 #   - Debian packages: gcc (header check, master's logger shim), valgrind, python3-venv if missing
 #   - a local virtual environment .venv with fmpy (validation, co-simulation and cross-check tests)
+#     and dask[distributed], pyarrow, tqdm, pytest + python/ (population studies)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,6 +23,12 @@ fi
 if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib, scipy, pythonfmu' >/dev/null 2>&1; then
   # scipy: fmpy.cross_check's result validation; pythonfmu: the Python device FMU of cli/tests/python_actuator.rs
   .venv/bin/python -m pip install -q --disable-pip-version-check fmpy lxml matplotlib scipy pythonfmu
+fi
+# Population studies (python/kafo_population, cli/tests/population.rs): Dask, Parquet, the
+# progress bar, pytest, and the package itself (editable, from this checkout).
+if ! .venv/bin/python -c 'import dask, distributed, pyarrow, tqdm, pytest, kafo_population' >/dev/null 2>&1; then
+  .venv/bin/python -m pip install -q --disable-pip-version-check 'dask[distributed]' pyarrow tqdm pytest
+  .venv/bin/python -m pip install -q --disable-pip-version-check -e python/
 fi
 export KAFO_PYTHON="$PWD/.venv/bin/python"
 

@@ -185,8 +185,9 @@ def _scaling(a) -> int:
             reference = table
         elif not table.equals(reference):
             raise RunError(f"the rows with {k} workers differ from those with {a.workers[0]}")
-        results.append((k, stats.computed, wall, 60.0 * stats.computed / wall))
-    base_k, _, _, base_rate = results[0]
+        cpu = sum(pq.read_table(out / "patients.parquet").column("cpu_time_s").to_pylist())
+        results.append((k, stats.computed, wall, 60.0 * stats.computed / wall, cpu / stats.computed))
+    base_k, _, _, base_rate, _ = results[0]
     per_worker = base_rate / base_k
     lines = [
         "# Scaling: scheduler and workers as separate processes on 127.0.0.1",
@@ -195,29 +196,34 @@ def _scaling(a) -> int:
         f"{os.cpu_count()} cores, load average before the runs {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}.",
         "Wall time includes connecting and the workers' path check, not starting the processes.",
         "",
-        "| workers | patients | wall time [s] | patients/min | efficiency |",
-        "|---|---|---|---|---|",
+        "| workers | patients | wall time [s] | patients/min | efficiency | kafo CPU s/patient |",
+        "|---|---|---|---|---|---|",
     ]
     effs = []
-    for k, n, wall, rate in results:
+    for k, n, wall, rate, cpu in results:
         eff = rate / (k * per_worker)
         effs.append((k, eff))
-        lines.append(f"| {k} | {n} | {wall:.1f} | {rate:.1f} | {100 * eff:.0f} % |")
+        lines.append(f"| {k} | {n} | {wall:.1f} | {rate:.1f} | {100 * eff:.0f} % | {cpu:.2f} |")
     eff_max = effs[-1][1]
+    cpu_per_patient = min(r[4] for r in results)
     lines += [
         "",
         f"Efficiency = rate / (workers × rate per worker with {base_k}). Identical rows with every "
         "worker count (wall time and worker columns aside).",
         "",
-        f"Projection for {a.project} patients (at this grid; one worker per core, efficiency "
-        f"{100 * eff_max:.0f} % as measured with {effs[-1][0]} workers):",
+        f"Projection for {a.project} patients at this grid, one worker per core: from the measured "
+        f"rate per worker and the efficiency measured with {effs[-1][0]} workers "
+        f"({100 * eff_max:.0f} %), and from the kafo CPU time per patient ({cpu_per_patient:.2f} s) "
+        "on unloaded cores (ideal):",
         "",
-        "| workers | hours |",
-        "|---|---|",
+        "| workers | hours (measured rate) | hours (CPU time, ideal) |",
+        "|---|---|---|",
     ]
     for n in (1, 2, 8, 32, 128):
         eff = 1.0 if n == base_k else eff_max
-        lines.append(f"| {n} | {a.project / (per_worker * n * eff) / 60.0:.2f} |")
+        measured = a.project / (per_worker * n * eff) / 60.0
+        ideal = a.project * cpu_per_patient / n / 3600.0
+        lines.append(f"| {n} | {measured:.2f} | {ideal:.2f} |")
     text = "\n".join(lines) + "\n"
     (a.out / "scaling.md").write_text(text)
     print(text)

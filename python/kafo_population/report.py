@@ -49,8 +49,10 @@ def summary_markdown(table: pa.Table, stats=None) -> str:
             "",
         ]
     sims = sum(r["simulations"] for r in rows)
-    cpu = sum(r["wall_time_s"] for r in rows)
-    lines += [f"FMU simulations: {sims}; task time summed over patients: {cpu:.1f} s.", ""]
+    wall = sum(r["wall_time_s"] for r in rows)
+    cpu = sum(r["cpu_time_s"] for r in rows)
+    lines += [f"FMU simulations: {sims}; summed over patients: task wall time {wall:.1f} s, "
+              f"kafo CPU time {cpu:.1f} s.", ""]
     grades = sorted({r["ais_grade"] for r in rows})
     lines += ["| AIS grade | patients | errors |", "|---|---|---|"]
     for g in grades:

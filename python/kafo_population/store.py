@@ -66,13 +66,14 @@ SCHEMA = pa.schema(
         pa.field("error_stage", pa.string()),
         pa.field("error", pa.string()),
         pa.field("wall_time_s", pa.float64(), nullable=False),
+        pa.field("cpu_time_s", pa.float64(), nullable=False),
         pa.field("worker", pa.string(), nullable=False),
     ],
     metadata={"kafo_population.cohort_model": MODEL_VERSION},
 )
 
 # Columns that legitimately differ between two runs of the same cohort.
-NONDETERMINISTIC = ("wall_time_s", "worker")
+NONDETERMINISTIC = ("wall_time_s", "cpu_time_s", "worker")
 
 
 class OutputError(Exception):

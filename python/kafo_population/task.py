@@ -119,6 +119,9 @@ def run_patient(patient: VirtualPatient, cfg: TaskConfig) -> dict:
     """The result row of one patient. Never raises for a failing patient: the row then has
     status "error", the failing stage and kafo's message (what was computed before stays)."""
     started = time.perf_counter()
+    # CPU time of the kafo processes (waited-for children of this worker process; one task
+    # runs at a time per single-threaded worker): a load-independent cost per patient.
+    cpu0 = os.times()
     row = patient.inputs()
     row.update({k: None for k, _ in _TUNE_FIELDS})
     row.update(
@@ -173,6 +176,10 @@ def run_patient(patient: VirtualPatient, cfg: TaskConfig) -> dict:
         row.update(status="error", error_stage="result", error=f"unexpected kafo output: {e!r}")
     row["simulations"] = simulations
     row["wall_time_s"] = time.perf_counter() - started
+    cpu1 = os.times()
+    row["cpu_time_s"] = (cpu1.children_user - cpu0.children_user) + (
+        cpu1.children_system - cpu0.children_system
+    )
     row["worker"] = _worker_name()
     return row
 

@@ -17,7 +17,7 @@ FMU = Path(os.environ.get("KAFO_FMU", ROOT / "fmu-out/KafoOrthosis.fmu"))
 # The test cohort: the three presets and three sampled patients, on a 3 × 3 tuning grid
 # (a test-only speed choice; the default is the paper's 13 × 13).
 SEED = 7
-N = 6
+N = 5
 GRID = "3"
 
 

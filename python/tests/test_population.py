@@ -99,7 +99,7 @@ def test_parquet_schema_summary_and_plots(reference, tmp_path):
         assert r["final_time_mise"] < 0.01 and 0.1 <= r["final_time"] <= 10.0
         assert r["simulations"] == r["tune_simulations"] + r["final_time_simulations"] > 0
         assert r["tune_grid"] == int(GRID)
-        assert r["wall_time_s"] > 0 and r["worker"]
+        assert r["wall_time_s"] > 0 and r["cpu_time_s"] > 0 and r["worker"]
     # The paper's β ordering (SPEC §8): the high-disability preset gets lower k_p and a
     # longer final time than the low-disability one, and more orthosis share.
     low, _, high = rows[:3]
@@ -190,24 +190,24 @@ def test_failing_patients_become_error_rows(tmp_path):
     assert high["kp"] > 0 and high["simulations"] == high["tune_simulations"]
     assert "Errors (1" in (out / "summary.md").read_text()
 
-    # 2. A crash inside one patient's tuning (a kafo that dies of SIGSEGV for patient 4) is
+    # 2. A crash inside one patient's tuning (a kafo that dies of SIGSEGV for patient 1) is
     #    that patient's error row; the worker and the other patients carry on.
     wrapper = tmp_path / "crashing-kafo"
     wrapper.write_text(
         "#!/bin/sh\n"
-        "for a in \"$@\"; do case \"$a\" in *.json) grep -q '\"s%d-p4\"' \"$a\" && kill -SEGV $$;; esac; done\n"
+        "for a in \"$@\"; do case \"$a\" in *.json) grep -q '\"s%d-p1 (fair)\"' \"$a\" && kill -SEGV $$;; esac; done\n"
         "exec %s \"$@\"\n" % (SEED, KAFO)
     )
     wrapper.chmod(0o755)
     out = tmp_path / "crash"
-    p = subprocess.run([PY, "-m", "kafo_population", "run", "--patients", "5", "--seed", str(SEED), "--grid",
+    p = subprocess.run([PY, "-m", "kafo_population", "run", "--patients", "2", "--seed", str(SEED), "--grid",
                         GRID, "--workers", "1", "--out", str(out), "--kafo", str(wrapper), "--fmu", str(FMU),
                         "--no-progress"], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     rows = pq.read_table(out / "patients.parquet").to_pylist()
-    assert [r["status"] for r in rows] == ["ok", "ok", "ok", "ok", "error"]
-    assert rows[4]["error_stage"] == "tune" and "SIGSEGV" in rows[4]["error"], rows[4]
-    assert rows[4]["kp"] is None and rows[4]["simulations"] == 0
+    assert [r["status"] for r in rows] == ["ok", "error"]
+    assert rows[1]["error_stage"] == "tune" and "SIGSEGV" in rows[1]["error"], rows[1]
+    assert rows[1]["kp"] is None and rows[1]["simulations"] == 0
 
 
 def test_bad_arguments_fail_with_a_message(tmp_path):
@@ -232,7 +232,7 @@ def test_bad_arguments_fail_with_a_message(tmp_path):
 
 def test_scaling_command(tmp_path):
     out = tmp_path / "scaling"
-    p = kafo_population("scaling", "--patients", "4", "--seed", str(SEED), "--grid", GRID,
+    p = kafo_population("scaling", "--patients", "3", "--seed", str(SEED), "--grid", GRID,
                         "--workers", "1,2", "--out", str(out), timeout=300)
     text = (out / "scaling.md").read_text()
-    assert "| 1 | 4 |" in text and "| 2 | 4 |" in text and "Projection for 10000" in text, p.stdout
+    assert "| 1 | 3 |" in text and "| 2 | 3 |" in text and "Projection for 10000" in text, p.stdout

@@ -1,0 +1,82 @@
+//! Population studies (python/kafo_population, docs/population.md): runs the package's
+//! pytest suite against this build's `kafo` binary and a KafoOrthosis.fmu packaged from this
+//! build's FMU library. The suite runs small cohorts serially, on a LocalCluster and on a
+//! scheduler with two worker processes it starts on 127.0.0.1; it checks determinism,
+//! resumption, a killed worker, error rows, bad arguments and the Parquet schema (≈ 2.5 min
+//! on a loaded 2-core machine).
+//!
+//! Needs the project's Python ($KAFO_PYTHON, else .venv) with dask[distributed], pyarrow,
+//! tqdm, matplotlib and pytest (tests/run-all.sh installs them). Without them the test fails
+//! under CI=true and otherwise prints a SKIPPED notice.
+
+#[path = "../../tests/common/mod.rs"]
+mod common;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn python() -> PathBuf {
+    std::env::var_os("KAFO_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| common::workspace_root().join(".venv/bin/python"))
+}
+
+#[test]
+fn population_suite() {
+    let root = common::workspace_root();
+    let python = python();
+    // The package from this checkout even where `pip install -e python/` was not run.
+    let pythonpath = match std::env::var_os("PYTHONPATH") {
+        Some(p) => {
+            let mut paths = vec![root.join("python")];
+            paths.extend(std::env::split_paths(&p));
+            std::env::join_paths(paths).expect("PYTHONPATH entries")
+        }
+        None => root.join("python").into_os_string(),
+    };
+    let deps = Command::new(&python)
+        .args([
+            "-c",
+            "import dask, distributed, pyarrow, tqdm, matplotlib, pytest, kafo_population",
+        ])
+        .env("PYTHONPATH", &pythonpath)
+        .output();
+    let missing = match &deps {
+        Ok(o) if o.status.success() => None,
+        Ok(o) => Some(String::from_utf8_lossy(&o.stderr).trim().to_string()),
+        Err(e) => Some(format!("cannot run {}: {e}", python.display())),
+    };
+    if let Some(why) = missing {
+        let msg = format!(
+            "population tests need dask[distributed], pyarrow, tqdm, matplotlib and pytest in {} \
+             (tests/run-all.sh installs them): {why}",
+            python.display()
+        );
+        assert!(std::env::var("CI").as_deref() != Ok("true"), "{msg}");
+        eprintln!("\n*** SKIPPED population_suite: {msg} ***\n");
+        return;
+    }
+    let out = Command::new(&python)
+        .args([
+            "-m",
+            "pytest",
+            "python/tests",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            "--durations=5",
+        ])
+        .current_dir(&root)
+        .env("PYTHONPATH", &pythonpath)
+        .env("KAFO_BIN", env!("CARGO_BIN_EXE_kafo"))
+        .env("KAFO_FMU", common::kafo_fmu())
+        .output()
+        .expect("run pytest");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    eprintln!("{stdout}");
+    assert!(
+        out.status.success(),
+        "python/tests failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
