@@ -150,28 +150,32 @@ def test_resume_after_the_client_is_killed(reference, tmp_path):
 
 def test_scheduler_and_workers_as_processes_with_a_killed_worker(reference, tmp_path):
     """A scheduler and two `dask worker --nthreads 1` processes on 127.0.0.1, as on a real
-    cluster; worker w0 is SIGKILLed while it runs a patient, once one patient is written. Dask re-runs that patient on w1; the output is complete, without duplicates,
+    cluster; once a patient is written, worker w0 is SIGKILLed right after it takes a new
+    patient. Dask re-runs that patient on w1; the output is complete, without duplicates,
     and has the serial rows."""
     from distributed import Client
 
     out = tmp_path / "cluster"
+    # More patients than the reference, so that w0 still has patients to take after the
+    # first one is written (the first N rows are compared with the reference).
+    n = N + 3
     with ProcessCluster(2, log_dir=tmp_path / "logs") as cluster, Client(cluster.address) as c:
         w0 = next(a for a, w in c.scheduler_info()["workers"].items() if w["name"] == "w0")
         args = [PY, "-m", "kafo_population", *cohort_args(out, "--scheduler", cluster.address,
-                                                          "--batch-size", "1"),
+                                                          "--batch-size", "1", n=n),
                 "--kafo", str(KAFO), "--fmu", str(FMU), "--no-progress"]
         proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             wait_for(lambda: len(batches(out)) >= 1, 120, "a batch")
-            # Kill w0 while it runs a patient: preferably just after it takes a new one (a
-            # patient runs ≥ 0.5 s, so it cannot finish before the kill), else whatever it runs.
+            # Kill w0 just after it takes a new patient: a patient runs ≥ 0.5 s, so it cannot
+            # finish before the kill and is lost mid-run.
             running = lambda: set(c.processing(workers=[w0]).get(w0, ()))  # noqa: E731
             old = running()
-            deadline = time.monotonic() + 30
-            while not running() - old and time.monotonic() < deadline:
+            deadline = time.monotonic() + 120
+            while not (running() - old):
+                assert time.monotonic() < deadline, "w0 took no new patient"
                 time.sleep(0.02)
-            lost = running()
-            assert lost, "w0 runs no patient"
+            lost = running() - old
             cluster.kill_worker(0)
             stdout, stderr = proc.communicate(timeout=240)
         finally:
@@ -181,8 +185,8 @@ def test_scheduler_and_workers_as_processes_with_a_killed_worker(reference, tmp_
         assert proc.returncode == 0, stdout + stderr
     table = pq.read_table(out / "patients.parquet")
     idx = [r["index"] for b in batches(out) for r in pq.read_table(b).to_pylist()]
-    assert sorted(idx) == list(range(N)), "every patient exactly once over all batches"
-    assert deterministic(table).equals(deterministic(reference))
+    assert sorted(idx) == list(range(n)), "every patient exactly once over all batches"
+    assert deterministic(table).slice(0, N).equals(deterministic(reference))
     lost_rows = [r for r in table.to_pylist() if f"patient-{SEED}-{r['index']}" in lost]
     assert lost_rows and all(r["worker"] == "w1" for r in lost_rows), (lost, lost_rows)
 
