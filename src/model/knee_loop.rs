@@ -584,10 +584,14 @@ impl KneeLoop {
         // eigenvalue 0 is no instability): only (θ, ω) count.
         let a = &self.linear.a;
         let unstable = if self.controller.ki != 0.0 {
-            a.complex_eigenvalues().iter().any(|l| !(l.re < 0.0))
+            a.complex_eigenvalues()
+                .iter()
+                .any(|l| l.re >= 0.0 || l.re.is_nan())
         } else {
             let sub = a.fixed_view::<2, 2>(1, 1).into_owned();
-            sub.complex_eigenvalues().iter().any(|l| !(l.re < 0.0))
+            sub.complex_eigenvalues()
+                .iter()
+                .any(|l| l.re >= 0.0 || l.re.is_nan())
         };
         if unstable {
             return Err(
