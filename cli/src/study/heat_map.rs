@@ -244,7 +244,7 @@ pub fn cost_map_svg(title: &str, opts: &TuneOptions, t: &TuneResult, table1: (f6
                 bx + 14.0,
                 ly + 14.0
             ),
-            "Nelder–Mead (white)",
+            "Nelder–Mead path",
         ),
         (
             format!(
