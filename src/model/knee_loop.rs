@@ -580,19 +580,18 @@ impl KneeLoop {
         const MAX_ITERATIONS: usize = 60;
         // An unstable linear loop (k_p ≤ τ k_i, Routh) saturates into an oscillation of its
         // own, not an orbit of period T: searching for one only costs slow saturated periods.
-        // Without integral action z is a pure integral that does not feed back (its
-        // eigenvalue 0 is no instability): only (θ, ω) count.
-        let a = &self.linear.a;
-        let unstable = if self.controller.ki != 0.0 {
-            a.complex_eigenvalues()
-                .iter()
-                .any(|l| l.re >= 0.0 || l.re.is_nan())
+        // Routh–Hurwitz on τs³ + s² + K k_p s + K k_i in closed form (no eigenvalue
+        // iteration, which need not terminate on non-finite parameters; NaN counts as
+        // unstable). Without integral action z is a pure integral that does not feed back:
+        // only τs² + s + K k_p counts.
+        let (k, tau) = (self.motor.gain, self.motor.time_constant);
+        let (kp, ki) = (self.controller.kp, self.controller.ki);
+        let stable = if ki != 0.0 {
+            tau > 0.0 && k * kp > 0.0 && k * ki > 0.0 && k * kp > tau * k * ki
         } else {
-            let sub = a.fixed_view::<2, 2>(1, 1).into_owned();
-            sub.complex_eigenvalues()
-                .iter()
-                .any(|l| l.re >= 0.0 || l.re.is_nan())
+            tau > 0.0 && k * kp > 0.0
         };
+        let unstable = !stable;
         if unstable {
             return Err(
                 "no periodic orbit found with the voltage limit: the loop is unstable for these gains"
@@ -806,6 +805,28 @@ mod tests {
             let l = KneeLoop::new(pi, Motor::default(), LoopState::default_zero());
             let x = l.periodic_state(0.0, 0.987, &Reference::Function(&r), 0.0);
             assert_eq!(x.is_err(), refused, "k_p {kp}: {x:?}");
+        }
+        // Degenerate motors (τ = 0, NaN gain) are refused too, at once (an eigenvalue
+        // iteration on such a matrix did not terminate: found by the fuzzer).
+        for motor in [
+            Motor {
+                time_constant: 0.0,
+                ..Motor::default()
+            },
+            Motor {
+                gain: f64::NAN,
+                ..Motor::default()
+            },
+        ] {
+            let pi = PiController {
+                kp: 40.0,
+                ki: 45.0,
+                voltage_limit: Some(24.0),
+            };
+            let l = KneeLoop::new(pi, motor, LoopState::default_zero());
+            assert!(l
+                .periodic_state(0.0, 0.987, &Reference::Function(&r), 0.0)
+                .is_err());
         }
     }
 

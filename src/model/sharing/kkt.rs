@@ -115,19 +115,25 @@ pub fn check(
     let (lam, rank) = match n.cholesky() {
         Some(ch) if min_pivot_ok(&ch.l(), scale) => (ch.solve(&rhs), 3),
         _ => {
-            let eig = SymmetricEigen::new(n);
             let thr = 1e-12 * scale;
             let mut l = Vector3::zeros();
             let mut rank = 0;
-            for m in 0..N_JOINTS {
-                let v = eig.eigenvectors.column(m).into_owned();
-                let e = eig.eigenvalues[m];
-                if e > thr {
-                    rank += 1;
-                    l += v * (v.dot(&rhs) / e);
-                } else {
-                    l += v * v.dot(&guess);
+            // Bounded iterations: on non-finite data the decomposition would not end (the
+            // multipliers are then NaN, and the certificate fails).
+            match SymmetricEigen::try_new(n, f64::EPSILON, 1000) {
+                Some(eig) => {
+                    for m in 0..N_JOINTS {
+                        let v = eig.eigenvectors.column(m).into_owned();
+                        let e = eig.eigenvalues[m];
+                        if e > thr {
+                            rank += 1;
+                            l += v * (v.dot(&rhs) / e);
+                        } else {
+                            l += v * v.dot(&guess);
+                        }
+                    }
                 }
+                None => l = Vector3::repeat(f64::NAN),
             }
             (l, rank)
         }
