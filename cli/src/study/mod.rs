@@ -18,6 +18,7 @@ pub mod tune;
 
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 use kafo_fmu::model::kafo::AIS_C_WEAKNESS;
 use kafo_fmu::model::patient::Patient;
@@ -281,11 +282,14 @@ struct TrajectoryKey {
 
 /// Evaluations of cycles shared between studies of one run (the three presets' tunings,
 /// which differ only in β; the final-time searches; a β sweep), keyed by everything the
-/// trajectory depends on. Thread-safe; two threads asking for the same new cycle at once
-/// may both simulate it (counted).
+/// trajectory depends on. Thread-safe and single-flight: a thread asking for a cycle
+/// another thread is simulating waits for that result, so every cycle is simulated once
+/// and the simulation counts do not depend on thread timing.
 #[derive(Debug, Default)]
 pub struct EvaluationCache {
-    map: std::sync::Mutex<std::collections::HashMap<TrajectoryKey, CycleEvaluation>>,
+    map: std::sync::Mutex<
+        std::collections::HashMap<TrajectoryKey, Arc<Mutex<Option<CycleEvaluation>>>>,
+    >,
     hits: AtomicUsize,
     misses: AtomicUsize,
 }
@@ -307,7 +311,14 @@ impl EvaluationCache {
 
     /// Distinct cycles stored.
     pub fn len(&self) -> usize {
-        self.map.lock().map(|m| m.len()).unwrap_or(0)
+        self.map
+            .lock()
+            .map(|m| {
+                m.values()
+                    .filter(|slot| slot.lock().is_ok_and(|e| e.is_some()))
+                    .count()
+            })
+            .unwrap_or(0)
     }
 
     pub fn is_empty(&self) -> bool {
@@ -487,7 +498,18 @@ impl<'a> CycleRunner<'a> {
             ki: ki.to_bits(),
             trial: self.trial.clone(),
         };
-        if let Some(e) = cache.map.lock().ok().and_then(|m| m.get(&key).copied()) {
+        // The key's slot; held locked while simulating, so a second thread asking for the
+        // same cycle waits and then reads it (a failed simulation leaves it empty).
+        let slot = {
+            let mut map = cache.map.lock().map_err(|_| {
+                StudyError::Invalid("evaluation cache poisoned (a thread panicked)".into())
+            })?;
+            Arc::clone(map.entry(key).or_default())
+        };
+        let mut slot = slot.lock().map_err(|_| {
+            StudyError::Invalid("evaluation cache poisoned (a thread panicked)".into())
+        })?;
+        if let Some(e) = *slot {
             cache.hits.fetch_add(1, Ordering::Relaxed);
             return Ok((e, false));
         }
@@ -534,9 +556,7 @@ impl<'a> CycleRunner<'a> {
             }
             Err(e) => return Err(e),
         };
-        if let Ok(mut m) = cache.map.lock() {
-            m.insert(key, e);
-        }
+        *slot = Some(e);
         Ok((e, true))
     }
 
