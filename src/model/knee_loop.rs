@@ -441,6 +441,20 @@ impl KneeLoop {
         reference: &Reference,
         disturbance: f64,
     ) -> Result<StepStats, String> {
+        self.step_with_switch_limit(t, h, reference, disturbance, u64::MAX)
+    }
+
+    /// [`KneeLoop::step`], failing once more than `max_switches` branch switches of the
+    /// voltage limit were located (chattering: a search over such periods would take
+    /// seconds each).
+    pub fn step_with_switch_limit(
+        &mut self,
+        t: f64,
+        h: f64,
+        reference: &Reference,
+        disturbance: f64,
+        max_switches: u64,
+    ) -> Result<StepStats, String> {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!(
                 "knee loop: step size must be finite and > 0, got {h}"
@@ -489,6 +503,11 @@ impl KneeLoop {
                 e2 += hi_result.1;
                 done += (1.0 - done) * hi;
                 stats.branch_switches += 1;
+                if u64::from(stats.branch_switches) > max_switches {
+                    return Err(format!(
+                        "knee loop: more than {max_switches} switches of the voltage limit in one step (chattering)"
+                    ));
+                }
                 if done >= 1.0 {
                     break;
                 }
@@ -578,6 +597,7 @@ impl KneeLoop {
         disturbance: f64,
     ) -> Result<LoopState, String> {
         const MAX_ITERATIONS: usize = 60;
+        const MAX_SWITCHES: u64 = 1000;
         // An unstable linear loop (k_p ≤ τ k_i, Routh) saturates into an oscillation of its
         // own, not an orbit of period T: searching for one only costs slow saturated periods.
         // Routh–Hurwitz on τs³ + s² + K k_p s + K k_i in closed form (no eigenvalue
@@ -610,7 +630,10 @@ impl KneeLoop {
                 LoopState::from_vector(x),
                 self.max_substep,
             );
-            l.step(t0, period, reference, disturbance)?;
+            // A periodic orbit reaches the limit a few times per period; a loop that
+            // chatters on it has none of period T worth the search (gains far too high).
+            l.step_with_switch_limit(t0, period, reference, disturbance, MAX_SWITCHES)
+                .map_err(|e| format!("no periodic orbit found with the voltage limit: {e}"))?;
             let mut next = l.state.to_vector();
             if !integral {
                 next[0] = 0.0;
@@ -806,6 +829,16 @@ mod tests {
             let x = l.periodic_state(0.0, 0.987, &Reference::Function(&r), 0.0);
             assert_eq!(x.is_err(), refused, "k_p {kp}: {x:?}");
         }
+        // A gain so high that the loop chatters on the limit: refused after a bounded
+        // number of switches (fuzzer: k_p = 3.7e19 took minutes per period search).
+        let pi = PiController {
+            kp: 3.7e19,
+            ki: 0.0,
+            voltage_limit: Some(24.0),
+        };
+        let l = KneeLoop::new(pi, Motor::default(), LoopState::default_zero());
+        let x = l.periodic_state(0.0, 0.987, &Reference::Function(&r), 0.0);
+        assert!(x.is_err_and(|e| e.contains("chattering")));
         // Degenerate motors (τ = 0, NaN gain) are refused too, at once (an eigenvalue
         // iteration on such a matrix did not terminate: found by the fuzzer).
         for motor in [
