@@ -9,7 +9,7 @@ use quick_xml::Writer;
 use sha2::{Digest, Sha256};
 
 use super::units;
-use super::variables::{Access, BaseType, Causality, VariableTable};
+use super::variables::{Access, BaseType, Causality, Variability, VariableTable};
 
 /// Log categories every FMU of this crate declares (name, description).
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
@@ -76,13 +76,90 @@ fn real_text(v: f64) -> String {
     format!("{v:?}")
 }
 
+/// One variable as the document states it: the table entry with its start value already
+/// read from the defaults. `render` is generic over the model only up to this point, so
+/// the XML writer below exists once in the binary, not once per FMU (≈ 24 kB each).
+struct Described<'a> {
+    name: &'a str,
+    value_reference: u32,
+    description: &'a str,
+    causality: Causality,
+    variability: Variability,
+    kind: Kind,
+    start: Option<String>,
+    depends_on: Option<&'a [&'static str]>,
+}
+
+enum Kind {
+    Real {
+        unit: Option<&'static str>,
+        min: Option<f64>,
+        max: Option<f64>,
+    },
+    Integer {
+        min: Option<i32>,
+        max: Option<i32>,
+    },
+    Boolean,
+    String,
+}
+
 /// Renders the document with the given guid.
 pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &str) -> String {
+    let variables: Vec<Described> = table
+        .variables
+        .iter()
+        .map(|v| {
+            let start = v.has_start();
+            let (kind, start) = match &v.access {
+                Access::Real {
+                    get,
+                    unit,
+                    min,
+                    max,
+                    ..
+                } => (
+                    Kind::Real {
+                        unit: *unit,
+                        min: *min,
+                        max: *max,
+                    },
+                    start.then(|| real_text(get(defaults, v.index))),
+                ),
+                Access::Integer { get, min, max, .. } => (
+                    Kind::Integer {
+                        min: *min,
+                        max: *max,
+                    },
+                    start.then(|| get(defaults, v.index).to_string()),
+                ),
+                Access::Boolean { get, .. } => (
+                    Kind::Boolean,
+                    start.then(|| get(defaults, v.index).to_string()),
+                ),
+                Access::String { get, .. } => (Kind::String, start.then(|| get(defaults, v.index))),
+            };
+            Described {
+                name: &v.name,
+                value_reference: v.value_reference,
+                description: &v.description,
+                causality: v.causality,
+                variability: v.variability,
+                kind,
+                start,
+                depends_on: v.depends_on.as_deref(),
+            }
+        })
+        .collect();
+    render_described(info, &variables, guid)
+}
+
+fn render_described(info: &FmuInfo, variables: &[Described], guid: &str) -> String {
     let mut x = Xml {
         w: Writer::new_with_indent(Vec::new(), b' ', 2),
     };
     x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
-    let nvars = table.variables.len();
+    let nvars = variables.len();
     x.start(
         "fmiModelDescription",
         &[
@@ -120,10 +197,9 @@ pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &
     let used: Vec<&units::UnitDefinition> = units::UNITS
         .iter()
         .filter(|u| {
-            table
-                .variables
+            variables
                 .iter()
-                .any(|v| matches!(&v.access, Access::Real { unit: Some(n), .. } if *n == u.name))
+                .any(|v| matches!(&v.kind, Kind::Real { unit: Some(n), .. } if *n == u.name))
         })
         .collect();
     if !used.is_empty() {
@@ -178,15 +254,15 @@ pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &
     );
 
     x.start("ModelVariables", &[]);
-    for (i, v) in table.variables.iter().enumerate() {
+    for (i, v) in variables.iter().enumerate() {
         x.event(Event::Comment(quick_xml::events::BytesText::new(&format!(
             " index {} ",
             i + 1
         ))));
         let mut attrs = vec![
-            ("name", v.name.clone()),
+            ("name", v.name.to_string()),
             ("valueReference", v.value_reference.to_string()),
-            ("description", v.description.clone()),
+            ("description", v.description.to_string()),
             ("causality", v.causality.as_str().into()),
             ("variability", v.variability.as_str().into()),
         ];
@@ -194,16 +270,9 @@ pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &
             attrs.push(("initial", "calculated".into()));
         }
         x.start("ScalarVariable", &attrs);
-        let start = v.has_start();
-        match &v.access {
-            Access::Real {
-                get,
-                unit,
-                min,
-                max,
-                ..
-            } => {
-                let mut a = Vec::new();
+        let mut a = Vec::new();
+        let element = match &v.kind {
+            Kind::Real { unit, min, max } => {
                 if let Some(u) = unit {
                     a.push(("unit", (*u).to_string()));
                     if let Some((dname, _)) = units::find(u).and_then(|d| d.display) {
@@ -216,62 +285,39 @@ pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &
                 if let Some(hi) = max {
                     a.push(("max", real_text(*hi)));
                 }
-                if start {
-                    a.push(("start", real_text(get(defaults, v.index))));
-                }
-                x.empty("Real", &a);
+                "Real"
             }
-            Access::Integer { get, min, max, .. } => {
-                let mut a = Vec::new();
+            Kind::Integer { min, max } => {
                 if let Some(lo) = min {
                     a.push(("min", lo.to_string()));
                 }
                 if let Some(hi) = max {
                     a.push(("max", hi.to_string()));
                 }
-                if start {
-                    a.push(("start", get(defaults, v.index).to_string()));
-                }
-                x.empty("Integer", &a);
+                "Integer"
             }
-            Access::Boolean { get, .. } => {
-                let a = if start {
-                    vec![("start", get(defaults, v.index).to_string())]
-                } else {
-                    vec![]
-                };
-                x.empty("Boolean", &a);
-            }
-            Access::String { get, .. } => {
-                let a = if start {
-                    vec![("start", get(defaults, v.index))]
-                } else {
-                    vec![]
-                };
-                x.empty("String", &a);
-            }
+            Kind::Boolean => "Boolean",
+            Kind::String => "String",
+        };
+        if let Some(s) = &v.start {
+            a.push(("start", s.clone()));
         }
+        x.empty(element, &a);
         x.end("ScalarVariable");
     }
     x.end("ModelVariables");
 
     // ModelStructure: indices are 1-based positions in ModelVariables.
-    let index_of = |name: &str| {
-        table
-            .variables
-            .iter()
-            .position(|v| v.name == name)
-            .map(|i| i + 1)
-    };
+    let index_of = |name: &str| variables.iter().position(|v| v.name == name).map(|i| i + 1);
     x.start("ModelStructure", &[]);
     let outputs: Vec<usize> = (0..nvars)
-        .filter(|&i| table.variables[i].causality == Causality::Output)
+        .filter(|&i| variables[i].causality == Causality::Output)
         .collect();
     if !outputs.is_empty() {
         x.start("Outputs", &[]);
         for &i in &outputs {
             let mut a = vec![("index", (i + 1).to_string())];
-            if let Some(deps) = &table.variables[i].depends_on {
+            if let Some(deps) = &variables[i].depends_on {
                 let list: Vec<String> = deps
                     .iter()
                     .filter_map(|n| index_of(n))
@@ -286,7 +332,7 @@ pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &
     let initial: Vec<usize> = (0..nvars)
         .filter(|&i| {
             matches!(
-                table.variables[i].causality,
+                variables[i].causality,
                 Causality::Output | Causality::CalculatedParameter
             )
         })
