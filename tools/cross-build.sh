@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # cross-build.sh — portable release binaries of the FMU cdylib (and optionally a CLI bin):
-#   linux64: glibc-2.17 compatible .so via cargo-zigbuild (zig + cargo-zigbuild from PyPI in .venv)
+#   linux64: glibc-2.17 compatible .so via cargo-zigbuild (zig + cargo-zigbuild from PyPI in .venv),
+#            std rebuilt by Debian's rustc-web where installable (else rustup's prebuilt std)
 #   win64:   .dll/.exe via Debian's rustc-web/cargo-web + mingw-w64, std rebuilt for
 #            x86_64-win7-windows-gnu (imports ADVAPI32 RNG, not bcryptprimitives!ProcessPrng,
 #            which Wine 8.0 lacks); smoke-tested under Debian's wine64.
@@ -9,7 +10,8 @@
 # Outputs: <target-dir>/x86_64-unknown-linux-gnu/<profile>/lib<lib>.so
 #          <win-target-dir>/<win-triple>/<profile>/<lib>.dll, <bin>.exe
 # The cargo profile is `dist` (Cargo.toml: release + fat LTO, one codegen unit, no symbol
-# table), which keeps each .fmu with both platforms under 1 MB.
+# table); with `cargo rustc --crate-type cdylib` (so LTO applies) and std rebuilt without
+# its backtrace symbolizer, each .fmu with both platforms stays under 1 MB.
 set -euo pipefail
 
 PKG=kafo-fmu LIB=kafo_fmu BIN_PKG="" BIN="" TARGET_DIR="" WIN_TARGET_DIR=""
@@ -90,6 +92,12 @@ apt_need() {
 # size_of FILE: human-readable size for the log.
 size_of() { echo "$(stat -c %s "$1") bytes ($(du -h "$1" | cut -f1))"; }
 
+# debian_rust_ok: Debian's rustc (not rustup's) with the std sources -Zbuild-std needs.
+debian_rust_ok() {
+  /usr/bin/rustc -V 2>/dev/null | grep -q 'built from a source tarball' \
+    && [ -f "$(/usr/bin/rustc --print sysroot)/lib/rustlib/src/rust/library/Cargo.lock" ]
+}
+
 build_linux() {
   local venv=$ROOT/.venv triple=x86_64-unknown-linux-gnu
   apt_need binutils
@@ -107,8 +115,26 @@ build_linux() {
   # cargo-zigbuild finds zig as `python3 -m ziglang`; the venv's bin must come first on PATH.
   export PATH=$venv/bin:$PATH
   # 2. Build; the .2.17 suffix selects the glibc version, the output dir is the plain triple.
+  #    With Debian's rustc-web + rust-web-src (which the win64 build needs too) std is rebuilt
+  #    without its `backtrace` feature, as for win64: no symbolizer (gimli, addr2line,
+  #    rustc-demangle, miniz_oxide ≈ 120 kB) in the .so. Without them: rustup's toolchain and
+  #    its prebuilt std (a larger .so, same behaviour).
   local args=(--profile "$PROFILE" --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" "${STRIP_CFG[@]}")
-  run cargo zigbuild "${args[@]}" -p "$PKG" --lib || die "linux cdylib build failed"
+  local envs=()
+  ( apt_need rustc-web cargo-web rust-web-src ) || say "WARNING: Debian's rustc-web not installable"
+  if debian_rust_ok; then
+    # cargo-zigbuild runs $CARGO (under `cargo run` that is rustup's cargo), hence called
+    # directly, not as `cargo zigbuild` (cargo would set CARGO for its subcommand).
+    envs=(CARGO=/usr/bin/cargo RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1)
+    args+=(-Zbuild-std=std,panic_abort -Zbuild-std-features=panic-unwind)
+  else
+    say "WARNING: building linux64 with the prebuilt std (backtrace symbolizer included)"
+  fi
+  # `rustc --crate-type cdylib`: the package declares cdylib + rlib, and cargo does not pass
+  # the profile's `lto` to a unit that also emits an rlib, so a plain build links the
+  # library without LTO (1.33 MB vs 1.27 MB here, 1.86 vs 1.06 MB on win64).
+  run env "${envs[@]}" cargo-zigbuild rustc "${args[@]}" -p "$PKG" --lib --crate-type cdylib \
+    || die "linux cdylib build failed"
   local out=$TARGET_DIR/$triple/$PROFILE files=("$TARGET_DIR/$triple/$PROFILE/lib$LIB.so")
   if [ -n "$BIN" ]; then
     # The CLI is a test tool, not shipped: the release profile (no LTO) builds it faster.
@@ -145,11 +171,13 @@ build_win() {
   # std without its `backtrace` feature: no symbolizer (gimli, addr2line, miniz_oxide) in
   # the DLL — a panic inside the FMU is caught at the C boundary and logged anyway — which
   # keeps the .fmu under 1 MB.
-  local args=(build --profile "$PROFILE" -Zbuild-std=std,panic_abort
+  local args=(rustc --profile "$PROFILE" -Zbuild-std=std,panic_abort
     -Zbuild-std-features=panic-unwind --target "$t"
     --target-dir "$WIN_TARGET_DIR" "${STRIP_CFG[@]}")
   local out=$WIN_TARGET_DIR/$t/$PROFILE
-  run env "${envs[@]}" "$cargo" "${args[@]}" -p "$PKG" --lib || die "windows cdylib build failed"
+  # `rustc --crate-type cdylib` so that the profile's LTO applies (see build_linux).
+  run env "${envs[@]}" "$cargo" "${args[@]}" -p "$PKG" --lib --crate-type cdylib \
+    || die "windows cdylib build failed"
   [ -f "$out/$LIB.dll" ] || die "missing output $out/$LIB.dll"
   say "OK $out/$LIB.dll: $(size_of "$out/$LIB.dll")"
   say "DLL exports:"; objdump -p "$out/$LIB.dll" | sed -n '/^\[Ordinal\/Name Pointer\] Table/,/^$/p' >&2

@@ -289,3 +289,40 @@ fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
     }
     eprintln!("win64 vs linux64: {identical} of {total} values bit-identical, worst relative difference {worst:e}");
 }
+
+/// SPEC §9: each .fmu with both shipped binaries (linux64 for glibc 2.17, win64) is at
+/// most 1 MB (10^6 bytes, the stricter reading).
+#[test]
+fn every_fmu_with_linux64_and_win64_is_at_most_1_mb() {
+    let (Some(so), Some(dll)) = (
+        built(
+            target_dir().join("x86_64-unknown-linux-gnu/dist/libkafo_fmu.so"),
+            "the glibc-2.17 FMU binary",
+        ),
+        built(
+            target_dir().join("win/x86_64-win7-windows-gnu/dist/kafo_fmu.dll"),
+            "the win64 FMU binary",
+        ),
+    ) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    package(
+        dir.path(),
+        &[
+            (kafo_master::package::Platform::Linux64, so),
+            (kafo_master::package::Platform::Win64, dll),
+        ],
+    );
+    let mut sizes = Vec::new();
+    for entry in kafo_fmu::fmu::registry() {
+        let fmu = dir.path().join(format!("{}.fmu", entry.model_identifier));
+        let len = std::fs::metadata(&fmu).expect("packaged FMU").len();
+        sizes.push((entry.model_identifier, len));
+    }
+    eprintln!("FMU sizes with linux64 + win64 [bytes]: {sizes:?}");
+    assert_eq!(sizes.len(), 5);
+    for (model, len) in sizes {
+        assert!(len <= 1_000_000, "{model}.fmu is {len} bytes, over 1 MB");
+    }
+}
