@@ -16,7 +16,7 @@ set -euo pipefail
 
 PKG=kafo-fmu LIB=kafo_fmu BIN_PKG="" BIN="" TARGET_DIR="" WIN_TARGET_DIR=""
 WIN_TRIPLE=x86_64-win7-windows-gnu STRIP="" PLATFORMS="linux win" WINE_TEST=1 PROFILE=dist
-GLIBC_MAX=2.17
+GLIBC_MAX=2.17 STD_APT=1
 usage() {
   cat <<EOF
 usage: $0 [options]
@@ -33,6 +33,8 @@ usage: $0 [options]
   --strip S              override the profile's strip: debuginfo | symbols | none
   --only linux|win       build one platform only
   --no-wine              skip the wine smoke test
+  --no-std-apt           linux: do not apt-install Debian's rustc-web for the rebuilt std
+                         (use it only if installed; else rustup's prebuilt std)
 EOF
 }
 die() { echo "cross-build: ERROR: $*" >&2; exit 1; }
@@ -52,6 +54,7 @@ while [ $# -gt 0 ]; do
     --profile) PROFILE=$2; shift ;;
     --only) PLATFORMS=$2; shift ;;
     --no-wine) WINE_TEST=0 ;;
+    --no-std-apt) STD_APT=0 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die "unknown argument: $1" ;;
   esac
@@ -121,7 +124,9 @@ build_linux() {
   #    its prebuilt std (a larger .so, same behaviour).
   local args=(--profile "$PROFILE" --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" "${STRIP_CFG[@]}")
   local envs=()
-  ( apt_need rustc-web cargo-web rust-web-src ) || say "WARNING: Debian's rustc-web not installable"
+  if [ "$STD_APT" = 1 ]; then
+    ( apt_need rustc-web cargo-web rust-web-src ) || say "WARNING: Debian's rustc-web not installable"
+  fi
   if debian_rust_ok; then
     # cargo-zigbuild runs $CARGO (under `cargo run` that is rustup's cargo), hence called
     # directly, not as `cargo zigbuild` (cargo would set CARGO for its subcommand).

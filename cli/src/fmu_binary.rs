@@ -5,7 +5,8 @@
 //! (release profile) it builds the libraries itself, every time (a no-op when fresh, so a
 //! stale library is never packaged):
 //! - linux64: `tools/cross-build.sh --only linux` (cargo-zigbuild against glibc 2.17;
-//!   installs ziglang and cargo-zigbuild from PyPI into .venv when missing). Where that is
+//!   installs ziglang and cargo-zigbuild from PyPI into .venv when missing; std rebuilt by
+//!   Debian's rustc-web where the test command installed it). Where that is
 //!   not possible (no network, no Python) the host build of the library is used, and the
 //!   main job says so.
 //! - win64: `tools/cross-build.sh --only win`, where Debian's rustc-web and mingw-w64 are
@@ -90,7 +91,9 @@ pub struct PlatformBinaries {
 fn cross_build(root: &Path, target_dir: &Path, platform: &str) -> Result<(), String> {
     let status = Command::new("bash")
         .arg(root.join("tools/cross-build.sh"))
-        .args(["--only", platform, "--no-wine"])
+        // The main job installs no Debian packages: linux64 uses Debian's rustc-web (std
+        // without the backtrace symbolizer) only where the test command installed it.
+        .args(["--only", platform, "--no-wine", "--no-std-apt"])
         .args(["--package", "kafo-fmu", "--lib-name", "kafo_fmu"])
         .arg("--target-dir")
         .arg(target_dir)
