@@ -114,7 +114,7 @@ impl MuscleDynamics {
             let dr = -self.tendon.stiffness(l_se) / self.f_max - a * df_iso;
             (r, dr)
         };
-        solve_decreasing(residual, lo, slack, slack)
+        solve_decreasing(residual, lo, slack, slack, FORCE_TOL)
     }
 
     /// Solve one implicit stage: find l such that v_ce = (l − l_base)/kh is consistent with
@@ -125,21 +125,23 @@ impl MuscleDynamics {
     /// hi = max(l_base, l_mt − l_ts) the tendon is slack while the CE force (v ≥ 0) is ≥ 0.
     fn solve_stage(&self, a: f64, l_mt: f64, l_base: f64, kh: f64, guess: f64) -> f64 {
         let velocity_scale = 1.0 / (kh * self.l_opt());
+        // The balance in newtons (f_se − F_max f_ce): the same root and Newton steps as
+        // the normalised form without two divisions per iterate.
+        let f_max = self.f_max;
         let residual = |l: f64| {
             let l_se = l_mt - l;
             let (f_iso, df_iso) = self.force_length.value_and_derivative(l);
             let fv = self
                 .force_velocity
                 .eval(a, f_iso, (l - l_base) * velocity_scale);
-            let r = self.tendon.force(l_se) / self.f_max - fv.force;
-            let dr = -self.tendon.stiffness(l_se) / self.f_max
-                - fv.d_dv * velocity_scale
-                - fv.d_dfiso * df_iso;
+            let r = self.tendon.force(l_se) - f_max * fv.force;
+            let dr = -self.tendon.stiffness(l_se)
+                - f_max * (fv.d_dv * velocity_scale + fv.d_dfiso * df_iso);
             (r, dr)
         };
         let lo = l_base.min(l_mt - self.tendon.length_at_force(2.0 * self.f_max));
         let hi = l_base.max(l_mt - self.tendon.slack_length);
-        solve_decreasing(residual, lo, hi, guess)
+        solve_decreasing(residual, lo, hi, guess, FORCE_TOL * f_max)
     }
 
     /// One TR-BDF2 step of length h from l_ce, with the muscle–tendon lengths at the stage
@@ -163,26 +165,32 @@ impl MuscleDynamics {
             };
         }
         let g = TR_BDF2_GAMMA;
-        // Trapezoidal stage to t + γh.
-        let kh_tr = 0.5 * g * h;
-        // Guesses from explicit predictors: Newton then needs two or three iterations.
+        let h_gamma = g * h;
+        // The stage guesses are second-order predictors, so that Newton needs about two
+        // residual evaluations per stage (Winter's stride, 1 ms: 2.20 and 2.005; first-order
+        // guesses — explicit Euler, linear extrapolation — needed 2.65 and 2.70).
+        // Trapezoidal stage to t + γh, guess l_ce + γh v_start + (γh)²/2 · l̈_mt: the MTU's
+        // acceleration from the quadratic through its three stage lengths (the fiber follows
+        // the MTU where the tendon is stiff, the common case under load).
+        let kh_tr = 0.5 * h_gamma;
+        let mtu_acceleration = {
+            let rate_gamma = (l_mt.gamma - l_mt.start) / h_gamma;
+            let rate_end = (l_mt.end - l_mt.start) / h;
+            2.0 * (rate_end - rate_gamma) / (h - h_gamma)
+        };
         let l_gamma = self.solve_stage(
             a,
             l_mt.gamma,
             l_ce + kh_tr * v_start,
             kh_tr,
-            l_ce + g * h * v_start,
+            l_ce + h_gamma * v_start + 0.5 * h_gamma * h_gamma * mtu_acceleration,
         );
-        // BDF2 stage to t + h.
+        // BDF2 stage to t + h, guess from the quadratic through l_ce (slope v_start) and
+        // l_gamma, evaluated at t + h.
         let kh_bdf = (1.0 - g) / (2.0 - g) * h;
         let l_base = (l_gamma - (1.0 - g) * (1.0 - g) * l_ce) / (g * (2.0 - g));
-        let l_new = self.solve_stage(
-            a,
-            l_mt.end,
-            l_base,
-            kh_bdf,
-            l_gamma + (l_gamma - l_ce) * (1.0 - g) / g,
-        );
+        let curvature = (l_gamma - l_ce - h_gamma * v_start) / (g * g);
+        let l_new = self.solve_stage(a, l_mt.end, l_base, kh_bdf, l_ce + h * v_start + curvature);
         StepResult {
             l_ce: l_new,
             v_ce: (l_new - l_base) / kh_bdf,
@@ -192,20 +200,22 @@ impl MuscleDynamics {
 
 /// Root of a residual that is positive at `lo` and non-positive at `hi` (decreasing through
 /// the root): Newton steps, replaced by bisection whenever they leave the shrinking bracket.
+/// `force_tol`: |residual| accepted as zero, in the residual's unit.
 fn solve_decreasing(
     residual: impl Fn(f64) -> (f64, f64),
     mut lo: f64,
     mut hi: f64,
     guess: f64,
+    force_tol: f64,
 ) -> f64 {
     let mut x = guess.clamp(lo.min(hi), hi.max(lo));
     // |Δ| of the previous step when it was a Newton step (for the convergence-rate test).
     let mut last_newton: Option<f64> = None;
     for _ in 0..MAX_NEWTON_ITERATIONS {
         let (r, dr) = residual(x);
-        // The residual is a force / F_max: 1e-13 is far below any physical resolution and
-        // saves the last iterations that only chase round-off.
-        if r.abs() <= FORCE_TOL {
+        // force_tol is 1e-13 F_max: far below any physical resolution, and it saves the
+        // last iterations that only chase round-off.
+        if r.abs() <= force_tol {
             return x;
         }
         if r > 0.0 {
@@ -225,10 +235,12 @@ fn solve_decreasing(
         // (measured from the last two Newton steps). When that prediction is a tenth of the
         // tolerance, `next` is converged and the residual evaluation that would only
         // confirm it is skipped (about one of three or four evaluations per solve).
+        // (Multiplied out — ratio = step/previous < 1/2 and step·ratio² ≤ tol/10 — so
+        // that no division sits on the iteration's critical path.)
         if is_newton {
             if let Some(previous) = last_newton {
-                let ratio = step / previous;
-                if ratio < 0.5 && step * ratio * ratio <= 0.1 * tol {
+                let p2 = previous * previous;
+                if 2.0 * step < previous && step * step * step <= 0.1 * tol * p2 {
                     return next;
                 }
             }

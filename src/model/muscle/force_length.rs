@@ -12,8 +12,7 @@ pub struct ForceLength {
 impl ForceLength {
     /// f_iso(l_ce) ∈ (0, 1], 1 at the optimal length.
     pub fn f_iso(&self, l_ce: f64) -> f64 {
-        let x = (l_ce / self.l_opt - 1.0) / self.width;
-        (-x * x).exp()
+        self.value_and_derivative(l_ce).0
     }
 
     /// df_iso/dl_ce in 1/m.
@@ -22,13 +21,14 @@ impl ForceLength {
     }
 
     /// (f_iso, df_iso/dl_ce) with one exponential (the Newton solves need both at every
-    /// iterate; the same operations as [`ForceLength::f_iso`] and
-    /// [`ForceLength::derivative`], so the same bits).
+    /// iterate). x = (l_ce − l_opt)·(1/(l_opt w)): in a solve loop the reciprocal is loop
+    /// invariant, so no division remains on the iteration's critical path.
     #[inline]
     pub fn value_and_derivative(&self, l_ce: f64) -> (f64, f64) {
-        let x = (l_ce / self.l_opt - 1.0) / self.width;
+        let inv_scale = 1.0 / (self.l_opt * self.width);
+        let x = (l_ce - self.l_opt) * inv_scale;
         let f = (-x * x).exp();
-        (f, -2.0 * x / (self.width * self.l_opt) * f)
+        (f, -2.0 * x * inv_scale * f)
     }
 }
 

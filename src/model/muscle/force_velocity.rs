@@ -52,10 +52,16 @@ struct Hyperbolas {
     a_r: f64,
     /// Concentric velocity scale c = B_r f_ac.
     c: f64,
-    /// Eccentric velocity scale b.
-    b: f64,
-    /// ∂b/∂f_iso.
-    db_dfiso: f64,
+}
+
+impl Hyperbolas {
+    /// Eccentric velocity scale b and ∂b/∂f_iso (one division; computed only on the
+    /// eccentric branch, which the Newton iterates of shortening muscles never reach).
+    fn eccentric_scale(&self) -> (f64, f64) {
+        let k = (ECCENTRIC_ASYMPTOTE - 1.0) * self.c / ECCENTRIC_SLOPE_RATIO;
+        let s_inv = 1.0 / (self.f_iso + self.a_r);
+        (k * self.f_iso * s_inv, k * self.a_r * s_inv * s_inv)
+    }
 }
 
 impl ForceVelocity {
@@ -87,15 +93,11 @@ impl ForceVelocity {
         let a = a.min(1.0);
         let f_iso = f_iso.max(0.0);
         let c = self.b_r * self.f_ac(a);
-        let k = (ECCENTRIC_ASYMPTOTE - 1.0) * c / ECCENTRIC_SLOPE_RATIO;
-        let s = f_iso + self.a_r;
         Some(Hyperbolas {
             a,
             f_iso,
             a_r: self.a_r,
             c,
-            b: k * f_iso / s,
-            db_dfiso: k * self.a_r / (s * s),
         })
     }
 
@@ -113,22 +115,27 @@ impl ForceVelocity {
                 d_dfiso: 0.0,
             };
         };
+        // One division per branch: the Newton solves of the contraction dynamics evaluate
+        // this at every iterate, and divisions were most of its cost.
         if v <= 0.0 {
-            let den = h.c - v;
+            let inv = 1.0 / (h.c - v);
             let s = h.f_iso + h.a_r;
+            let ac_inv = h.a * h.c * inv;
             FvEval {
-                force: h.a * (h.c * s / den - h.a_r),
-                d_dv: h.a * h.c * s / (den * den),
-                d_dfiso: h.a * h.c / den,
+                force: h.a * (h.c * s * inv - h.a_r),
+                d_dv: ac_inv * s * inv,
+                d_dfiso: ac_inv,
             }
         } else {
             let e = ECCENTRIC_ASYMPTOTE;
-            let den = h.b + v;
-            let bracket = e - (e - 1.0) * h.b / den;
+            let (b, db_dfiso) = h.eccentric_scale();
+            let inv = 1.0 / (b + v);
+            let bracket = e - (e - 1.0) * b * inv;
+            let af_inv2 = h.a * h.f_iso * (e - 1.0) * inv * inv;
             FvEval {
                 force: h.a * h.f_iso * bracket,
-                d_dv: h.a * h.f_iso * (e - 1.0) * h.b / (den * den),
-                d_dfiso: h.a * bracket - h.a * h.f_iso * (e - 1.0) * v / (den * den) * h.db_dfiso,
+                d_dv: af_inv2 * b,
+                d_dfiso: h.a * bracket - af_inv2 * v * db_dfiso,
             }
         }
     }
@@ -158,7 +165,7 @@ impl ForceVelocity {
             if den <= 0.0 {
                 f64::INFINITY
             } else {
-                h.b * (force - isometric) / den
+                h.eccentric_scale().0 * (force - isometric) / den
             }
         }
     }

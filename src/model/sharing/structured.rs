@@ -246,9 +246,18 @@ fn line_search(p: &ScaledProblem, lam: &[f64; 3], d: &[f64; 3], f0: f64) -> Opti
         }
     }
     let bp = &mut bp[..n];
-    bp.sort_unstable_by(|a, b| a.total_cmp(b));
     let (mut t_prev, mut f_prev) = (0.0, f0);
-    for &t in bp.iter() {
+    // The breakpoints in increasing order, taken one at a time: the root usually lies
+    // within the first few, so a full sort of up to 28 would be mostly wasted.
+    for k in 0..n {
+        let mut m = k;
+        for j in k + 1..n {
+            if bp[j] < bp[m] {
+                m = j;
+            }
+        }
+        bp.swap(k, m);
+        let t = bp[k];
         if t <= t_prev {
             continue;
         }
