@@ -14,6 +14,7 @@ use kafo_fmu::model::mechanics;
 use kafo_fmu::model::patient::PRESETS;
 use kafo_master::package::{write_fmu, FmuContents, Platform};
 use kafo_master::{self as master, Fmu, SimulationOptions, Value};
+use rayon::prelude::*;
 
 /// kafo — reference FMI 2.0 FMUs of a stance-control knee-ankle-foot orthosis.
 ///
@@ -322,8 +323,9 @@ fn build(a: &BuildArgs) -> Result<Vec<PathBuf>, String> {
         }
         None => None,
     };
+    // In parallel: compressing the binaries is most of the packaging time.
     let mut paths = fmu::registry()
-        .iter()
+        .par_iter()
         .map(|entry| {
             let documentation = (entry.documentation)();
             let description = (entry.model_description)();

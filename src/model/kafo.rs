@@ -276,7 +276,47 @@ pub struct KafoModel {
     human_error: Option<String>,
     /// Why the periodic start could not be computed at the last restart.
     start_error: Option<String>,
+    /// The last periodic start and what it was computed from (see [`PeriodicStartMemo`]).
+    periodic_memo: Option<PeriodicStartMemo>,
     outputs: KafoOutputs,
+}
+
+/// A periodic start with exactly the inputs it was computed from. `restart` runs after
+/// every batch of parameter sets before initialization (a master typically sends several),
+/// and most batches do not touch the loop: they reuse the orbit instead of recomputing it
+/// (a pure function of these inputs, so a reused orbit is bit-identical to a new one).
+#[derive(Clone, Debug)]
+struct PeriodicStartMemo {
+    /// k_p, k_i, the voltage limit (NaN bits for none), K, τ, t_f, t0, the disturbance
+    /// and the held external reference, as bit patterns.
+    numbers: [u64; 9],
+    external_reference: bool,
+    gait: Arc<GaitTrajectory>,
+    orbit: Result<LoopState, String>,
+}
+
+impl PeriodicStartMemo {
+    fn numbers(model: &KafoModel, t0: f64) -> [u64; 9] {
+        let c = model.params.controller();
+        [
+            c.kp,
+            c.ki,
+            c.voltage_limit.unwrap_or(f64::NAN),
+            model.params.motor.gain,
+            model.params.motor.time_constant,
+            model.params.cycle_duration,
+            t0,
+            model.inputs.voltage_disturbance,
+            model.inputs.knee_angle_ref_in,
+        ]
+        .map(f64::to_bits)
+    }
+
+    fn answers(&self, model: &KafoModel, numbers: &[u64; 9]) -> bool {
+        self.numbers == *numbers
+            && self.external_reference == model.params.use_external_reference
+            && (Arc::ptr_eq(&self.gait, &model.gait) || *self.gait == *model.gait)
+    }
 }
 
 impl Default for KafoModel {
@@ -304,6 +344,7 @@ impl KafoModel {
             infeasible: InfeasibleEpisode::default(),
             human_error: None,
             start_error: None,
+            periodic_memo: None,
             outputs: KafoOutputs::default(),
         };
         model.restart(0.0);
@@ -386,7 +427,21 @@ impl KafoModel {
         self.knee_loop = KneeLoop::new(self.params.controller(), self.params.motor, state);
         self.start_error = None;
         if self.params.periodic_start {
-            match self.periodic_state(t0) {
+            let numbers = PeriodicStartMemo::numbers(self, t0);
+            let orbit = match &self.periodic_memo {
+                Some(m) if m.answers(self, &numbers) => m.orbit.clone(),
+                _ => {
+                    let orbit = self.periodic_state(t0);
+                    self.periodic_memo = Some(PeriodicStartMemo {
+                        numbers,
+                        external_reference: self.params.use_external_reference,
+                        gait: Arc::clone(&self.gait),
+                        orbit: orbit.clone(),
+                    });
+                    orbit
+                }
+            };
+            match orbit {
                 Ok(p) => {
                     state = p;
                     self.knee_loop =
@@ -904,6 +959,7 @@ impl KafoModel {
             infeasible,
             human_error,
             start_error,
+            periodic_memo: _,
             outputs,
         } = self;
         KafoState {
@@ -941,6 +997,7 @@ impl KafoModel {
             infeasible: s.infeasible,
             human_error: s.human_error,
             start_error: s.start_error,
+            periodic_memo: self.periodic_memo.take(),
             outputs: s.outputs,
         };
     }

@@ -433,6 +433,16 @@ impl KneeLoop {
         Ok(d.advance(x, &r, c))
     }
 
+    /// The substeps a step of h takes: their number n and common length h/n (≤ the
+    /// longest substep).
+    fn substeps_of(&self, h: f64) -> Result<(f64, f64), String> {
+        let n = (h / self.max_substep * (1.0 - 1e-12)).ceil().max(1.0);
+        if n > 1e9 {
+            return Err(format!("knee loop: step size {h} s is too large"));
+        }
+        Ok((n, h / n))
+    }
+
     /// Advances the loop from time t by h (> 0). `disturbance` is held over the step.
     pub fn step(
         &mut self,
@@ -460,11 +470,7 @@ impl KneeLoop {
                 "knee loop: step size must be finite and > 0, got {h}"
             ));
         }
-        let n = (h / self.max_substep * (1.0 - 1e-12)).ceil().max(1.0);
-        if n > 1e9 {
-            return Err(format!("knee loop: step size {h} s is too large"));
-        }
-        let delta = h / n;
+        let (n, delta) = self.substeps_of(h)?;
         let mut stats = StepStats::default();
         let mut x = self.state.to_vector();
         let mut e2 = self.squared_error_integral;
@@ -475,7 +481,13 @@ impl KneeLoop {
             for _ in 0..8 {
                 let rest = delta * (1.0 - done);
                 let ts = t0 + delta * done;
-                let branch = self.branch_at(&x, reference.at(ts), disturbance);
+                // Without a voltage limit the loop is always linear: no reference sample
+                // needed to tell the branch.
+                let branch = if self.controller.voltage_limit.is_some() {
+                    self.branch_at(&x, reference.at(ts), disturbance)
+                } else {
+                    Saturation::Linear
+                };
                 let (x_end, e2_end) = self.substep(branch, ts, rest, &x, reference, disturbance)?;
                 stats.substeps += 1;
                 if self.controller.voltage_limit.is_none()
@@ -535,7 +547,8 @@ impl KneeLoop {
     /// The state on the periodic orbit: the x(t0) for which one period of the reference
     /// (and a constant disturbance) brings the loop back to x(t0), i.e. a loop that has been
     /// walking for a while. The loop is linear without a voltage limit, so x(t0 + T) =
-    /// Φ x(t0) + ψ and x(t0) = (I − Φ)⁻¹ ψ, with Φ and ψ from four runs of one period.
+    /// Φ x(t0) + ψ and x(t0) = (I − Φ)⁻¹ ψ, with ψ from one forced period and Φ from
+    /// the substep's transition matrix.
     /// Without integral action (k_i = 0) z does not feed back and is set to 0.
     pub fn periodic_state(
         &self,
@@ -547,22 +560,26 @@ impl KneeLoop {
         if self.controller.voltage_limit.is_some() {
             return self.periodic_state_limited(t0, period, reference, disturbance);
         }
-        let run = |x0: LoopState, forced: bool| -> Result<Vector3<f64>, String> {
-            let mut l =
-                KneeLoop::with_max_substep(self.controller, self.motor, x0, self.max_substep);
-            if forced {
-                l.step(t0, period, reference, disturbance)?;
-            } else {
-                l.step(t0, period, &Reference::Held(0.0), 0.0)?;
-            }
-            Ok(l.state.to_vector())
-        };
-        let psi = run(LoopState::default_zero(), true)?;
-        let mut phi = Matrix3::zeros();
-        for i in 0..3 {
-            let mut e = Vector3::zeros();
-            e[i] = 1.0;
-            phi.set_column(i, &run(LoopState::from_vector(&e), false)?);
+        // ψ: one forced period from x = 0.
+        let mut forced = KneeLoop::with_max_substep(
+            self.controller,
+            self.motor,
+            LoopState::default_zero(),
+            self.max_substep,
+        );
+        forced.step(t0, period, reference, disturbance)?;
+        let psi = forced.state.to_vector();
+        // Unforced (r = 0, no disturbance) every substep is x ← φ x, and the n substeps of
+        // the period all have the length period/n: Φ = φⁿ, accumulated here substep by
+        // substep as the three unit-start runs would (one pass of 3×3 products instead of
+        // three periods of the integrator).
+        let (n, delta) = self.substeps_of(period)?;
+        let step = Discretization::new(&self.linear, delta).ok_or_else(|| {
+            format!("knee loop: singular collocation system for substep {delta} s")
+        })?;
+        let mut phi = Matrix3::identity();
+        for _ in 0..n as u64 {
+            phi = step.phi * phi;
         }
         let m = Matrix3::identity() - phi;
         let x = if self.controller.ki > 0.0 {
@@ -806,6 +823,47 @@ mod tests {
                 x0.angle
             );
             assert!((l.state.velocity - x0.velocity).abs() < 1e-7);
+        }
+    }
+
+    /// Φ = φⁿ accumulated in one pass equals, bit for bit, Φ from three unforced periods
+    /// of the integrator started at the unit vectors (how it was computed before).
+    #[test]
+    fn transition_matrix_equals_the_three_unforced_periods() {
+        let period = 0.987;
+        for (kp, ki) in [
+            (15.0, 20.0),
+            (1.0, 6.0),
+            (5.0, 0.0),
+            (100.0, 0.0),
+            (0.1, 100.0),
+        ] {
+            let pi = PiController {
+                kp,
+                ki,
+                voltage_limit: None,
+            };
+            let l = KneeLoop::new(pi, Motor::default(), LoopState::default_zero());
+            let (n, delta) = l.substeps_of(period).unwrap();
+            let step = Discretization::new(&l.linear, delta).unwrap();
+            let mut phi = Matrix3::identity();
+            for _ in 0..n as u64 {
+                phi = step.phi * phi;
+            }
+            for i in 0..3 {
+                let mut e = Vector3::zeros();
+                e[i] = 1.0;
+                let mut run = KneeLoop::new(pi, Motor::default(), LoopState::from_vector(&e));
+                run.step(0.0, period, &Reference::Held(0.0), 0.0).unwrap();
+                let column = run.state.to_vector();
+                for r in 0..3 {
+                    assert_eq!(
+                        phi[(r, i)].to_bits(),
+                        column[r].to_bits(),
+                        "kp {kp} ki {ki}"
+                    );
+                }
+            }
         }
     }
 
