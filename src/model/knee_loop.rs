@@ -279,7 +279,50 @@ pub struct KneeLoop {
     max_substep: f64,
     linear: Branch,
     saturated: Branch,
-    cache: [Option<Discretization>; 2],
+    cache: [DiscretizationCache; 2],
+}
+
+/// The last few discretizations of one branch, by exact substep length. Pieces cut at the
+/// human model's 1 ms grid from communication points off that grid have lengths that differ
+/// in their last bits (b − a of rounded times), so a single entry would rebuild the 9 × 9
+/// collocation inverse on almost every piece (3× the instructions per simulated second at
+/// h = 10 ms); a handful holds them all, and every result stays bit-identical to a fresh
+/// build. Entries are allocated as lengths appear (a loop stepped at one length holds one).
+#[derive(Clone, Debug, Default)]
+struct DiscretizationCache {
+    entries: Vec<Discretization>,
+    /// The entry the next new length replaces once the cache is full (round robin).
+    next: usize,
+    /// Discretizations built (tests: the cache's hit rate).
+    #[cfg(test)]
+    builds: usize,
+}
+
+const DISCRETIZATION_ENTRIES: usize = 6;
+
+impl DiscretizationCache {
+    fn get(&mut self, branch: &Branch, delta: f64) -> Option<&Discretization> {
+        let i = match self.entries.iter().position(|d| d.delta == delta) {
+            Some(i) => i,
+            None => {
+                let d = Discretization::new(branch, delta)?;
+                #[cfg(test)]
+                {
+                    self.builds += 1;
+                }
+                if self.entries.len() < DISCRETIZATION_ENTRIES {
+                    self.entries.push(d);
+                    self.entries.len() - 1
+                } else {
+                    let i = self.next;
+                    self.entries[i] = d;
+                    self.next = (i + 1) % DISCRETIZATION_ENTRIES;
+                    i
+                }
+            }
+        };
+        self.entries.get(i)
+    }
 }
 
 /// What a saved loop carries (FMU state); the branch matrices and discretization caches
@@ -358,7 +401,7 @@ impl KneeLoop {
             state,
             squared_error_integral: 0.0,
             max_substep,
-            cache: [None, None],
+            cache: Default::default(),
         }
     }
 
@@ -394,17 +437,11 @@ impl KneeLoop {
     }
 
     fn discretization(&mut self, saturated: bool, delta: f64) -> Option<&Discretization> {
-        let slot = usize::from(saturated);
-        let stale = self.cache[slot].as_ref().is_none_or(|d| d.delta != delta);
-        if stale {
-            let branch = if saturated {
-                &self.saturated
-            } else {
-                &self.linear
-            };
-            self.cache[slot] = Discretization::new(branch, delta);
+        if saturated {
+            self.cache[1].get(&self.saturated, delta)
+        } else {
+            self.cache[0].get(&self.linear, delta)
         }
-        self.cache[slot].as_ref()
     }
 
     /// One substep of length δ from (t, x) on `branch`: new state and ∫e².
@@ -798,6 +835,52 @@ mod tests {
             assert!((l.state.angle - reference.state.angle).abs() < 1e-10);
             assert!((l.squared_error_integral - reference.squared_error_integral).abs() < 1e-12);
         }
+    }
+
+    /// Pieces cut at a 1 ms grid from 10 ms communication points, as KafoModel cuts them:
+    /// the cached discretizations give the state a loop rebuilding them for every piece
+    /// gives, bit for bit, and the cache holds every length these pieces have.
+    #[test]
+    fn cached_discretizations_equal_fresh_ones_on_grid_pieces() {
+        let r = |t: f64| 0.5 * (1.0 - (2.0 * std::f64::consts::PI * t / 0.987).cos());
+        let start = LoopState {
+            integral: 0.0,
+            angle: 0.0,
+            velocity: 0.0,
+        };
+        let mut cached = KneeLoop::new(PiController::default(), Motor::default(), start);
+        let mut fresh = cached.clone();
+        let mut lengths = Vec::new();
+        for k in 0..300 {
+            let (t, t_end) = (k as f64 * 1e-2, (k + 1) as f64 * 1e-2);
+            let mut a = t;
+            for j in 1..=10 {
+                let b = if j == 10 { t_end } else { t + j as f64 * 1e-3 };
+                cached
+                    .step(a, b - a, &Reference::Function(&r), 0.0)
+                    .unwrap();
+                fresh.cache = Default::default();
+                fresh.step(a, b - a, &Reference::Function(&r), 0.0).unwrap();
+                if !lengths.contains(&(b - a)) {
+                    lengths.push(b - a);
+                }
+                a = b;
+            }
+        }
+        assert_eq!(cached.state.to_vector(), fresh.state.to_vector());
+        assert_eq!(
+            cached.squared_error_integral.to_bits(),
+            fresh.squared_error_integral.to_bits()
+        );
+        // The premise: piece lengths differ in their last bits (11 lengths here); each is
+        // built about once instead of on most of the 3000 pieces.
+        assert!(lengths.len() > 1);
+        let builds = cached.cache[0].builds;
+        assert!(
+            builds <= 2 * lengths.len(),
+            "{builds} builds for {} lengths",
+            lengths.len()
+        );
     }
 
     #[test]
