@@ -169,8 +169,14 @@ pub struct Discretization {
 
 impl Discretization {
     fn new(branch: &Branch, delta: f64) -> Option<Self> {
-        // M = I − δ (A_GL ⊗ A); K = M⁻¹ [(1 ⊗ A) x + g].
+        // M K = (1 ⊗ A) x + (I ⊗ b_r) r + (1 ⊗ b_c) c with M = I − δ (A_GL ⊗ A): one LU
+        // factorization of M solved for those seven columns gives the stage slopes'
+        // dependence on x (P_i = Σ_j N_ij A, 3 columns), on each r_j (R_ij = N_ij b_r, 3) and
+        // on c (Σ_j N_ij b_c, 1), N = M⁻¹ — instead of forming N (nine solves) and 27 block
+        // products. Pieces of a new length (communication points off the 1 ms grid) build
+        // one of these each.
         let mut m = SMatrix::<f64, 9, 9>::identity();
+        let mut rhs = SMatrix::<f64, 9, 7>::zeros();
         for i in 0..3 {
             for j in 0..3 {
                 let block = branch.a * (delta * GL_A[i][j]);
@@ -180,23 +186,28 @@ impl Discretization {
                     }
                 }
             }
-        }
-        let n = m.try_inverse()?;
-        let block = |i: usize, j: usize| -> Matrix3<f64> {
-            n.fixed_view::<3, 3>(3 * i, 3 * j).into_owned()
-        };
-        // K_i = P_i x + Σ_j N_ij b_r r_j + (Σ_j N_ij) b_c c
-        let mut p = [Matrix3::zeros(); 3];
-        let mut kr = [[Vector3::zeros(); 3]; 3];
-        let mut kc = [Vector3::zeros(); 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                let nij = block(i, j);
-                p[i] += nij * branch.a;
-                kr[i][j] = nij * branch.b_r;
-                kc[i] += nij * branch.b_c;
+            for r in 0..3 {
+                for c in 0..3 {
+                    rhs[(3 * i + r, c)] = branch.a[(r, c)];
+                }
+                rhs[(3 * i + r, 3 + i)] = branch.b_r[r];
+                rhs[(3 * i + r, 6)] = branch.b_c[r];
             }
         }
+        let slopes = m.lu().solve(&rhs)?;
+        let p: [Matrix3<f64>; 3] =
+            std::array::from_fn(|i| slopes.fixed_view::<3, 3>(3 * i, 0).into_owned());
+        let kr: [[Vector3<f64>; 3]; 3] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| slopes.fixed_view::<3, 1>(3 * i, 3 + j).into_owned())
+        });
+        let kc: [Vector3<f64>; 3] =
+            std::array::from_fn(|i| slopes.fixed_view::<3, 1>(3 * i, 6).into_owned());
+        Some(Self::from_slopes(delta, &StageSlopes { p, kr, kc }))
+    }
+
+    /// Φ, γ and the stage matrices from the stage slopes.
+    fn from_slopes(delta: f64, slopes: &StageSlopes) -> Self {
+        let StageSlopes { p, kr, kc } = slopes;
         let mut phi = Matrix3::identity();
         let mut gamma_r = [Vector3::zeros(); 3];
         let mut gamma_c = Vector3::zeros();
@@ -218,7 +229,7 @@ impl Discretization {
                 }
             }
         }
-        Some(Discretization {
+        Discretization {
             delta,
             phi,
             gamma_r,
@@ -226,7 +237,7 @@ impl Discretization {
             stage_x,
             stage_r,
             stage_c,
-        })
+        }
     }
 
     /// One substep from x with stage references r and constant input c: returns the new
@@ -248,6 +259,14 @@ impl Discretization {
         }
         (next, e2 * self.delta)
     }
+}
+
+/// The stage slopes of a substep as functions of its inputs:
+/// K_i = P_i x + Σ_j R_ij r_j + k_i c (`p`, `kr`, `kc`).
+struct StageSlopes {
+    p: [Matrix3<f64>; 3],
+    kr: [[Vector3<f64>; 3]; 3],
+    kc: [Vector3<f64>; 3],
 }
 
 /// The knee reference the loop tracks over one communication step.
@@ -834,6 +853,71 @@ mod tests {
         for l in [&fine, &coarse, &odd] {
             assert!((l.state.angle - reference.state.angle).abs() < 1e-10);
             assert!((l.squared_error_integral - reference.squared_error_integral).abs() < 1e-12);
+        }
+    }
+
+    /// The stage-slope matrices by the explicit inverse N = M⁻¹ and block products (the
+    /// formulation before the seven-column solve).
+    fn slopes_by_inverse(branch: &Branch, delta: f64) -> StageSlopes {
+        let mut m = SMatrix::<f64, 9, 9>::identity();
+        for i in 0..3 {
+            for j in 0..3 {
+                let block = branch.a * (delta * GL_A[i][j]);
+                let mut view = m.fixed_view_mut::<3, 3>(3 * i, 3 * j);
+                view -= block;
+            }
+        }
+        let n = m.try_inverse().unwrap();
+        let mut p = [Matrix3::zeros(); 3];
+        let mut kr = [[Vector3::zeros(); 3]; 3];
+        let mut kc = [Vector3::zeros(); 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                let nij = n.fixed_view::<3, 3>(3 * i, 3 * j).into_owned();
+                p[i] += nij * branch.a;
+                kr[i][j] = nij * branch.b_r;
+                kc[i] += nij * branch.b_c;
+            }
+        }
+        StageSlopes { p, kr, kc }
+    }
+
+    /// The seven-column solve gives the inverse's discretization to round-off, for both
+    /// branches, stiff and soft gains and substeps from 1 µs to the longest.
+    #[test]
+    fn discretization_equals_the_inverse_formulation() {
+        let motor = Motor::default();
+        for (kp, ki) in [(0.1, 0.0), (40.0, 45.0), (100.0, 100.0), (1000.0, 1000.0)] {
+            let pi = PiController {
+                kp,
+                ki,
+                ..PiController::default()
+            };
+            for branch in [Branch::linear(&pi, &motor), Branch::saturated(&motor)] {
+                for delta in [1e-6, 3.7e-4, MAX_SUBSTEP] {
+                    let d = Discretization::new(&branch, delta).unwrap();
+                    let e = Discretization::from_slopes(delta, &slopes_by_inverse(&branch, delta));
+                    let fields = |d: &Discretization| -> Vec<f64> {
+                        let mut v: Vec<f64> = d.phi.iter().copied().collect();
+                        for i in 0..3 {
+                            v.extend(d.gamma_r[i].iter());
+                            v.extend(d.stage_x[i].iter());
+                            v.extend(d.stage_c[i].iter());
+                            for j in 0..3 {
+                                v.extend(d.stage_r[i][j].iter());
+                            }
+                        }
+                        v.extend(d.gamma_c.iter());
+                        v
+                    };
+                    for (a, b) in fields(&d).into_iter().zip(fields(&e)) {
+                        assert!(
+                            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                            "k_p {kp}, k_i {ki}, δ {delta}: {a} vs {b}"
+                        );
+                    }
+                }
+            }
         }
     }
 
