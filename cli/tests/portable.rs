@@ -242,6 +242,7 @@ fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
     std::fs::copy(&exe, dir.path().join("kafo.exe")).unwrap();
     let prefix = tempfile::tempdir().unwrap();
     let mut worst: f64 = 0.0;
+    let mut worst_of_scale: f64 = 0.0;
     let mut identical = 0usize;
     let mut total = 0usize;
     for model in ["KafoOrthosis", "LoadSharing"] {
@@ -272,22 +273,32 @@ fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
         let (hl, rl) = read_csv(&dir.path().join(format!("{model}.csv")));
         assert_eq!(hw, hl);
         assert_eq!(rw.len(), 988, "{model}: one cycle");
+        // Relative to each output's largest magnitude over the cycle: the two libms differ
+        // in the last bit of a few sin/cos/exp values, the loop carries that bit on, and
+        // an output crossing zero (the knee acceleration −0.0064 rad/s² between peaks of
+        // ±40) has no meaningful elementwise relative error.
+        let scale: Vec<f64> = (0..hl.len())
+            .map(|j| rl.iter().map(|r| r[j].abs()).fold(0.0, f64::max))
+            .collect();
         for (x, y) in rw.iter().zip(&rl) {
-            for (u, v) in x.iter().zip(y) {
+            for ((u, v), s) in x.iter().zip(y).zip(&scale) {
                 total += 1;
                 identical += usize::from(u.to_bits() == v.to_bits());
-                let rel = (u - v).abs() / v.abs().max(1e-300);
                 if u != v {
-                    worst = worst.max(rel);
+                    worst = worst.max((u - v).abs() / v.abs().max(f64::MIN_POSITIVE));
+                    worst_of_scale = worst_of_scale.max((u - v).abs() / s);
                 }
                 assert!(
-                    rel <= 1e-12 || (u - v).abs() <= 1e-300,
-                    "{model}: {u} vs {v}"
+                    (u - v).abs() <= 1e-12 * s,
+                    "{model}: {u} vs {v} (largest magnitude of the output {s})"
                 );
             }
         }
     }
-    eprintln!("win64 vs linux64: {identical} of {total} values bit-identical, worst relative difference {worst:e}");
+    eprintln!(
+        "win64 vs linux64: {identical} of {total} values bit-identical, worst difference \
+         {worst_of_scale:e} of the output's largest magnitude ({worst:e} of the value itself)"
+    );
 }
 
 /// SPEC §9: each .fmu with both shipped binaries (linux64 for glibc 2.17, win64) is at
