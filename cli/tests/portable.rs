@@ -273,8 +273,9 @@ fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
         let (hl, rl) = read_csv(&dir.path().join(format!("{model}.csv")));
         assert_eq!(hw, hl);
         assert_eq!(rw.len(), 988, "{model}: one cycle");
-        // Relative to each output's largest magnitude over the cycle: the two libms differ
-        // in the last bit of a few sin/cos/exp values, the loop carries that bit on, and
+        // Relative to each output's largest magnitude over the cycle: the runs first differ
+        // in the loop (its platform-dependent inputs are the C library's sin/cos of the
+        // reference), the loop carries that last-bit difference on, and
         // an output crossing zero (the knee acceleration −0.0064 rad/s² between peaks of
         // ±40) has no meaningful elementwise relative error.
         let scale: Vec<f64> = (0..hl.len())

@@ -388,7 +388,7 @@ impl KafoModel {
     /// sharing warm start, integrals, episode and outputs — and nothing else (parameters,
     /// inputs, gait, body and solver settings stay `other`'s). With `other` a model of the
     /// same instance, this is a checkpoint before a step, and the reverse copy undoes the
-    /// step: ≈ 1–2 KiB instead of the whole model (≈ 20 KiB) on every step. If
+    /// step: the states, not the whole model (≈ 20 KiB), on every step. If
     /// `other`'s human model is not of the same kind (one side has none), it becomes a
     /// full copy.
     pub fn copy_step_state_into(&self, other: &mut Self) {

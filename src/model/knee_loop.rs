@@ -175,17 +175,9 @@ impl Discretization {
         // on c (Σ_j N_ij b_c, 1), N = M⁻¹ — instead of forming N (nine solves) and 27 block
         // products. Pieces of a new length (communication points off the 1 ms grid) build
         // one of these each.
-        let mut m = SMatrix::<f64, 9, 9>::identity();
+        let m = collocation_matrix(branch, delta);
         let mut rhs = SMatrix::<f64, 9, 7>::zeros();
         for i in 0..3 {
-            for j in 0..3 {
-                let block = branch.a * (delta * GL_A[i][j]);
-                for r in 0..3 {
-                    for c in 0..3 {
-                        m[(3 * i + r, 3 * j + c)] -= block[(r, c)];
-                    }
-                }
-            }
             for r in 0..3 {
                 for c in 0..3 {
                     rhs[(3 * i + r, c)] = branch.a[(r, c)];
@@ -261,6 +253,22 @@ impl Discretization {
     }
 }
 
+/// M = I − δ (A_GL ⊗ A), the matrix of the collocation equations for the stage slopes.
+fn collocation_matrix(branch: &Branch, delta: f64) -> SMatrix<f64, 9, 9> {
+    let mut m = SMatrix::<f64, 9, 9>::identity();
+    for i in 0..3 {
+        for j in 0..3 {
+            let block = branch.a * (delta * GL_A[i][j]);
+            for r in 0..3 {
+                for c in 0..3 {
+                    m[(3 * i + r, 3 * j + c)] -= block[(r, c)];
+                }
+            }
+        }
+    }
+    m
+}
+
 /// The stage slopes of a substep as functions of its inputs:
 /// K_i = P_i x + Σ_j R_ij r_j + k_i c (`p`, `kr`, `kc`).
 struct StageSlopes {
@@ -303,8 +311,8 @@ pub struct KneeLoop {
 
 /// The last few discretizations of one branch, by exact substep length. Pieces cut at the
 /// human model's 1 ms grid from communication points off that grid have lengths that differ
-/// in their last bits (b − a of rounded times), so a single entry would rebuild the 9 × 9
-/// collocation inverse on almost every piece (3× the instructions per simulated second at
+/// in their last bits (b − a of rounded times), so a single entry would solve the 9 × 9
+/// collocation system again on almost every piece (3× the instructions per simulated second at
 /// h = 10 ms); a handful holds them all, and every result stays bit-identical to a fresh
 /// build. Entries are allocated as lengths appear (a loop stepped at one length holds one).
 #[derive(Clone, Debug, Default)]
@@ -859,15 +867,7 @@ mod tests {
     /// The stage-slope matrices by the explicit inverse N = M⁻¹ and block products (the
     /// formulation before the seven-column solve).
     fn slopes_by_inverse(branch: &Branch, delta: f64) -> StageSlopes {
-        let mut m = SMatrix::<f64, 9, 9>::identity();
-        for i in 0..3 {
-            for j in 0..3 {
-                let block = branch.a * (delta * GL_A[i][j]);
-                let mut view = m.fixed_view_mut::<3, 3>(3 * i, 3 * j);
-                view -= block;
-            }
-        }
-        let n = m.try_inverse().unwrap();
+        let n = collocation_matrix(branch, delta).try_inverse().unwrap();
         let mut p = [Matrix3::zeros(); 3];
         let mut kr = [[Vector3::zeros(); 3]; 3];
         let mut kc = [Vector3::zeros(); 3];
@@ -923,7 +923,7 @@ mod tests {
 
     /// Pieces cut at a 1 ms grid from 10 ms communication points, as KafoModel cuts them:
     /// the cached discretizations give the state a loop rebuilding them for every piece
-    /// gives, bit for bit, and the cache holds every length these pieces have.
+    /// gives, bit for bit, and each length is built at most about twice (not per piece).
     #[test]
     fn cached_discretizations_equal_fresh_ones_on_grid_pieces() {
         let r = |t: f64| 0.5 * (1.0 - (2.0 * std::f64::consts::PI * t / 0.987).cos());
