@@ -328,3 +328,67 @@ fn duration_scaling_and_periodicity() {
     assert!(GaitTrajectory::check_duration(0.0).is_err());
     assert!(GaitTrajectory::check_duration(1.0).is_ok());
 }
+
+/// The knee marker (lateral femoral epicondyle) is a point of the thigh, so in the leg frame
+/// (ankle → fibula-head line) it moves with knee flexion — not marker noise: over the
+/// stride the ankle → knee-marker distance spans 0.391–0.425 m and its angle from the leg
+/// line −2.1° … +6.9°, correlated 0.987 with the knee angle. The leg chain's rigid vector
+/// (its mean) therefore puts the ankle 2.1 cm RMS off its marker in x, up to 2.2 cm ahead
+/// of it in mid-to-late stance (frames 49–61), where the knee and hip moments carry the
+/// error (tests/inverse_dynamics.rs `joint_moments_with_winters_forces_and_his_ankle_moment`);
+/// a planar hinge fixed in both segments, fitted by linear least squares, reproduces the
+/// ankle to 3.5 mm RMS. (A diagnostic: the model keeps the rigid vector, see
+/// `src/model/gait/knee_marker.rs`.)
+#[test]
+fn knee_marker_moves_in_the_leg_frame_with_knee_flexion() {
+    use kafo_fmu::model::gait::knee_marker::knee_marker_check;
+    let test = "knee_marker_moves_in_the_leg_frame_with_knee_flexion";
+    let Some(dir) = data_dir() else {
+        if std::env::var("CI").is_ok_and(|v| v == "true") {
+            panic!("{test}: {RAW_MARKERS_FILE} not found (CI=true: the gait data is required)");
+        }
+        eprintln!("\n*** SKIPPED {test}: {RAW_MARKERS_FILE} not found ***\n");
+        return;
+    };
+    let text = std::fs::read_to_string(dir.join(RAW_MARKERS_FILE)).expect("read markers");
+    let c = knee_marker_check(&text).expect("check");
+    let (deg_lo, deg_hi) = (c.offset_range.0.to_degrees(), c.offset_range.1.to_degrees());
+    println!(
+        "ankle → knee marker: {:.4} … {:.4} m, {deg_lo:.2}° … {deg_hi:.2}° from the leg line \
+         (correlation with the knee angle {:.4}); rigid-vector ankle error RMS x {:.4} m, \
+         y {:.4} m; hinge residual {:.4} m RMS at c_T {:?}, c_L {:?}",
+        c.length_range.0,
+        c.length_range.1,
+        c.offset_knee_correlation,
+        c.rigid_rms[0],
+        c.rigid_rms[1],
+        c.hinge_rms,
+        c.hinge_in_thigh,
+        c.hinge_in_leg
+    );
+    assert!((c.length_range.0 - 0.3915).abs() < 5e-4 && (c.length_range.1 - 0.4252).abs() < 5e-4);
+    assert!((deg_lo + 2.10).abs() < 0.05 && (deg_hi - 6.89).abs() < 0.05);
+    assert!(c.offset_knee_correlation > 0.98);
+    assert!((c.rigid_rms[0] - 0.0209).abs() < 2e-4, "{:?}", c.rigid_rms);
+    let mid_late = c.rigid_error[48..=60]
+        .iter()
+        .map(|e| e[0])
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        mid_late > 0.016,
+        "frames 49–61: the chain's ankle at least 1.6 cm ahead"
+    );
+    let worst = c.rigid_error[48..=60]
+        .iter()
+        .map(|e| e[0])
+        .fold(0.0, f64::max);
+    assert!((worst - 0.0216).abs() < 2e-4, "{worst}");
+    assert!((c.hinge_rms - 0.0035).abs() < 2e-4, "{}", c.hinge_rms);
+    // The hinge lies on the leg line between the fibula-head marker (0.33 m from the ankle)
+    // and the knee marker (0.39–0.43 m).
+    assert!(
+        c.hinge_in_leg[0] > 0.33 && c.hinge_in_leg[0] < 0.39,
+        "{:?}",
+        c.hinge_in_leg
+    );
+}

@@ -152,41 +152,108 @@ fn joint_moments_compared_with_winter() {
     assert!((hip - 14.2).abs() < 0.1 && (knee - 10.9).abs() < 0.1 && (ankle - 8.4).abs() < 0.1);
 }
 
-/// Where the remaining error lies: with Winter's own force-plate forces (Table A.5 RX, RY,
-/// interpolated between the tabulated stance rows) in place of the estimate, and the
-/// foot-roll CoP as it is or moved 1 cm forward, the hip stays above 10 % of its range;
-/// the pair of rows 28 and 97 (one phase of the periodic model) alone leaves 8.4 %.
-#[test]
-fn joint_moments_with_winters_plate_forces() {
+/// Winter's trial with his force-plate forces (Table A.5 RX, RY on the tabulated stance
+/// rows, interpolated between them) in place of the estimate, and the CoP of each row
+/// `cop_from_hip(row, foot-roll CoP − hip-marker x)` (m from the hip marker).
+fn with_plate_forces(cop_from_hip: impl Fn(usize, f64) -> f64) -> GaitTrajectory {
     use kafo_fmu::model::mechanics::measured_grf::MeasuredGrf;
-    use kafo_fmu::model::mechanics::winter_reference::{
-        compare_with_winter, frame_phase, WINTER_TABLE_A5,
-    };
+    use kafo_fmu::model::mechanics::winter_reference::{frame_phase, WINTER_TABLE_A5};
     use kafo_fmu::model::mechanics::BodyState;
     let body = BodyParameters::new(WINTER_BODY_MASS);
-    let with_plate = |cop_shift: f64| {
-        let mut gait = GaitTrajectory::winter();
-        let d = gait.stride_duration;
-        let mut rows: Vec<_> = WINTER_TABLE_A5.iter().filter(|r| r.0 <= 70).collect();
-        rows.sort_by(|a, b| frame_phase(a.0).total_cmp(&frame_phase(b.0)));
-        let (mut phase, mut fx, mut fy, mut cop) = (vec![], vec![], vec![], vec![]);
-        for r in rows {
-            let s = frame_phase(r.0);
-            let estimate = joint_torques(&gait, &body, s * d, d, None);
-            let hip_x = BodyState::from_gait(&gait, s * d, d).hip_x.q;
-            phase.push(s);
-            fx.push(r.1);
-            fy.push(r.2);
-            cop.push(estimate.cop_x - hip_x + cop_shift);
-        }
-        gait.measured_grf = Some(MeasuredGrf::new(phase, fx, fy, cop).expect("samples"));
-        compare_with_winter(&gait).rms_percent_of_range
+    let mut gait = GaitTrajectory::winter();
+    let d = gait.stride_duration;
+    let mut rows: Vec<_> = WINTER_TABLE_A5.iter().filter(|r| r.0 <= 70).collect();
+    rows.sort_by(|a, b| frame_phase(a.0).total_cmp(&frame_phase(b.0)));
+    let (mut phase, mut fx, mut fy, mut cop) = (vec![], vec![], vec![], vec![]);
+    for (k, r) in rows.into_iter().enumerate() {
+        let s = frame_phase(r.0);
+        let estimate = joint_torques(&gait, &body, s * d, d, None);
+        let hip_x = BodyState::from_gait(&gait, s * d, d).hip_x.q;
+        phase.push(s);
+        fx.push(r.1);
+        fy.push(r.2);
+        cop.push(cop_from_hip(k, estimate.cop_x - hip_x));
+    }
+    gait.measured_grf = Some(MeasuredGrf::new(phase, fx, fy, cop).expect("samples"));
+    gait
+}
+
+/// Where the remaining error lies: with Winter's own force-plate forces in place of the
+/// estimate, and the foot-roll CoP as it is or moved 1 cm forward, the hip stays above 10 %
+/// of its range; the pair of rows 28 and 97 (one phase of the periodic model) alone leaves
+/// 8.4 %.
+#[test]
+fn joint_moments_with_winters_plate_forces() {
+    use kafo_fmu::model::mechanics::winter_reference::compare_with_winter;
+    let figures = |shift: f64| {
+        compare_with_winter(&with_plate_forces(|_, cop| cop + shift)).rms_percent_of_range
     };
-    let [hip, knee, ankle] = with_plate(0.0);
+    let [hip, knee, ankle] = figures(0.0);
     println!("plate forces: hip {hip:.2} %, knee {knee:.2} %, ankle {ankle:.2} %");
     assert!((hip - 12.6).abs() < 0.1 && (knee - 10.9).abs() < 0.1 && (ankle - 10.9).abs() < 0.1);
-    let [hip, knee, ankle] = with_plate(0.01);
+    let [hip, knee, ankle] = figures(0.01);
     println!("plate forces, CoP +1 cm: hip {hip:.2} %, knee {knee:.2} %, ankle {ankle:.2} %");
     assert!((hip - 11.5).abs() < 0.1 && (knee - 8.8).abs() < 0.1 && (ankle - 7.4).abs() < 0.1);
     assert!(hip > 10.0);
+}
+
+/// The best any ground-reaction estimate could do with these kinematics: Winter's
+/// force-plate forces, and on every stance row the CoP that makes the model's ankle moment
+/// equal his (the ankle moment is linear in the CoP, so one secant step solves it). The
+/// hip and the knee still miss 10 % of their range: what remains is kinematic (the pair of
+/// rows 28/97, and the rigid ankle → knee-marker vector of the leg chain, which puts the
+/// ankle up to 2.2 cm ahead of its marker in mid-to-late stance, tests/gait.rs
+/// `knee_marker_moves_in_the_leg_frame_with_knee_flexion`). The CoP this needs lies
+/// 1.3–4.1 cm ahead of the heel → toe-marker roll.
+#[test]
+fn joint_moments_with_winters_forces_and_his_ankle_moment() {
+    use kafo_fmu::model::mechanics::winter_reference::{
+        compare_with_winter, frame_phase, published_torques, WINTER_TABLE_A5,
+    };
+    let body = BodyParameters::new(WINTER_BODY_MASS);
+    let mut rows: Vec<_> = WINTER_TABLE_A5.iter().filter(|r| r.0 <= 70).collect();
+    rows.sort_by(|a, b| frame_phase(a.0).total_cmp(&frame_phase(b.0)));
+    let ankle_moments = |gait: &GaitTrajectory| -> Vec<f64> {
+        let d = gait.stride_duration;
+        rows.iter()
+            .map(|r| joint_torques(gait, &body, frame_phase(r.0) * d, d, None).torques()[2])
+            .collect()
+    };
+    let step = 0.01;
+    let at_roll = ankle_moments(&with_plate_forces(|_, cop| cop));
+    let stepped = ankle_moments(&with_plate_forces(|_, cop| cop + step));
+    let shift: Vec<f64> = (0..rows.len())
+        .map(|k| {
+            let slope = (stepped[k] - at_roll[k]) / step;
+            // Swing rows and heel contact carry no force: nothing to solve.
+            if slope.abs() < 1.0 {
+                0.0
+            } else {
+                (published_torques(rows[k]).0[2] - at_roll[k]) / slope
+            }
+        })
+        .collect();
+    let gait = with_plate_forces(|k, cop| cop + shift[k]);
+    let [hip, knee, ankle] = compare_with_winter(&gait).rms_percent_of_range;
+    let loaded: Vec<f64> = shift.iter().copied().filter(|s| *s != 0.0).collect();
+    let (lo, hi) = loaded
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &s| {
+            (a.min(s), b.max(s))
+        });
+    println!(
+        "plate forces, CoP matching Winter's ankle moment ({lo:.4} … {hi:.4} m ahead of the \
+         roll): hip {hip:.2} %, knee {knee:.2} %, ankle {ankle:.2} %"
+    );
+    assert_eq!(loaded.len(), 13, "stance rows 31–67");
+    assert!(
+        (lo - 0.013).abs() < 0.001 && (hi - 0.041).abs() < 0.001,
+        "{lo} {hi}"
+    );
+    assert!(ankle < 1.0, "{ankle}");
+    assert!(
+        (hip - 13.2).abs() < 0.1 && (knee - 11.7).abs() < 0.1,
+        "{hip} {knee}"
+    );
+    assert!(hip > 10.0 && knee > 10.0);
 }

@@ -106,7 +106,7 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     })
 }
 
-fn filter_markers(raw: &MarkerTable) -> Result<MarkerTable, String> {
+pub(crate) fn filter_markers(raw: &MarkerTable) -> Result<MarkerTable, String> {
     let filter = Butterworth2::lowpass(CUTOFF_HZ, FRAME_RATE)?;
     let mut out = raw.clone();
     for (m, traj) in out.markers.iter_mut().enumerate() {

@@ -15,6 +15,7 @@ pub mod butterworth;
 pub mod coefficients;
 pub mod fit;
 pub mod fourier;
+pub mod knee_marker;
 pub mod trial;
 pub mod winter;
 

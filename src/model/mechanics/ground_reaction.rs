@@ -123,6 +123,30 @@
 //! 33.8 and 4.9 N·m (heel-strike force at 28, none yet at 97): the best any periodic model
 //! can do is their mean, which alone leaves 8.4 % (hip) and 5.8 % (knee) of the range over
 //! the 24 rows, so a hip within 10 % would need every other row within 5 N·m RMS.
+//!
+//! **What bounds the estimate, and where the rest lies.** Give the model Winter's
+//! force-plate forces *and*, on every stance row, the CoP that makes its ankle moment equal
+//! Winter's (test `joint_moments_with_winters_forces_and_his_ankle_moment`): ankle 0.4 %,
+//! but hip 13.2 % and knee 11.7 %: no ground-reaction estimate can bring these two within
+//! 10 % with these kinematics. That CoP lies 1.3–4.1 cm ahead of the heel → toe-marker roll
+//! (the heel marker sits behind the heel's contact). What remains is the leg chain: the knee
+//! marker is on the femur, so its vector from the ankle in the leg frame changes with knee
+//! flexion, and the chain's rigid vector (kinematics.rs, [`LEG_KNEE_LINE_OFFSET`]) puts the
+//! ankle up to 2.2 cm ahead of its marker in mid-to-late stance, where the knee and hip rows
+//! are 10–17 N·m off (`crate::model::gait::knee_marker`, test
+//! `knee_marker_moves_in_the_leg_frame_with_knee_flexion`). Measured with throwaway code, not
+//! adopted: a planar knee hinge fitted to the markers (a point fixed in the thigh and in the
+//! leg frame; it reproduces the ankle marker to 3.5 mm RMS) with the moments about the knee
+//! marker as Winter takes them brings that bound to hip 11.6 %, knee 8.1 % (every stance row
+//! but 28 within 5 N·m), but with the estimated forces the figures get worse, 14.8 / 12.2 /
+//! 8.2 % (about the hinge itself 14.8 / 11.5 / 8.2 %; the balancing aim offset becomes
+//! −3.9 cm): the rigid vector's forward ankle had offset part of the roll CoP's lag. With the
+//! hinge the limit is the estimated force itself — the kinematic vertical force peaks about
+//! 3 frames before the plate's (554 N at frame 34 and 638 N at 55 against 604 N at 37 and
+//! 602 N at 61), which no share or CoP path moves — so the hinge waits for a force estimate
+//! that needs no force plate and is better than Σ mᵢ(aᵢ,y + g) of these markers.
+//!
+//! [`LEG_KNEE_LINE_OFFSET`]: super::kinematics::LEG_KNEE_LINE_OFFSET
 
 use nalgebra::Vector2;
 
