@@ -141,8 +141,8 @@
 //! but 28 within 5 N·m), but with the estimated forces the figures get worse, 14.8 / 12.2 /
 //! 8.2 % (about the hinge itself 14.8 / 11.5 / 8.2 %; the balancing aim offset becomes
 //! −3.9 cm): the rigid vector's forward ankle had offset part of the roll CoP's lag. With the
-//! hinge the limit is the estimated force itself — the kinematic vertical force peaks about
-//! 3 frames before the plate's (554 N at frame 34 and 638 N at 55 against 604 N at 37 and
+//! hinge the limit is the estimated force itself — the kinematic vertical force peaks
+//! 3–6 frames before the plate's (554 N at frame 34 and 638 N at 55 against 604 N at 37 and
 //! 602 N at 61), which no share or CoP path moves — so the hinge waits for a force estimate
 //! that needs no force plate and is better than Σ mᵢ(aᵢ,y + g) of these markers.
 //!
