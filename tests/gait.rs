@@ -331,13 +331,13 @@ fn duration_scaling_and_periodicity() {
 
 /// The knee marker (lateral femoral epicondyle) is a point of the thigh, so in the leg frame
 /// (ankle → fibula-head line) it moves with knee flexion — not marker noise: over the
-/// stride the ankle → knee-marker distance spans 0.391–0.425 m and its angle from the leg
+/// stride the ankle → knee-marker distance spans 0.3915–0.4252 m and its angle from the leg
 /// line −2.1° … +6.9°, correlated 0.987 with the knee angle. The leg chain's rigid vector
 /// (its mean) therefore puts the ankle 2.1 cm RMS off its marker in x, up to 2.2 cm ahead
 /// of it in mid-to-late stance (frames 49–61), where the knee and hip moments carry the
 /// error (tests/inverse_dynamics.rs `joint_moments_with_winters_forces_and_his_ankle_moment`);
 /// a planar hinge fixed in both segments, fitted by linear least squares, reproduces the
-/// ankle to 3.5 mm RMS. (A diagnostic: the model keeps the rigid vector, see
+/// ankle to 3.5 mm RMS per coordinate. (A diagnostic: the model keeps the rigid vector, see
 /// `src/model/gait/knee_marker.rs`.)
 #[test]
 fn knee_marker_moves_in_the_leg_frame_with_knee_flexion() {
@@ -368,7 +368,7 @@ fn knee_marker_moves_in_the_leg_frame_with_knee_flexion() {
     );
     assert!((c.length_range.0 - 0.3915).abs() < 5e-4 && (c.length_range.1 - 0.4252).abs() < 5e-4);
     assert!((deg_lo + 2.10).abs() < 0.05 && (deg_hi - 6.89).abs() < 0.05);
-    assert!(c.offset_knee_correlation > 0.98);
+    assert!((c.offset_knee_correlation - 0.987).abs() < 0.001);
     assert!((c.rigid_rms[0] - 0.0209).abs() < 2e-4, "{:?}", c.rigid_rms);
     let mid_late = c.rigid_error[48..=60]
         .iter()

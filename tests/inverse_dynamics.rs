@@ -154,8 +154,8 @@ fn joint_moments_compared_with_winter() {
 
 /// Winter's trial with his force-plate forces (Table A.5 RX, RY on the tabulated stance
 /// rows, interpolated between them) in place of the estimate, and the CoP of each row
-/// `cop_from_hip(row, foot-roll CoP − hip-marker x)` (m from the hip marker).
-fn with_plate_forces(cop_from_hip: impl Fn(usize, f64) -> f64) -> GaitTrajectory {
+/// `cop_from_hip(frame, foot-roll CoP − hip-marker x)` (m from the hip marker).
+fn with_plate_forces(cop_from_hip: impl Fn(u32, f64) -> f64) -> GaitTrajectory {
     use kafo_fmu::model::mechanics::measured_grf::MeasuredGrf;
     use kafo_fmu::model::mechanics::winter_reference::{frame_phase, WINTER_TABLE_A5};
     use kafo_fmu::model::mechanics::BodyState;
@@ -165,14 +165,14 @@ fn with_plate_forces(cop_from_hip: impl Fn(usize, f64) -> f64) -> GaitTrajectory
     let mut rows: Vec<_> = WINTER_TABLE_A5.iter().filter(|r| r.0 <= 70).collect();
     rows.sort_by(|a, b| frame_phase(a.0).total_cmp(&frame_phase(b.0)));
     let (mut phase, mut fx, mut fy, mut cop) = (vec![], vec![], vec![], vec![]);
-    for (k, r) in rows.into_iter().enumerate() {
+    for r in rows {
         let s = frame_phase(r.0);
         let estimate = joint_torques(&gait, &body, s * d, d, None);
         let hip_x = BodyState::from_gait(&gait, s * d, d).hip_x.q;
         phase.push(s);
         fx.push(r.1);
         fy.push(r.2);
-        cop.push(cop_from_hip(k, estimate.cop_x - hip_x));
+        cop.push(cop_from_hip(r.0, estimate.cop_x - hip_x));
     }
     gait.measured_grf = Some(MeasuredGrf::new(phase, fx, fy, cop).expect("samples"));
     gait
@@ -222,20 +222,24 @@ fn joint_moments_with_winters_forces_and_his_ankle_moment() {
     let step = 0.01;
     let at_roll = ankle_moments(&with_plate_forces(|_, cop| cop));
     let stepped = ankle_moments(&with_plate_forces(|_, cop| cop + step));
-    let shift: Vec<f64> = (0..rows.len())
+    // (frame, CoP shift): on the swing rows and at heel contact the model applies no force
+    // (its right-foot share is 0 there, though Winter's plate has 87 N at frame 28), so the
+    // ankle moment does not depend on the CoP and nothing is solved.
+    let shift: Vec<(u32, f64)> = (0..rows.len())
         .map(|k| {
             let slope = (stepped[k] - at_roll[k]) / step;
-            // Swing rows and heel contact carry no force: nothing to solve.
-            if slope.abs() < 1.0 {
+            let s = if slope.abs() < 1.0 {
                 0.0
             } else {
                 (published_torques(rows[k]).0[2] - at_roll[k]) / slope
-            }
+            };
+            (rows[k].0, s)
         })
         .collect();
-    let gait = with_plate_forces(|k, cop| cop + shift[k]);
+    let shift_at = |frame: u32| shift.iter().find(|r| r.0 == frame).map_or(0.0, |r| r.1);
+    let gait = with_plate_forces(|frame, cop| cop + shift_at(frame));
     let [hip, knee, ankle] = compare_with_winter(&gait).rms_percent_of_range;
-    let loaded: Vec<f64> = shift.iter().copied().filter(|s| *s != 0.0).collect();
+    let loaded: Vec<f64> = shift.iter().map(|r| r.1).filter(|s| *s != 0.0).collect();
     let (lo, hi) = loaded
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &s| {
@@ -255,5 +259,17 @@ fn joint_moments_with_winters_forces_and_his_ankle_moment() {
         (hip - 13.2).abs() < 0.1 && (knee - 11.7).abs() < 0.1,
         "{hip} {knee}"
     );
-    assert!(hip > 10.0 && knee > 10.0);
+    // Where: mid-to-late stance, where the leg chain's ankle is ahead of its marker.
+    let d = gait.stride_duration;
+    let error = |frame: u32, joint: usize| {
+        let row = WINTER_TABLE_A5.iter().find(|r| r.0 == frame).expect("row");
+        let t = joint_torques(&gait, &body, frame_phase(frame) * d, d, None).torques();
+        t[joint] - published_torques(row).0[joint]
+    };
+    let (hip_55, knee_58) = (error(55, 0), error(58, 1));
+    println!("hip error at frame 55 {hip_55:.2} N·m, knee error at frame 58 {knee_58:.2} N·m");
+    assert!((hip_55 + 17.5).abs() < 0.1 && (knee_58 - 15.7).abs() < 0.1);
+    for frame in (52..=61).step_by(3) {
+        assert!(error(frame, 1) > 9.0, "knee at frame {frame}");
+    }
 }

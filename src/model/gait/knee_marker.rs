@@ -10,8 +10,8 @@
 //!
 //!   rigid vector:  e_k = R(θ_leg,k) (v_k − v̄)      (the chain's ankle minus the marker),
 //!
-//! with v̄ the stride's mean of v_k (0.80° from the leg line; the chain's constant is the
-//! mean angle over the raw record, 1.18°, a 3 mm difference at the ankle),
+//! with v̄ the stride's mean of v_k (the chain's constant angle is the mean over the raw
+//! record instead, kinematics.rs; the two differ by a fraction of a degree),
 //! and a planar hinge: a point C fixed in the thigh frame (offset c_T from the knee marker,
 //! axes along the knee → hip line) and in the leg frame (offset c_L from the ankle marker),
 //!
@@ -42,9 +42,9 @@ pub struct KneeMarkerCheck {
     pub rigid_rms: [f64; 2],
     /// Rigid vector: the ankle error e_k per frame (x, y), m, frame 1 first.
     pub rigid_error: Vec<[f64; 2]>,
-    /// Hinge: offsets c_T (thigh frame, from the knee marker) and c_L (leg frame, from the
-    /// ankle marker), m.
+    /// Hinge: offset c_T (thigh frame, from the knee marker), m.
     pub hinge_in_thigh: [f64; 2],
+    /// Hinge: offset c_L (leg frame, from the ankle marker), m.
     pub hinge_in_leg: [f64; 2],
     /// Hinge: RMS residual per coordinate (m).
     pub hinge_rms: f64,

@@ -115,7 +115,7 @@
 //! moved 1 / 2 / 3 cm forward 11.5 / 8.8 / 7.4 %, 11.7 / 9.2 / 4.2 %, 13.2 / 11.8 / 2.9 %:
 //! with the plate's forces the CoP sits about 2 cm ahead of the heel → toe-marker path, but
 //! even then the hip stays above 10 % (test `joint_moments_with_winters_plate_forces` in
-//! tests/inverse_dynamics.rs); of its 11.5 %, 8.4 points are the periodicity pair below.
+//! tests/inverse_dynamics.rs); the periodicity pair below alone would leave 8.4 %.
 //! The figures of the candidates not adopted were measured with throwaway code (the
 //! comparison of [`super::winter_reference`] on a modified estimate), not kept.
 //! What no ground-reaction estimate can remove: frames 28 and 97 are the same phase of the
@@ -127,24 +127,29 @@
 //! **What bounds the estimate, and where the rest lies.** Give the model Winter's
 //! force-plate forces *and*, on every stance row, the CoP that makes its ankle moment equal
 //! Winter's (test `joint_moments_with_winters_forces_and_his_ankle_moment`): ankle 0.4 %,
-//! but hip 13.2 % and knee 11.7 %: no ground-reaction estimate can bring these two within
-//! 10 % with these kinematics. That CoP lies 1.3–4.1 cm ahead of the heel → toe-marker roll
-//! (the heel marker sits behind the heel's contact). What remains is the leg chain: the knee
-//! marker is on the femur, so its vector from the ankle in the leg frame changes with knee
-//! flexion, and the chain's rigid vector (kinematics.rs, [`LEG_KNEE_LINE_OFFSET`]) puts the
-//! ankle up to 2.2 cm ahead of its marker in mid-to-late stance, where the knee and hip rows
-//! are 10–17 N·m off (`crate::model::gait::knee_marker`, test
-//! `knee_marker_moves_in_the_leg_frame_with_knee_flexion`). Measured with throwaway code, not
-//! adopted: a planar knee hinge fitted to the markers (a point fixed in the thigh and in the
-//! leg frame; it reproduces the ankle marker to 3.5 mm RMS) with the moments about the knee
-//! marker as Winter takes them brings that bound to hip 11.6 %, knee 8.1 % (every stance row
-//! but 28 within 5 N·m), but with the estimated forces the figures get worse, 14.8 / 12.2 /
-//! 8.2 % (about the hinge itself 14.8 / 11.5 / 8.2 %; the balancing aim offset becomes
-//! −3.9 cm): the rigid vector's forward ankle had offset part of the roll CoP's lag. With the
-//! hinge the limit is the estimated force itself — the kinematic vertical force peaks
-//! 3–6 frames before the plate's (554 N at frame 34 and 638 N at 55 against 604 N at 37 and
-//! 602 N at 61), which no share or CoP path moves — so the hinge waits for a force estimate
-//! that needs no force plate and is better than Σ mᵢ(aᵢ,y + g) of these markers.
+//! but hip 13.2 % and knee 11.7 %. So even an estimate that reproduced Winter's forces and
+//! ankle moment would leave these two above 10 % with these kinematics (an estimate with
+//! wrong forces can still do better by cancelling errors, as the hinge below shows). That
+//! CoP lies 1.3–4.1 cm ahead of the heel → toe-marker roll (the heel marker sits behind the
+//! heel's contact). Besides the 28/97 pair, what remains is the leg chain. The knee marker is
+//! on the femur, so its vector from the ankle in the leg frame changes with knee flexion, and
+//! the chain's rigid vector (kinematics.rs, [`LEG_KNEE_LINE_OFFSET`]) puts the ankle up to
+//! 2.2 cm ahead of its marker in mid-to-late stance (`crate::model::gait::knee_marker`, test
+//! `knee_marker_moves_in_the_leg_frame_with_knee_flexion`); there the bound's hip and knee
+//! are up to 17.5 and 15.7 N·m off (frames 55 and 58, asserted in the same test).
+//!
+//! Measured with throwaway code, not adopted: a planar knee hinge fitted to the markers (a
+//! point fixed in the thigh and in the leg frame; it reproduces the ankle marker to 3.5 mm
+//! RMS per coordinate), with the moments about the knee marker as Winter takes them. It
+//! brings the bound to hip 11.6 %, knee 8.1 % (every stance row but 28 within 5 N·m). With
+//! the estimated forces, though, the figures get worse: 14.8 / 12.2 / 8.2 % (about the hinge
+//! itself 14.8 / 11.5 / 8.2 %), and the impulse-balancing δ becomes −3.9 cm. The rigid
+//! vector's forward ankle had offset part of the roll CoP's lag. With the hinge, the limit is
+//! the estimated force itself: the kinematic vertical force peaks 3–6 frames before the
+//! plate's (554 N at frame 34 and 638 N at 55, against 604.5 N at 37 and 602.3 N at 61, at the
+//! table's 3-frame resolution), which in single support no share or CoP path changes. So
+//! the hinge waits for a force estimate that needs no force plate and is better than
+//! Σ mᵢ(aᵢ,y + g) of these markers.
 //!
 //! [`LEG_KNEE_LINE_OFFSET`]: super::kinematics::LEG_KNEE_LINE_OFFSET
 
