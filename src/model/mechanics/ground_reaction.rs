@@ -122,7 +122,11 @@
 //! periodic model, but Winter's hip moment there is −54.4 and −2.9 N·m and his knee moment
 //! 33.8 and 4.9 N·m (heel-strike force at 28, none yet at 97): the best any periodic model
 //! can do is their mean, which alone leaves 8.4 % (hip) and 5.8 % (knee) of the range over
-//! the 24 rows, so a hip within 10 % would need every other row within 5 N·m RMS.
+//! the 24 rows, so a hip within 10 % would need every other row within 5 N·m RMS. This
+//! model, which applies no force at heel contact, has the end-swing hip moment there
+//! (−9.7 N·m): the pair alone then leaves 10.4 % (winter_reference.rs test
+//! `the_heel_contact_pair_alone_puts_the_hip_above_10_percent`), so no estimate without a
+//! heel-strike transient can bring the hip within 10 % with these kinematics.
 //!
 //! **What bounds the estimate, and where the rest lies.** Give the model Winter's
 //! force-plate forces *and*, on every stance row, the CoP that makes its ankle moment equal

@@ -166,6 +166,34 @@ mod tests {
         assert!(worst < 7.0, "{worst}");
     }
 
+    /// Heel contact: the model loads the right foot smoothly from zero at the heel-contact
+    /// phase (as Winter's frame 97, no force yet, requires), but his frame 28 of the same
+    /// phase already carries the heel-strike force (87 N up, 37 N forward) and a hip moment
+    /// of −54.4 N·m. The two rows alone put the hip error at 10.4 % of its range over the
+    /// 24 rows, whatever the other 22 rows do. At that phase the model's hip moment comes
+    /// from the swing kinematics alone, so with these kinematics no force estimate that
+    /// applies no force at heel contact (no heel-strike transient) can bring the hip within
+    /// 10 %.
+    #[test]
+    fn the_heel_contact_pair_alone_puts_the_hip_above_10_percent() {
+        let gait = GaitTrajectory::winter();
+        let body = BodyParameters::new(WINTER_BODY_MASS);
+        let d = gait.stride_duration;
+        let range = compare_with_winter(&gait).range[0];
+        let sum2: f64 = WINTER_TABLE_A5
+            .iter()
+            .filter(|row| row.0 == 28 || row.0 == 97)
+            .map(|row| {
+                let model = joint_torques(&gait, &body, frame_phase(row.0) * d, d, None);
+                assert_eq!(model.grf[1], 0.0, "no vertical force at heel contact");
+                (model.torques()[0] - published_torques(row).0[0]).powi(2)
+            })
+            .sum();
+        let percent = 100.0 * (sum2 / WINTER_TABLE_A5.len() as f64).sqrt() / range;
+        println!("rows 28 and 97 alone: hip {percent:.2} % of its range");
+        assert!((percent - 10.4).abs() < 0.1, "{percent}");
+    }
+
     /// Frames 28 and 97 are the same phase of the periodic model but Winter's hip moments
     /// there differ by 51.5 N·m (heel-strike force at 28, none yet at 97); with the swing
     /// frames, which no ground-reaction estimate touches, this bounds the hip error.
