@@ -836,6 +836,47 @@ mod tests {
         assert_eq!(fit.trajectory.hip_x, GaitTrajectory::winter().hip_x);
     }
 
+    /// The angles a trial gives share one N, the largest the 0.5° rule picks for any of
+    /// them (fit.rs, "One N for the angles"): here the knee alone needs its 3rd harmonic
+    /// (2°), so hip and ankle are fitted with 3 harmonics too, whose extra ones are zero.
+    #[test]
+    fn the_trial_angles_share_the_largest_number_of_harmonics() {
+        let mut text = String::from("time [s],hip [deg],knee [deg],ankle [deg]\n");
+        for k in 0..=40 {
+            let p = k as f64 / 40.0;
+            let w = std::f64::consts::TAU * p;
+            let _ = writeln!(
+                text,
+                "{p},{},{},{}",
+                10.0 * w.cos(),
+                30.0 - 30.0 * w.cos() + 2.0 * (3.0 * w).sin(),
+                5.0 * w.sin()
+            );
+        }
+        let fit = load_trial(&text, &GaitTrajectory::winter()).expect("valid");
+        for c in 3..6 {
+            match fit.sources[c] {
+                CoordinateSource::Fitted { harmonics, rms } => {
+                    assert_eq!(harmonics, 3, "coordinate {c}");
+                    assert!(rms < 1e-9, "{rms}");
+                }
+                CoordinateSource::Embedded => panic!("fitted expected"),
+            }
+        }
+        let t = &fit.trajectory;
+        assert_eq!(
+            (t.hip.harmonics(), t.knee.harmonics(), t.ankle.harmonics()),
+            (3, 3, 3)
+        );
+        assert!((t.knee.sin[2] - 2f64.to_radians()).abs() < 1e-12);
+        for series in [&t.hip, &t.ankle] {
+            assert!(series.cos[1..]
+                .iter()
+                .chain(&series.sin[1..])
+                .all(|a| a.abs() < 1e-12));
+        }
+    }
+
     #[test]
     fn errors_name_line_and_column() {
         let mut text = minimal(40);
