@@ -157,9 +157,10 @@ fn joint_moments_compared_with_winter() {
 /// `cop_from_hip(frame, foot-roll CoP − hip-marker x)` (m from the hip marker).
 fn with_plate_forces(cop_from_hip: impl Fn(u32, f64) -> f64) -> GaitTrajectory {
     use kafo_fmu::model::mechanics::measured_grf::MeasuredGrf;
-    use kafo_fmu::model::mechanics::winter_reference::{frame_phase, WINTER_TABLE_A5};
+    use kafo_fmu::model::mechanics::winter_reference::{
+        frame_phase, model_at_frame, WINTER_TABLE_A5,
+    };
     use kafo_fmu::model::mechanics::BodyState;
-    let body = BodyParameters::new(WINTER_BODY_MASS);
     let mut gait = GaitTrajectory::winter();
     let d = gait.stride_duration;
     let mut rows: Vec<_> = WINTER_TABLE_A5.iter().filter(|r| r.0 <= 70).collect();
@@ -167,7 +168,7 @@ fn with_plate_forces(cop_from_hip: impl Fn(u32, f64) -> f64) -> GaitTrajectory {
     let (mut phase, mut fx, mut fy, mut cop) = (vec![], vec![], vec![], vec![]);
     for r in rows {
         let s = frame_phase(r.0);
-        let estimate = joint_torques(&gait, &body, s * d, d, None);
+        let estimate = model_at_frame(&gait, r.0);
         let hip_x = BodyState::from_gait(&gait, s * d, d).hip_x.q;
         phase.push(s);
         fx.push(r.1);
@@ -208,15 +209,13 @@ fn joint_moments_with_winters_plate_forces() {
 #[test]
 fn joint_moments_with_winters_forces_and_his_ankle_moment() {
     use kafo_fmu::model::mechanics::winter_reference::{
-        compare_with_winter, frame_phase, published_torques, WINTER_TABLE_A5,
+        compare_with_winter, frame_phase, model_at_frame, published_torques, WINTER_TABLE_A5,
     };
-    let body = BodyParameters::new(WINTER_BODY_MASS);
     let mut rows: Vec<_> = WINTER_TABLE_A5.iter().filter(|r| r.0 <= 70).collect();
     rows.sort_by(|a, b| frame_phase(a.0).total_cmp(&frame_phase(b.0)));
     let ankle_moments = |gait: &GaitTrajectory| -> Vec<f64> {
-        let d = gait.stride_duration;
         rows.iter()
-            .map(|r| joint_torques(gait, &body, frame_phase(r.0) * d, d, None).torques()[2])
+            .map(|r| model_at_frame(gait, r.0).torques()[2])
             .collect()
     };
     let step = 0.01;
@@ -260,10 +259,9 @@ fn joint_moments_with_winters_forces_and_his_ankle_moment() {
         "{hip} {knee}"
     );
     // Where: mid-to-late stance, where the leg chain's ankle is ahead of its marker.
-    let d = gait.stride_duration;
     let error = |frame: u32, joint: usize| {
         let row = WINTER_TABLE_A5.iter().find(|r| r.0 == frame).expect("row");
-        let t = joint_torques(&gait, &body, frame_phase(frame) * d, d, None).torques();
+        let t = model_at_frame(&gait, frame).torques();
         t[joint] - published_torques(row).0[joint]
     };
     let (hip_55, knee_58) = (error(55, 0), error(58, 1));

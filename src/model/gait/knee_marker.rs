@@ -22,10 +22,12 @@
 //! Figures on Winter's trial: tests/gait.rs `knee_marker_moves_in_the_leg_frame_with_knee_flexion`;
 //! what they mean for the inverse dynamics: `crate::model::mechanics::ground_reaction`.
 
-use nalgebra::{Matrix2, Matrix2x4, Matrix4, Rotation2, Vector2, Vector4};
+use nalgebra::{Matrix2x4, Matrix4, Vector2, Vector4};
 
 use super::angles::segment_angle;
 use super::fit::filter_markers;
+use crate::model::mechanics::kinematics::rotation;
+
 use super::winter::{parse_marker_table, Marker, NEXT_TOE_OFF_FRAME, TOE_OFF_FRAME};
 
 /// The check's figures over the stride (frames 1–69).
@@ -48,10 +50,6 @@ pub struct KneeMarkerCheck {
     pub hinge_in_leg: [f64; 2],
     /// Hinge: RMS residual per coordinate (m).
     pub hinge_rms: f64,
-}
-
-fn rotation(theta: f64) -> Matrix2<f64> {
-    Rotation2::new(theta).into_inner()
 }
 
 fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {

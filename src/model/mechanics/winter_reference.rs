@@ -19,7 +19,7 @@
 //! at the trial's own stride duration; per joint the RMS difference over the 24 rows,
 //! divided by the published range (max − min) over the same rows.
 
-use super::inverse_dynamics::joint_torques;
+use super::inverse_dynamics::{joint_torques, JointTorques};
 use super::segments::{BodyParameters, GRAVITY, WINTER_BODY_MASS};
 use crate::model::gait::GaitTrajectory;
 
@@ -61,6 +61,14 @@ pub fn frame_phase(frame: u32) -> f64 {
     (f64::from(frame - 1) / 69.0).rem_euclid(1.0)
 }
 
+/// The model's right-leg torques at 56.7 kg at the phase of trial frame `frame`, at the
+/// gait's own stride duration (the comparison method of the module docs).
+pub fn model_at_frame(gait: &GaitTrajectory, frame: u32) -> JointTorques {
+    let d = gait.stride_duration;
+    let body = BodyParameters::new(WINTER_BODY_MASS);
+    joint_torques(gait, &body, frame_phase(frame) * d, d, None)
+}
+
 /// Winter's row in SPEC §2 torque signs (hip, knee, ankle; N·m) and GRF (x, y; N).
 pub fn published_torques(row: &WinterRow) -> ([f64; 3], [f64; 2]) {
     let &(_, rx, ry, ankle, knee, hip) = row;
@@ -82,13 +90,11 @@ pub struct WinterComparison {
 
 /// Compares the model's right-leg torques and GRF at 56.7 kg with [`WINTER_TABLE_A5`].
 pub fn compare_with_winter(gait: &GaitTrajectory) -> WinterComparison {
-    let body = BodyParameters::new(WINTER_BODY_MASS);
-    let d = gait.stride_duration;
     let (mut sum2, mut lo, mut hi) = ([0.0; 3], [f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     let mut grf2 = [0.0; 2];
     for row in &WINTER_TABLE_A5 {
         let (published, grf) = published_torques(row);
-        let model = joint_torques(gait, &body, frame_phase(row.0) * d, d, None);
+        let model = model_at_frame(gait, row.0);
         let t = model.torques();
         for j in 0..3 {
             sum2[j] += (t[j] - published[j]).powi(2);
@@ -151,14 +157,12 @@ mod tests {
     #[test]
     fn swing_rows_follow_from_the_kinematics_within_7_nm() {
         let gait = GaitTrajectory::winter();
-        let body = BodyParameters::new(WINTER_BODY_MASS);
-        let d = gait.stride_duration;
         let worst = WINTER_TABLE_A5
             .iter()
             .filter(|row| row.0 >= 70)
             .map(|row| {
                 let (published, _) = published_torques(row);
-                let model = joint_torques(&gait, &body, frame_phase(row.0) * d, d, None);
+                let model = model_at_frame(&gait, row.0);
                 (model.torques()[0] - published[0]).abs()
             })
             .fold(0.0, f64::max);
@@ -177,14 +181,12 @@ mod tests {
     #[test]
     fn the_heel_contact_pair_alone_puts_the_hip_above_10_percent() {
         let gait = GaitTrajectory::winter();
-        let body = BodyParameters::new(WINTER_BODY_MASS);
-        let d = gait.stride_duration;
         let range = compare_with_winter(&gait).range[0];
         let sum2: f64 = WINTER_TABLE_A5
             .iter()
             .filter(|row| row.0 == 28 || row.0 == 97)
             .map(|row| {
-                let model = joint_torques(&gait, &body, frame_phase(row.0) * d, d, None);
+                let model = model_at_frame(&gait, row.0);
                 assert_eq!(model.grf[1], 0.0, "no vertical force at heel contact");
                 (model.torques()[0] - published_torques(row).0[0]).powi(2)
             })
