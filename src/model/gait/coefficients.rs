@@ -8,7 +8,7 @@
 use std::borrow::Cow;
 
 use super::fourier::FourierSeries;
-use super::{FootGeometry, GaitTrajectory, SegmentLengths};
+use super::{FootGeometry, GaitTrajectory, SegmentLengths, TrialBody};
 
 /// Winter's stride as fitted by `kafo fit-gait`.
 pub const WINTER: GaitTrajectory = GaitTrajectory {
@@ -146,4 +146,5 @@ pub const WINTER: GaitTrajectory = GaitTrajectory {
         },
     },
     measured_grf: None,
+    body: TrialBody::NONE,
 };

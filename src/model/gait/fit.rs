@@ -64,7 +64,7 @@ use super::winter::{
     parse_marker_table, Marker, MarkerTable, FRAME_RATE, HEEL_CONTACT_FRAME, NEXT_TOE_OFF_FRAME,
     RAW_MARKERS_FILE, TOE_OFF_FRAME,
 };
-use super::{FootGeometry, GaitTrajectory, SegmentLengths, COORDINATE_NAMES};
+use super::{FootGeometry, GaitTrajectory, SegmentLengths, TrialBody, COORDINATE_NAMES};
 
 /// Low-pass cutoff for the markers (Hz).
 pub const CUTOFF_HZ: f64 = 6.0;
@@ -333,6 +333,7 @@ pub fn fit_gait(raw_text: &str) -> Result<GaitFit, String> {
         heel_contact_phase,
         segments,
         measured_grf: None,
+        body: TrialBody::NONE,
     };
     Ok(GaitFit {
         trajectory,
@@ -494,7 +495,7 @@ pub fn generate_rust_source(fit: &GaitFit) -> String {
     let _ = writeln!(o, "use super::fourier::FourierSeries;");
     let _ = writeln!(
         o,
-        "use super::{{FootGeometry, GaitTrajectory, SegmentLengths}};"
+        "use super::{{FootGeometry, GaitTrajectory, SegmentLengths, TrialBody}};"
     );
     let _ = writeln!(o);
     let _ = writeln!(o, "/// Winter's stride as fitted by `kafo fit-gait`.");
@@ -521,6 +522,7 @@ pub fn generate_rust_source(fit: &GaitFit) -> String {
     let _ = writeln!(o, "        }},");
     let _ = writeln!(o, "    }},");
     let _ = writeln!(o, "    measured_grf: None,");
+    let _ = writeln!(o, "    body: TrialBody::NONE,");
     let _ = writeln!(o, "}};");
     o
 }

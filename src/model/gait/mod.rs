@@ -50,6 +50,74 @@ pub struct SegmentLengths {
     pub foot: FootGeometry,
 }
 
+/// The body a trial describes (its `# height = …`, `# thigh_length = …` settings; SPEC §4):
+/// `None` where the trial says nothing, and for Winter's embedded stride. Lengths in m
+/// between joint centres, mass in kg. How these become the model's geometry (with the FMU's
+/// `patient.*` parameters, scaled by height where not given) is
+/// [`crate::model::mechanics::kinematics::Geometry`]'s business, not the trial's.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct TrialBody {
+    /// Body height.
+    pub height: Option<f64>,
+    /// Body mass.
+    pub body_mass: Option<f64>,
+    /// Hip → knee.
+    pub thigh_length: Option<f64>,
+    /// Knee → ankle.
+    pub leg_length: Option<f64>,
+    /// Hip → shoulder (the HAT segment).
+    pub hat_length: Option<f64>,
+    /// Ankle → heel, along the foot.
+    pub heel_length: Option<f64>,
+    /// Ankle → toe, along the foot.
+    pub toe_length: Option<f64>,
+    /// Ankle above the sole.
+    pub ankle_height: Option<f64>,
+}
+
+impl TrialBody {
+    /// A trial that describes no body (Winter's embedded stride).
+    pub const NONE: TrialBody = TrialBody {
+        height: None,
+        body_mass: None,
+        thigh_length: None,
+        leg_length: None,
+        hat_length: None,
+        heel_length: None,
+        toe_length: None,
+        ankle_height: None,
+    };
+
+    /// The settings in trial-CSV order: (setting key, value).
+    pub fn entries(&self) -> [(&'static str, Option<f64>); 8] {
+        [
+            ("height", self.height),
+            ("body_mass", self.body_mass),
+            ("thigh_length", self.thigh_length),
+            ("leg_length", self.leg_length),
+            ("hat_length", self.hat_length),
+            ("heel_length", self.heel_length),
+            ("toe_length", self.toe_length),
+            ("ankle_height", self.ankle_height),
+        ]
+    }
+
+    /// The slot of a setting key, `None` for a key that is not a body setting.
+    pub fn slot(&mut self, key: &str) -> Option<&mut Option<f64>> {
+        Some(match key {
+            "height" => &mut self.height,
+            "body_mass" => &mut self.body_mass,
+            "thigh_length" => &mut self.thigh_length,
+            "leg_length" => &mut self.leg_length,
+            "hat_length" => &mut self.hat_length,
+            "heel_length" => &mut self.heel_length,
+            "toe_length" => &mut self.toe_length,
+            "ankle_height" => &mut self.ankle_height,
+            _ => return None,
+        })
+    }
+}
+
 /// One stride of reference gait.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GaitTrajectory {
@@ -75,6 +143,9 @@ pub struct GaitTrajectory {
     /// Measured ground reaction of the right foot, used in stance instead of the estimate
     /// (a user trial with `grf_x`, `grf_y`, `cop_x`; `None` for the embedded stride).
     pub measured_grf: Option<MeasuredGrf>,
+    /// The body the trial describes, if it does (a user trial's settings).
+    #[serde(default)]
+    pub body: TrialBody,
 }
 
 /// Position, velocity and acceleration of one coordinate.

@@ -25,6 +25,11 @@
 //! a right toe-off; default the first time), `stride_duration` (default: last time −
 //! toe_off, i.e. the last row is the next toe-off), `heel_contact` (time of right heel
 //! contact within the stride; default the embedded trial's phase, 0.391 of the stride).
+//! The body the trial was recorded on (optional, m and kg, each > 0): `height`,
+//! `body_mass`, and lengths between joint centres `thigh_length` (hip → knee),
+//! `leg_length` (knee → ankle), `hat_length` (hip → shoulder), `heel_length` and
+//! `toe_length` (ankle → heel and ankle → toe along the foot), `ankle_height` (ankle above
+//! the sole); they are carried as [`super::TrialBody`] in the fitted trajectory.
 //! A comment line of the form `# word = ...` with an unknown word is an error (a misspelt
 //! setting must not be ignored); other comment lines are free text.
 //!
@@ -48,7 +53,7 @@ use csv::{ReaderBuilder, StringRecord, Trim};
 use super::fit::{
     fit_angles_by_harmonic_rule, fit_by_harmonic_rule, tolerance, RuleFit, MAX_HARMONICS,
 };
-use super::{GaitTrajectory, COORDINATE_NAMES};
+use super::{GaitTrajectory, TrialBody, COORDINATE_NAMES};
 use crate::model::mechanics::measured_grf::MeasuredGrf;
 
 /// Fewest samples a stride must have: enough for every N ≤ [`MAX_HARMONICS`].
@@ -161,13 +166,21 @@ pub struct Setting {
     pub line: u64,
 }
 
-/// The `# key = value` settings (times in s).
+/// The `# key = value` settings: the stride's events (times in s) and the body it was
+/// recorded on (m, kg).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TrialSettings {
     pub toe_off: Option<Setting>,
     pub stride_duration: Option<Setting>,
     pub heel_contact: Option<Setting>,
+    pub body: TrialBody,
+    /// The line of each body setting given, in [`TrialBody::entries`] order.
+    pub body_lines: [Option<u64>; 8],
 }
+
+/// The known setting keys, for the error on an unknown one.
+const SETTING_KEYS: &str = "toe_off, stride_duration, heel_contact, height, body_mass, \
+                            thigh_length, leg_length, hat_length, heel_length, toe_length, ankle_height";
 
 /// A parsed trial: every value in SI units (s, rad, m, N).
 #[derive(Debug, Clone, PartialEq)]
@@ -224,6 +237,27 @@ fn parse_settings(text: &str) -> Result<TrialSettings, TrialError> {
         if !is_setting_key(key) {
             continue;
         }
+        let value = value.trim();
+        let twice = || TrialError::at(Some(line), None, format!("setting '{key}' given twice"));
+        if let Some(k) = body_index(key) {
+            // A body setting: a positive length in m (or a mass in kg).
+            let unit = if key == "body_mass" { "kg" } else { "m" };
+            let v = setting_number(key, value, unit, line)?;
+            if v <= 0.0 {
+                return Err(TrialError::at(
+                    Some(line),
+                    None,
+                    format!("setting '{key}' must be > 0 {unit}, got {value}"),
+                ));
+            }
+            let slot = settings.body.slot(key).expect("a body key has a slot");
+            if slot.is_some() {
+                return Err(twice());
+            }
+            *slot = Some(v);
+            settings.body_lines[k] = Some(line);
+            continue;
+        }
         let slot = match key {
             "toe_off" => &mut settings.toe_off,
             "stride_duration" => &mut settings.stride_duration,
@@ -232,39 +266,51 @@ fn parse_settings(text: &str) -> Result<TrialSettings, TrialError> {
                 return Err(TrialError::at(
                     Some(line),
                     None,
-                    format!(
-                        "unknown setting '{key}' (known: toe_off, stride_duration, heel_contact)"
-                    ),
+                    format!("unknown setting '{key}' (known: {SETTING_KEYS})"),
                 ))
             }
         };
         if slot.is_some() {
-            return Err(TrialError::at(
-                Some(line),
-                None,
-                format!("setting '{key}' given twice"),
-            ));
+            return Err(twice());
         }
-        // An optional trailing unit: the settings are times, in s.
-        let value = value.trim();
-        let number = value.strip_suffix('s').map_or(value, str::trim_end);
-        let v: f64 = number.parse().map_err(|_| {
-            TrialError::at(
-                Some(line),
-                None,
-                format!("setting '{key}': '{value}' is not a time in s"),
-            )
-        })?;
-        if !v.is_finite() {
-            return Err(TrialError::at(
-                Some(line),
-                None,
-                format!("setting '{key}' must be finite, got {value}"),
-            ));
-        }
+        let v = setting_number(key, value, "s", line)?;
         *slot = Some(Setting { value: v, line });
     }
     Ok(settings)
+}
+
+/// Index of a body setting in [`TrialBody::entries`] order.
+fn body_index(key: &str) -> Option<usize> {
+    TrialBody::NONE
+        .entries()
+        .iter()
+        .position(|(k, _)| *k == key)
+}
+
+/// The finite number of a setting's value, with an optional trailing `unit`.
+fn setting_number(key: &str, value: &str, unit: &str, line: u64) -> Result<f64, TrialError> {
+    let number = value.strip_suffix(unit).map_or(value, str::trim_end);
+    let what = match unit {
+        "s" => "a time in s",
+        "kg" => "a mass in kg",
+        _ => "a length in m",
+    };
+    let v: f64 = number.parse().map_err(|_| {
+        TrialError::at(
+            Some(line),
+            None,
+            format!("setting '{key}': '{value}' is not {what}"),
+        )
+    })?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(TrialError::at(
+            Some(line),
+            None,
+            format!("setting '{key}' must be finite, got {value}"),
+        ))
+    }
 }
 
 /// Splits a header field `name [unit]`.
@@ -722,6 +768,7 @@ pub fn fit_trial(trial: &Trial, embedded: &GaitTrajectory) -> Result<TrialFit, T
             heel_contact_phase,
             segments: embedded.segments,
             measured_grf,
+            body: s.body,
         },
         sources,
         stride_samples: rows.len(),
@@ -770,6 +817,11 @@ pub fn export_csv(
         let _ = writeln!(out, "# {line}");
     }
     let _ = writeln!(out, "# heel_contact = {:.9}", gait.heel_contact_phase * d);
+    for (key, value) in gait.body.entries() {
+        if let Some(v) = value {
+            let _ = writeln!(out, "# {key} = {v}");
+        }
+    }
     out.push_str("time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg]");
     if grf.is_some() {
         out.push_str(",grf_x [N],grf_y [N],cop_x [m]");
@@ -834,6 +886,41 @@ mod tests {
         let k = &fit.trajectory.knee;
         assert!((k.value(0.5) - 60f64.to_radians()).abs() < 1e-9);
         assert_eq!(fit.trajectory.hip_x, GaitTrajectory::winter().hip_x);
+    }
+
+    /// The body settings reach the fitted trajectory and survive an export; a repeated,
+    /// non-positive or unitless-wrong one is refused at its line.
+    #[test]
+    fn body_settings_are_carried_and_checked() {
+        let text = format!(
+            "# height = 1.803 m\n# body_mass = 72.6 kg\n# thigh_length = 0.43\n{}",
+            minimal(40)
+        );
+        let fit = load_trial(&text, &GaitTrajectory::winter()).expect("valid");
+        let body = fit.trajectory.body;
+        assert_eq!(body.height, Some(1.803));
+        assert_eq!(body.body_mass, Some(72.6));
+        assert_eq!(body.thigh_length, Some(0.43));
+        assert_eq!(body.leg_length, None);
+        let exported = export_csv(&fit.trajectory, 40, None, "t").expect("export");
+        let again = load_trial(&exported, &GaitTrajectory::winter()).expect("re-read");
+        assert_eq!(again.trajectory.body, body);
+        assert_eq!(GaitTrajectory::winter().body, TrialBody::NONE);
+        for (bad, line, says) in [
+            (
+                "# leg_length = 0.4\n# leg_length = 0.41\n",
+                2,
+                "given twice",
+            ),
+            ("# ankle_height = -0.08\n", 1, "must be > 0 m"),
+            ("# height = 1.8 s\n", 1, "is not a length in m"),
+            ("# hieght = 1.8\n", 1, "unknown setting 'hieght'"),
+        ] {
+            let e = load_trial(&format!("{bad}{}", minimal(40)), &GaitTrajectory::winter())
+                .expect_err(bad);
+            assert_eq!(e.line, Some(line), "{bad}: {e}");
+            assert!(e.message.contains(says), "{bad}: {e}");
+        }
     }
 
     /// The angles a trial gives share one N, the largest the 0.5° rule picks for any of
