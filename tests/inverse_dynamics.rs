@@ -27,7 +27,7 @@ fn vertical_grf_peaks_near_body_weight() {
     let rows = stride(2000);
     let weight = WINTER_BODY_MASS * GRAVITY;
     let peak = rows.iter().map(|r| r.grf[1]).fold(f64::MIN, f64::max) / weight;
-    // Winter (SPEC §4): ≈ 1.1 BW; the model's GRF estimate gives 1.151 BW (README).
+    // Winter (SPEC §4): ≈ 1.1 BW; the model's GRF estimate gives 1.151 BW (docs/validation.md).
     assert!((peak - 1.151).abs() <= 0.002, "vertical GRF peak {peak} BW");
     assert!(rows
         .iter()
@@ -40,7 +40,7 @@ fn ankle_plantarflexor_peak_near_push_off() {
     let (phase, t) = min_by(&stride(2000), |r| r.ankle);
     let peak = -t / WINTER_BODY_MASS;
     // Winter: 1.58 N·m/kg (Table A.5, frame 61, phase 0.870); the model's GRF estimate
-    // gives 1.305, at phase 0.902 (README; 1.270 before the angles shared one N).
+    // gives 1.305, at phase 0.902 (docs/validation.md; 1.270 before the angles shared one N).
     assert!(
         (peak - 1.305).abs() <= 0.002,
         "ankle plantarflexor peak {peak} N·m/kg"
@@ -58,7 +58,7 @@ fn knee_extensor_peak_in_early_stance() {
     let (_, t) = min_by(&early, |r| r.knee);
     let peak = -t / WINTER_BODY_MASS;
     // Winter: 0.67 N·m/kg (Table A.5: 37.8 N·m / 56.7 kg at frame 37); the model's GRF
-    // estimate gives 0.661 (README; 0.705 before the angles shared one N).
+    // estimate gives 0.661 (docs/validation.md; 0.705 before the angles shared one N).
     assert!(
         (peak - 0.661).abs() <= 0.002,
         "knee extensor peak {peak} N·m/kg"
@@ -107,8 +107,8 @@ fn horizontal_grf_is_braking_then_propulsive_and_bounded() {
     let (propulsive_phase, neg_propulsive) = min_by(&stance, |r| -r.grf[0] / weight);
     let propulsive = -neg_propulsive;
     // Winter's force plate (Table A.5): −0.205 BW (frame 35) and +0.208 BW (frame 63);
-    // the model gives −0.199 and +0.266 (README; −0.190 / +0.251 before the angles shared
-    // one N).
+    // the model gives −0.199 and +0.266 (docs/validation.md; −0.190 / +0.251 before the
+    // angles shared one N).
     assert!((braking + 0.199).abs() <= 0.002, "braking {braking} BW");
     assert!(
         (propulsive - 0.266).abs() <= 0.002,
@@ -141,8 +141,7 @@ fn knee_and_hip_stance_torques_are_plausible() {
 
 /// The comparison with Winter's published moments (Table A.5, every third frame of the
 /// stride; `kafo_fmu::model::mechanics::winter_reference`): RMS error per joint as % of
-/// the published range. Before the impulse-balanced pendulum aim 21.4 / 14.9 / 7.6 %, with it
-/// but the angles' harmonics chosen one by one 17.7 / 12.3 / 8.5 %.
+/// the published range. The figures of earlier variants: docs/validation.md.
 #[test]
 fn joint_moments_compared_with_winter() {
     use kafo_fmu::model::mechanics::winter_reference::compare_with_winter;

@@ -32,27 +32,14 @@
 //! so further harmonics would only fit residual noise and the non-periodic seam (overfitting).
 //! The report prints RMS versus N for every coordinate so the choice can be checked.
 //!
-//! **One N for the angles.** The leg's segment angles are sums of the fitted coordinates,
-//! θ_thigh = θ_HAT + φ_hip, θ_leg = θ_thigh − φ_knee, θ_foot = θ_leg + φ_ankle − 90°, and
-//! the joint angles are differences of segment angles (φ_hip = θ_thigh − θ_HAT). With N
-//! chosen per angle the sums were not truncations of the segment angles: the hip series
-//! (5 harmonics) carries harmonics 4 and 5 of −θ_HAT, the HAT series (3) does not cancel
-//! them, so θ_thigh = θ_HAT + φ_hip gained harmonics 4–5 of −θ_HAT that the thigh does not
-//! have, amplified by (2πn/T)² in its angular acceleration. The Fourier truncation is linear
-//! only at a common N, so the four angles (HAT, hip, knee, ankle) are fitted with the
-//! largest N the rule picks for any of them: then every segment angle and every joint angle is the N-harmonic truncation of
-//! its own filtered data. Measured on Winter's stride against his published moments
-//! ([`crate::model::mechanics::winter_reference`]): N per coordinate (hip x, hip y, HAT,
-//! hip, knee, ankle) 6, 5, 3, 5, 5, 7 gave
-//! hip 17.7 %, knee 12.3 %, ankle 8.5 % of each joint's range (RMS); one N = 7 for the
-//! angles gives hip 14.2 %, knee 10.9 %, ankle 8.4 %; in the swing rows, which the ground
-//! reaction does not touch, the largest hip error fell from 20.5 N·m (frames 70, 85, 91, 94:
-//! 14–21 N·m) to 6.9 N·m. The hip-marker position keeps its own N: it is not a term of any
-//! angle, though every segment point is the hip position plus angle-dependent vectors, so
-//! point accelerations (and the estimated vertical force) mix its 5–6 harmonics with the
-//! angles' 7. Whether the 7th harmonic (7/T ≈ 7.1 Hz, just above the 6 Hz cutoff, where the
-//! zero-lag filter still passes 0.54 of the amplitude) is signal or residual is not settled
-//! by this argument; the rule keeps what the ankle needs to meet 0.5°.
+//! **One N for the angles.** The leg's segment angles are sums of the fitted coordinates
+//! (θ_thigh = θ_HAT + φ_hip, θ_leg = θ_thigh − φ_knee, θ_foot = θ_leg + φ_ankle − 90°), and
+//! a Fourier truncation is linear only at a common N. With N chosen per angle the thigh
+//! inherited harmonics of −θ_HAT that it does not have, amplified by (2πn/T)² in its
+//! angular acceleration. So the four angles (HAT, hip, knee, ankle) are fitted with the
+//! largest N the rule picks for any of them; then every segment and joint angle is the
+//! N-harmonic truncation of its own filtered data. The hip-marker position keeps its own N:
+//! it is not a term of any angle. The effect on the joint moments: docs/validation.md.
 
 use std::fmt::Write as _;
 use std::path::Path;

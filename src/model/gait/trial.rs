@@ -3,30 +3,12 @@
 //! harmonic rule as Winter's ([`super::fit::fit_by_harmonic_rule`],
 //! [`super::fit::fit_angles_by_harmonic_rule`]) into a
 //! [`GaitTrajectory`]. Every error names the line and, where there is one, the column
-//! (1-based, as a spreadsheet counts them). The format is documented in
-//! docs/gait-trials.md; in short:
-//!
-//! ```text
-//! # free comment
-//! # heel_contact = 0.386
-//! time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg],grf_x [N],grf_y [N],cop_x [m]
-//! 0.000,19.8,47.2,-9.6,...
-//! ```
-//!
-//! Required: `time` (s), `hip`, `knee`, `ankle` (deg or rad, SPEC §2 signs). Optional:
-//! `hip_x`/`hip_y` (together; m or mm: the hip marker, x forward in any lab origin, y above
-//! the floor) and `hat` (deg or rad, the HAT segment angle CCW from +X): otherwise these
-//! coordinates are the embedded trial's series in phase (so time-scaled to the stride) and
-//! the embedded stride length is kept. Optional `grf_x`, `grf_y` (N) and `cop_x` (m or mm),
-//! all three together and only with `hip_x`: the right foot's measured ground reaction
-//! ([`MeasuredGrf`]). The segment lengths are always the embedded trial's.
-//!
-//! Settings (comment lines `# key = value`, times in s): `toe_off` (start of the stride,
-//! a right toe-off; default the first time), `stride_duration` (default: last time −
-//! toe_off, i.e. the last row is the next toe-off), `heel_contact` (time of right heel
-//! contact within the stride; default the embedded trial's phase, 0.391 of the stride).
-//! A comment line of the form `# word = ...` with an unknown word is an error (a misspelt
-//! setting must not be ignored); other comment lines are free text.
+//! (1-based, as a spreadsheet counts them). The format (columns, units, the `# key =
+//! value` settings `toe_off`, `stride_duration`, `heel_contact`, and every error) is
+//! documented in docs/gait-trials.md. Required columns are `time`, `hip`, `knee`, `ankle`;
+//! coordinates the trial lacks are the embedded trial's series in phase, and measured
+//! `grf_x`, `grf_y`, `cop_x` become a [`MeasuredGrf`]. An unknown `# word = ...` setting is
+//! an error, so a misspelt setting is never ignored.
 //!
 //! **Fit.** The samples with toe_off ≤ t < toe_off + stride_duration, at phase
 //! s = (t − toe_off)/stride_duration, are fitted per coordinate by least squares (SVD: the
@@ -35,9 +17,8 @@
 //! the largest of their N, as for Winter's stride (the segment angles are their sums). The
 //! data are not low-pass filtered first (they are joint angles, not raw markers; the
 //! truncation at ≤ 8 harmonics is itself a low-pass at 8/T); a stride the rule cannot
-//! reproduce is an error. The hip x is
-//! detrended by the endpoint difference x(toe_off + T) − x(toe_off) (linear interpolation),
-//! as for Winter's stride.
+//! reproduce is an error. The hip x is detrended by the endpoint difference
+//! x(toe_off + T) − x(toe_off) (linear interpolation), as for Winter's stride.
 
 use std::f64::consts::PI;
 use std::fmt;

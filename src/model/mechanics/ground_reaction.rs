@@ -21,141 +21,29 @@
 //! **CoP, foot-roll model (the one used).** Over a foot's stance (fraction τ ∈ [0, 1] from
 //! heel contact to toe-off) a point moves linearly in the foot frame from the heel marker to
 //! the toe marker, r(τ) = r_heel + τ (r_toe − r_heel); the CoP is its vertical projection on
-//! the floor y = 0 (Winter's trial: markers 2–3 cm above it). On Winter's trial it travels
-//! 0.245 m from heel contact to toe-off (SPEC: about 0.26 m on the force plate; the real CoP
-//! ends under the tip of the toes, a little ahead of the toe marker).
+//! the floor y = 0 (Winter's markers are 2–3 cm above it).
 //!
-//! **CoP, whole-body moment balance (the alternative).** Moments about the origin:
+//! **CoP, whole-body moment balance (the alternative, for comparison).** Moments about the
+//! origin give x_cop = M / F_ext,y with M = Σᵢ [rᵢ × mᵢ (aᵢ − g) + Iᵢ αᵢ]. It needs the
+//! HAT's angular acceleration and the arms, which are not measured, and divides by a
+//! vanishing vertical force near toe-off; on Winter's trial it leaves the foot.
 //!
-//!   M = Σᵢ [rᵢ × mᵢ (aᵢ − g) + Iᵢ αᵢ] = r_cop × F_ext,   r_cop = (x_cop, 0)
-//!   ⇒ x_cop = M / F_ext,y
-//!
-//! — the CoP of the *total* ground reaction; in double support the right foot's CoP follows
-//! from subtracting the left foot's (foot-roll) share. It needs the HAT's angular
-//! acceleration and the arms, which are not measured, and divides by a vanishing vertical
-//! force near toe-off. [`cop_model_comparison`] measures the difference on Winter's trial
-//! (test `cop_models_compared`, 56.7 kg): over the right single support the moment-balance
-//! CoP differs from the foot-roll CoP by 0.135 m RMS (0.22 m at worst, mean +0.03 m; 0.21 /
-//! 0.33 m before the angles shared one number of harmonics, gait/fit.rs) and leaves the
-//! foot, because the horizontal accelerations of the greater-trochanter marker (±8 m/s², it
-//! rides on the femur) and of the hip → rib-cage line do not represent the trunk's mass.
-//! Against Winter's published moments (measured with throwaway code) it gives hip 16.2 %,
-//! knee 47.7 %, ankle 66.7 % of each joint's range (the foot roll: 14.2 / 10.9 / 8.4 %). The foot-roll model is
-//! therefore the default.
-
-//!
-//! **Horizontal force: inverted-pendulum model (the one used).** Taking the horizontal
-//! force from Σ mᵢ aᵢ,ₓ as well does not work with these markers: the greater-trochanter
-//! marker rides on the femur (x acceleration ±8 m/s²) and the hip → rib-cage line swings
-//! ≈ 17° per stride (±14 rad/s²), so F_ext,x swung by −0.31 … +0.67 body weight in stance
-//! (force plates: about ±0.2) and the knee (−1.7 … +2.4 N·m/kg) and hip (−3.4 … +2.8 N·m/kg)
-//! stance torques were implausible. Instead each foot's force is directed from its CoP to
-//! an aim point a = c + (δ, 0) near the whole-body centre of mass c = Σ mᵢ rᵢ / M
-//! (inverted pendulum / zero moment about a):
+//! **Horizontal force: inverted pendulum (the one used).** Σ mᵢ aᵢ,ₓ from these markers
+//! gives implausible stance torques (the greater-trochanter marker rides on the femur). So
+//! each foot's force is directed from its CoP to an aim point a = c + (δ, 0) near the
+//! whole-body centre of mass c = Σ mᵢ rᵢ / M:
 //!
 //!   F_foot,x = F_foot,y (c_x + δ − x_cop)/(c_y − y_cop),   F_foot,y = share · Σ mᵢ (aᵢ,y + g).
 //!
-//! *Impulse balance fixes δ.* In steady walking the forward speed is the same at the start
-//! of every stride, so the horizontal ground reaction of both feet has zero net impulse
-//! over a stride. Aimed at the kinematic CoM itself (δ = 0) the estimate pushed forward on
-//! net, +0.029 BW·s per stride (with the per-angle harmonics of gait/fit.rs: braking too
-//! little, −0.16 BW, propelling too much, +0.28 BW, its zero crossing ≈ 6 frames before the
-//! force plate's). The impulse is linear in δ; [`PENDULUM_AIM_OFFSET_X`] = −2.64 cm zeroes
-//! it (test `pendulum_impulse_balance`, computed from the trial's kinematics alone; −2.66 cm
-//! with the per-angle harmonics). It gives braking −0.20 / propulsion +0.27 BW (Winter's
-//! force plate: −0.205 / +0.208).
+//! δ = [`PENDULUM_AIM_OFFSET_X`] zeroes the net horizontal impulse over the stride, as steady
+//! walking requires (test `pendulum_impulse_balance`, from the trial's kinematics alone).
+//! The vertical balance holds to round-off and the ground reaction has zero moment about a.
+//! The horizontal balance does not close: the legs' Newton–Euler chains are exact, so the
+//! difference ΔFₓ = F_R,x + F_L,x − Σ mᵢ aᵢ,ₓ lands on the HAT (test `pendulum_balances`).
+//! [`HorizontalModel`] also keeps the whole-body sum for comparison.
 //!
-//! *Which balances hold exactly.* (i) Vertical: F_R,y + F_L,y = Σ mᵢ (aᵢ,y + g), to
-//! round-off. (ii) Moment about the aim point: each foot's force line passes through a, so
-//! the ground reaction has zero moment about a (the model's assumption: no change of the
-//! angular momentum about a). (iii) Horizontal: F_R,x + F_L,x ≠ Σ mᵢ aᵢ,ₓ in general;
-//! the legs' Newton–Euler chains are exact, so the whole difference
-//! ΔFₓ = F_R,x + F_L,x − Σ mᵢ aᵢ,ₓ lands on the HAT: the hip forces leave on it exactly
-//! m_HAT a_HAT,y in y and m_HAT a_HAT,x + ΔFₓ in x (test `pendulum_balances`). In other
-//! words the model replaces the marker-based trunk x acceleration by
-//! a_HAT,x + ΔFₓ/m_HAT.
-//!
-//! *Candidates measured* on Winter's trial at 56.7 kg, right stance, with the foot-roll CoP
-//! ([`stance_ranges`](super::inverse_dynamics::stance_ranges), test
-//! `horizontal_models_compared`; ranges in body weight and N·m/kg, the angles with one
-//! number of harmonics, gait/fit.rs): (0) Σ mᵢ aᵢ,ₓ: Fₓ −0.20 … +0.60, knee −1.42 … +1.94,
-//! hip −2.52 … +2.16; (b) trunk (hip-marker x and HAT angle) reduced to its first 1/2/3
-//! harmonics for the force estimate: Fₓ −0.12 … +0.15 / −0.24 … +0.26 / −0.15 … +0.26 but
-//! the hip −2.4 … +2.6 / −1.4 … +2.0 / −1.3 … +1.7 (the braking/propulsion timing is
-//! wrong); (a) the pendulum with the impulse-balanced aim: Fₓ −0.20 … +0.27 (braking then
-//! propulsive), knee −0.66 … +0.33, hip −0.17 … +0.61. (a) is the only one near Winter's
-//! landmarks, so it is the default ([`HorizontalModel::Pendulum`]); (0) stays available as
-//! [`HorizontalModel::WholeBody`]. (With the harmonics chosen per angle, the figures when
-//! (a) was chosen: (0) Fₓ −0.31 … +0.67, hip −3.36 … +2.79; (a) Fₓ −0.19 … +0.25.)
-//!
-//! **Against Winter's published moments** ([`super::winter_reference`], Table A.5 of the
-//! book, every third frame of the stride at 56.7 kg; RMS error as % of the published range
-//! per joint): δ = 0: hip 21.4 %, knee 14.9 %, ankle 7.6 %; the impulse-balanced aim: hip
-//! 17.7 %, knee 12.3 %, ankle 8.5 %; and with the angles fitted with one number of
-//! harmonics (gait/fit.rs, "One N for the angles": the thigh no longer inherits harmonics
-//! of the HAT angle it does not have) **hip 14.2 %, knee 10.9 %, ankle 8.4 %**.
-//! Measured with the per-angle harmonics, not adopted (each moves the ankle one way and the
-//! hip and knee the other, once the impulse is rebalanced): a CoP travel stretched 3 cm
-//! ahead of the toe marker (SPEC's 0.26 m): 19.6 / 15.4 / 6.0 %; a faster early roll
-//! τ^0.8: 19.2 / 14.4 / 5.4 %; a linear instead of a smoothstep double-support share:
-//! 17.9 / 12.5 / 8.8 %; the roll point taken down to the sole along the foot's own normal
-//! (heel and toe markers 5.3 / 5.4 cm above the floor at mid-stance): 17.4 / 12.3 / 10.3 %.
-//! Measured with one N, not adopted: a linear share 14.2 / 11.1 / 8.7 %; a loading share
-//! 1 − (1 − u)² (heel-strike loading rate, the trailing foot leaving tangentially)
-//! 15.5 / 12.9 / 10.6 % (frame 31: 519 N against the plate's 404); the whole roll path 1 cm
-//! further forward 15.3 / 12.2 / 5.9 %; the aim point 0.1 / 0.2 m above the CoM (force
-//! plates show walking GRFs pointing at a "virtual pivot point" above the CoM; no height is
-//! known for this trial, and picking it by this comparison would be fitting):
-//! 13.4 / 10.6 / 8.5 % and 14.1 / 11.4 / 8.6 %; the trunk's motion made step-periodic for
-//! the force estimate (only the even harmonics of the HAT's CoM and angle, as the left leg is
-//! the right one half a stride later): the vertical force at frame 37 becomes 542 N (plate
-//! 604 N, the adopted estimate 426 N) but the balancing δ moves to −5.5 cm and the figures to
-//! 17.2 / 14.4 / 9.5 %. With Winter's own force-plate forces in place of the estimate (and
-//! the foot-roll CoP) the figures are 12.6 / 10.9 / 10.9 %, and with the roll path also
-//! moved 1 / 2 / 3 cm forward 11.5 / 8.8 / 7.4 %, 11.7 / 9.2 / 4.2 %, 13.2 / 11.8 / 2.9 %:
-//! with the plate's forces the CoP sits about 2 cm ahead of the heel → toe-marker path, but
-//! even then the hip stays above 10 % (test `joint_moments_with_winters_plate_forces` in
-//! tests/inverse_dynamics.rs); the periodicity pair below alone would leave 8.4 %.
-//! The figures of the candidates not adopted were measured with throwaway code (the
-//! comparison of [`super::winter_reference`] on a modified estimate), not kept.
-//! What no ground-reaction estimate can remove: frames 28 and 97 are the same phase of the
-//! periodic model, but Winter's hip moment there is −54.4 and −2.9 N·m and his knee moment
-//! 33.8 and 4.9 N·m (heel-strike force at 28, none yet at 97): the best any periodic model
-//! can do is their mean, which alone leaves 8.4 % (hip) and 5.8 % (knee) of the range over
-//! the 24 rows, so a hip within 10 % would need every other row within 5 N·m RMS. This
-//! model, which applies no force at heel contact, has the end-swing hip moment there
-//! (−9.7 N·m): the pair alone then leaves 10.4 % (winter_reference.rs test
-//! `the_heel_contact_pair_alone_puts_the_hip_above_10_percent`), so no estimate without a
-//! heel-strike transient can bring the hip within 10 % with these kinematics.
-//!
-//! **What bounds the estimate, and where the rest lies.** Give the model Winter's
-//! force-plate forces *and*, on every stance row, the CoP that makes its ankle moment equal
-//! Winter's (test `joint_moments_with_winters_forces_and_his_ankle_moment`): ankle 0.4 %,
-//! but hip 13.2 % and knee 11.7 %. So even an estimate that reproduced Winter's forces and
-//! ankle moment would leave these two above 10 % with these kinematics (an estimate with
-//! wrong forces can still do better by cancelling errors, as the hinge below shows). That
-//! CoP lies 1.3–4.1 cm ahead of the heel → toe-marker roll (the heel marker sits behind the
-//! heel's contact). Besides the 28/97 pair, what remains is the leg chain. The knee marker is
-//! on the femur, so its vector from the ankle in the leg frame changes with knee flexion, and
-//! the chain's rigid vector (kinematics.rs, [`LEG_KNEE_LINE_OFFSET`]) puts the ankle up to
-//! 2.2 cm ahead of its marker in mid-to-late stance (`crate::model::gait::knee_marker`, test
-//! `knee_marker_moves_in_the_leg_frame_with_knee_flexion`); there the bound's hip and knee
-//! are up to 17.5 and 15.7 N·m off (frames 55 and 58, asserted in the same test).
-//!
-//! Measured with throwaway code, not adopted: a planar knee hinge fitted to the markers (a
-//! point fixed in the thigh and in the leg frame; it reproduces the ankle marker to 3.5 mm
-//! RMS per coordinate), with the moments about the knee marker as Winter takes them. It
-//! brings the bound to hip 11.6 %, knee 8.1 % (every stance row but 28 within 5 N·m). With
-//! the estimated forces, though, the figures get worse: 14.8 / 12.2 / 8.2 % (about the hinge
-//! itself 14.8 / 11.5 / 8.2 %), and the impulse-balancing δ becomes −3.9 cm. The rigid
-//! vector's forward ankle had offset part of the roll CoP's lag. With the hinge, the limit is
-//! the estimated force itself: the kinematic vertical force peaks 3–6 frames before the
-//! plate's (554 N at frame 34 and 638 N at 55, against 604.5 N at 37 and 602.3 N at 61, at the
-//! table's 3-frame resolution), which in single support no share or CoP path changes. So
-//! the hinge waits for a force estimate that needs no force plate and is better than
-//! Σ mᵢ(aᵢ,y + g) of these markers.
-//!
-//! [`LEG_KNEE_LINE_OFFSET`]: super::kinematics::LEG_KNEE_LINE_OFFSET
+//! Why these models were chosen, the figures against Winter's published moments, the
+//! candidates measured and not adopted, and what bounds the estimate: docs/validation.md.
 
 use nalgebra::Vector2;
 

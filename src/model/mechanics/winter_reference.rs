@@ -143,8 +143,7 @@ mod tests {
             c.grf_rms_bw[0],
             c.grf_rms_bw[1]
         );
-        // Before the impulse-balanced pendulum aim: 21.4 %, 14.9 %, 7.6 %; with it but the
-        // angles' harmonics chosen one by one (gait/fit.rs): 17.7 %, 12.3 %, 8.5 %.
+        // The figures of earlier variants of the estimate: docs/validation.md.
         assert!((hip - 14.2).abs() < 0.1, "{hip}");
         assert!((knee - 10.9).abs() < 0.1, "{knee}");
         assert!((ankle - 8.4).abs() < 0.1, "{ankle}");

@@ -4,7 +4,7 @@
 //!
 //! [`run`] does the studies (tuning, final times, the recorded simulations); [`write`]
 //! writes the files of a finished [`Report`] into a directory. Every study run starts the
-//! loop on its periodic orbit (`controller.periodic_start = true`, see README "Start").
+//! loop on its periodic orbit (`controller.periodic_start = true`, see docs/model.md, "Knee loop").
 //!
 //! Files written by [`write`] (`<p>` = low, fair, high):
 //!
