@@ -332,3 +332,74 @@ fn serialized_state_carries_the_trial() {
         assert_eq!(a, b, "step {k}");
     }
 }
+
+/// A knee in OpenSim's sign (Winter's stride with the knee negated) is used as given, and
+/// fmi2ExitInitializationMode says why it looks wrong: one record under logStatusWarning
+/// (status fmi2Warning, logged without debug logging switched on), while the call returns
+/// fmi2OK. Winter's own stride logs no such warning.
+#[test]
+fn a_negated_knee_is_warned_under_log_status_warning_and_initialization_returns_ok() {
+    let fmu = Fmu::open(common::kafo_fmu()).expect("open");
+    let negated: String = winter_csv()
+        .lines()
+        .map(|l| {
+            if l.starts_with('#') || l.starts_with("time") {
+                return l.to_string();
+            }
+            let mut f: Vec<String> = l.split(',').map(str::to_string).collect();
+            let knee: f64 = f[2].parse().expect("number");
+            f[2] = format!("{}", -knee);
+            f.join(",")
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    for (name, text, warned) in [
+        ("negated.csv", negated, true),
+        ("plain.csv", winter_csv(), false),
+    ] {
+        let path = write(name, &text);
+        let mut i = start(&fmu, Some(path.to_str().expect("UTF-8")));
+        let status = i.exit_initialization_mode().expect("initialized");
+        assert_eq!(status, kafo_master::Status::Ok, "{name}");
+        let warnings: Vec<_> = i
+            .log_records()
+            .iter()
+            .filter(|r| r.category == "logStatusWarning")
+            .cloned()
+            .collect();
+        println!("{name}: {warnings:?}");
+        if warned {
+            assert_eq!(warnings.len(), 1, "{warnings:?}");
+            let r = &warnings[0];
+            assert_eq!(r.status, fmi2Warning);
+            assert!(
+                r.message
+                    .starts_with("fmi2ExitInitializationMode: gait.trial_file ")
+                    && r.message.contains(
+                        "warning: lines 4-203, column 3 (knee): the knee is below -5 deg"
+                    )
+                    && r.message.contains("looks like a negated knee"),
+                "{}",
+                r.message
+            );
+        } else {
+            assert!(warnings.is_empty(), "{warnings:?}");
+        }
+        i.free();
+    }
+}
+
+#[test]
+fn crlf_line_endings_and_a_bom_keep_the_line_numbers() {
+    let rows: Vec<String> = winter_csv().lines().map(str::to_string).collect();
+    let mut fields: Vec<&str> = rows[19].split(',').collect();
+    fields[2] = "NaN";
+    let text = format!(
+        "\u{feff}{}",
+        with_line(20, &fields.join(",")).replace('\n', "\r\n")
+    );
+    refused(
+        Some(&text),
+        "line 20, column 3 (knee): 'NaN' is not a finite number",
+    );
+}

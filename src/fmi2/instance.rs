@@ -207,6 +207,13 @@ impl Instance {
                 for w in &warnings {
                     self.log_status(fmi2Warning, &format!("fmi2ExitInitializationMode: {w}"));
                 }
+                for c in self.slave.init_conditions() {
+                    self.log(
+                        fmi2Warning,
+                        "logStatusWarning",
+                        &format!("fmi2ExitInitializationMode: {c}"),
+                    );
+                }
                 for n in self.slave.init_notes() {
                     self.log(
                         fmi2OK,

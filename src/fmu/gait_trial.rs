@@ -11,8 +11,9 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::gait::trial::load_trial;
+use crate::model::gait::trial::load_trial_with;
 use crate::model::gait::GaitTrajectory;
+use crate::model::mechanics::kinematics::Geometry;
 
 /// The description of the parameter in modelDescription.xml and the documentation.
 pub const DESCRIPTION: &str = "User gait trial: a CSV file (path or file: URI; a relative path is resolved against the FMU's resources directory) of time [s] and hip, knee, ankle angles [deg or rad], optional hip_x/hip_y [m], HAT angle and the right foot's measured grf_x, grf_y [N], cop_x [m] (used in stance instead of the estimate); one stride is fitted at initialization (format: docs/gait-trials.md in the kafo repository). Empty = Winter's embedded stride";
@@ -30,11 +31,15 @@ pub fn start_value(resources: Option<&Path>) -> String {
     }
 }
 
-/// A trial in use: the gait it gave and the fit report that was logged.
+/// A trial in use: the gait it gave, the fit report that was logged (logEvents) and its
+/// plausibility warnings (logStatusWarning; fmi2ExitInitializationMode still returns
+/// fmi2OK).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AppliedTrial {
     pub gait: GaitTrajectory,
     pub report: String,
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 /// Where `name` points: a `file:` URI, an absolute path, or a path relative to the
@@ -56,7 +61,13 @@ pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, String> 
 }
 
 /// Reads and fits the trial `name`; `None` for the empty name (the embedded stride).
-pub fn load(name: &str, resources: Option<&Path>) -> Result<Option<AppliedTrial>, String> {
+/// `geometry` gives the model geometry of the fitted trial for its hip-height check
+/// ([`crate::model::gait::plausibility`]).
+pub fn load(
+    name: &str,
+    resources: Option<&Path>,
+    geometry: impl FnOnce(&GaitTrajectory) -> Geometry,
+) -> Result<Option<AppliedTrial>, String> {
     if name.is_empty() {
         return Ok(None);
     }
@@ -69,10 +80,15 @@ pub fn load(name: &str, resources: Option<&Path>) -> Result<Option<AppliedTrial>
     } else {
         format!("{}: ", path.display())
     };
-    let fit =
-        load_trial(&text, &GaitTrajectory::winter()).map_err(|e| fail(format!("{shown}{e}")))?;
+    let fit = load_trial_with(&text, &GaitTrajectory::winter(), geometry)
+        .map_err(|e| fail(format!("{shown}{e}")))?;
     Ok(Some(AppliedTrial {
         report: format!("gait.trial_file {}: {}", path.display(), fit.report()),
+        warnings: fit
+            .warnings
+            .iter()
+            .map(|w| format!("gait.trial_file {}: warning: {w}", path.display()))
+            .collect(),
         gait: fit.trajectory,
     }))
 }

@@ -16,6 +16,7 @@ use super::variables::{
     Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
 };
 use crate::model::kafo::{KafoParameters, MAX_CYCLE_DURATION};
+use crate::model::mechanics::kinematics::Geometry;
 use crate::model::patient_gait::{KneeInputs, PatientGaitModel, PatientState};
 use crate::model::sharing::SolverChoice;
 
@@ -619,7 +620,9 @@ impl FmuModel for PatientGait {
     fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
         // On a copy: a refused trial or a failed start leaves the instance as it was.
         let mut next = self.clone();
-        let applied = gait_trial::load(&next.trial_file, next.resources.as_deref())?;
+        let applied = gait_trial::load(&next.trial_file, next.resources.as_deref(), |g| {
+            Geometry::new(&g.segments)
+        })?;
         next.model.set_gait(gait_trial::gait_of(applied.as_ref()));
         next.trial = applied.map(Arc::new);
         next.model.initialize(next.start_time)?;
@@ -630,6 +633,13 @@ impl FmuModel for PatientGait {
 
     fn init_notes(&self) -> Vec<String> {
         self.trial.iter().map(|t| t.report.clone()).collect()
+    }
+
+    fn init_conditions(&self) -> Vec<String> {
+        self.trial
+            .iter()
+            .flat_map(|t| t.warnings.iter().cloned())
+            .collect()
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {

@@ -50,6 +50,12 @@ pub trait FmuModel: Clone + Send + 'static {
     fn init_notes(&self) -> Vec<String> {
         Vec::new()
     }
+    /// Conditions of the last initialization the master should see (e.g. a trial's
+    /// plausibility warnings): logged under logStatusWarning, the call still returns fmi2OK
+    /// (as a step's [`StepOutcome::Condition`]).
+    fn init_conditions(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// Advance from the master's time `t` by `h` (> 0, already checked).
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome;
     /// Before each step: makes `checkpoint` (an earlier clone of this model) hold what the
@@ -112,6 +118,7 @@ pub trait Slave: Send {
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>);
     fn exit_initialization(&mut self) -> Result<Vec<String>, String>;
     fn init_notes(&self) -> Vec<String>;
+    fn init_conditions(&self) -> Vec<String>;
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome;
     /// Before a step: a checkpoint of what it can change, in `into` (made on first use).
     fn checkpoint(&self, into: &mut Option<SavedModel>) -> Result<(), String>;
@@ -245,6 +252,9 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
     }
     fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
         self.model.exit_initialization()
+    }
+    fn init_conditions(&self) -> Vec<String> {
+        self.model.init_conditions()
     }
     fn init_notes(&self) -> Vec<String> {
         self.model.init_notes()

@@ -16,6 +16,7 @@ pub mod coefficients;
 pub mod fit;
 pub mod fourier;
 pub mod knee_marker;
+pub mod plausibility;
 pub mod trial;
 pub mod winter;
 

@@ -53,7 +53,9 @@ use csv::{ReaderBuilder, StringRecord, Trim};
 use super::fit::{
     fit_angles_by_harmonic_rule, fit_by_harmonic_rule, tolerance, RuleFit, MAX_HARMONICS,
 };
+use super::plausibility::{self, TrialWarning};
 use super::{GaitTrajectory, TrialBody, COORDINATE_NAMES};
+use crate::model::mechanics::kinematics::Geometry;
 use crate::model::mechanics::measured_grf::MeasuredGrf;
 
 /// Fewest samples a stride must have: enough for every N ≤ [`MAX_HARMONICS`].
@@ -187,6 +189,8 @@ const SETTING_KEYS: &str = "toe_off, stride_duration, heel_contact, height, body
 pub struct Trial {
     /// Per [`Column`], its values and its 1-based column in the file.
     columns: [Option<(Vec<f64>, usize)>; 10],
+    /// Per [`Column`], the unit of its header (`deg`, `rad`, `m`, `mm`, ...).
+    units: [Option<String>; 10],
     /// The text line of each row.
     pub lines: Vec<u64>,
     /// The header's line.
@@ -203,6 +207,11 @@ impl Trial {
     /// The 1-based file column of a column, if present.
     pub fn file_column(&self, c: Column) -> Option<usize> {
         self.columns[c as usize].as_ref().map(|(_, k)| *k)
+    }
+
+    /// The unit a column's header gives, if present.
+    pub fn unit(&self, c: Column) -> Option<&str> {
+        self.units[c as usize].as_deref()
     }
 
     pub fn time(&self) -> &[f64] {
@@ -336,8 +345,23 @@ fn csv_error(e: &csv::Error) -> TrialError {
     TrialError::at(line, None, message)
 }
 
-/// Parses the CSV text of a trial (see the module documentation).
+/// The text with a leading UTF-8 byte-order mark dropped and every line ending (CRLF, or a
+/// lone CR) made LF. Needed for the line numbers: csv ends a record at the CR of a CRLF and
+/// counts its LF only when it reads the next record, after taking that record's position,
+/// so every row after the first CRLF was reported one line too early.
+fn normalize_line_endings(text: &str) -> std::borrow::Cow<'_, str> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if text.contains('\r') {
+        std::borrow::Cow::Owned(text.replace("\r\n", "\n").replace('\r', "\n"))
+    } else {
+        std::borrow::Cow::Borrowed(text)
+    }
+}
+
+/// Parses the CSV text of a trial (see the module documentation). LF, CRLF or CR line
+/// endings and a UTF-8 byte-order mark are accepted; lines are counted as an editor does.
 pub fn parse_trial(text: &str) -> Result<Trial, TrialError> {
+    let text = &*normalize_line_endings(text);
     let settings = parse_settings(text)?;
     let mut reader = ReaderBuilder::new()
         .comment(Some(b'#'))
@@ -358,6 +382,7 @@ pub fn parse_trial(text: &str) -> Result<Trial, TrialError> {
     }
     // Which Column each file column is, with its factor to SI.
     let mut layout: Vec<(Column, f64)> = Vec::with_capacity(header.len());
+    let mut units: [Option<String>; 10] = Default::default();
     let mut seen: [Option<usize>; 10] = [None; 10];
     for (k, field) in header.iter().enumerate() {
         let col = k + 1;
@@ -395,6 +420,7 @@ pub fn parse_trial(text: &str) -> Result<Trial, TrialError> {
             ));
         };
         seen[c as usize] = Some(col);
+        units[c as usize] = Some(unit.to_string());
         layout.push((c, factor));
     }
     for required in [Column::Time, Column::Hip, Column::Knee, Column::Ankle] {
@@ -500,6 +526,7 @@ pub fn parse_trial(text: &str) -> Result<Trial, TrialError> {
     }
     Ok(Trial {
         columns,
+        units,
         lines,
         header_line,
         settings,
@@ -528,6 +555,8 @@ pub struct TrialFit {
     pub stride_duration: f64,
     /// Text lines of the first and last fitted row.
     pub stride_lines: (u64, u64),
+    /// Plausibility warnings ([`plausibility`]): the trial is used, but looks wrong.
+    pub warnings: Vec<TrialWarning>,
 }
 
 impl TrialFit {
@@ -583,6 +612,15 @@ fn interpolate(time: &[f64], v: &[f64], t: f64) -> f64 {
 /// Fits one stride of a parsed trial; `embedded` supplies what the trial does not (segment
 /// lengths, and the hip position and HAT series when absent).
 pub fn fit_trial(trial: &Trial, embedded: &GaitTrajectory) -> Result<TrialFit, TrialError> {
+    fit_trial_with(trial, embedded, default_geometry)
+}
+
+/// [`fit_trial`] with the geometry of the hip-height check given (see [`load_trial_with`]).
+pub fn fit_trial_with(
+    trial: &Trial,
+    embedded: &GaitTrajectory,
+    geometry: impl FnOnce(&GaitTrajectory) -> Geometry,
+) -> Result<TrialFit, TrialError> {
     let time = trial.time();
     let n = time.len();
     let (first, last) = (time[0], time[n - 1]);
@@ -664,6 +702,7 @@ pub fn fit_trial(trial: &Trial, embedded: &GaitTrajectory) -> Result<TrialFit, T
     };
     let phase: Vec<f64> = rows.iter().map(|&k| (time[k] - t0) / duration).collect();
     let pick = |v: &[f64]| -> Vec<f64> { rows.iter().map(|&k| v[k]).collect() };
+    check_units(trial, &rows)?;
 
     let unfittable = |c: Column, e: String| {
         TrialError::at(
@@ -755,32 +794,109 @@ pub fn fit_trial(trial: &Trial, embedded: &GaitTrajectory) -> Result<TrialFit, T
         ),
         _ => None,
     };
+    let stride_lines = (line_of(r0), line_of(r1));
+    let column_of = |c: Column| trial.file_column(c).unwrap_or(0);
+    let mut warnings = Vec::new();
+    warnings.extend(plausibility::check_knee_sign(
+        &knee,
+        stride_lines,
+        column_of(Column::Knee),
+    ));
+    if let Some(fy) = trial.column(Column::GrfY) {
+        let lines: Vec<u64> = rows.iter().map(|&k| line_of(k)).collect();
+        warnings.extend(plausibility::check_stance_start(
+            &phase,
+            &pick(fy),
+            &lines,
+            &pick(time),
+            column_of(Column::GrfY),
+        ));
+    }
+    let trajectory = GaitTrajectory {
+        hip_x,
+        hip_y,
+        hat,
+        hip,
+        knee,
+        ankle,
+        stride_duration: duration,
+        forward_speed,
+        heel_contact_phase,
+        segments: embedded.segments,
+        measured_grf,
+        body: s.body,
+    };
+    // The hip height against the leg geometry, only when the trial gives the hip's height.
+    if trial.column(Column::HipY).is_some() {
+        warnings.extend(plausibility::check_hip_height(
+            &trajectory,
+            &geometry(&trajectory),
+            stride_lines,
+            column_of(Column::HipY),
+        ));
+    }
     Ok(TrialFit {
-        trajectory: GaitTrajectory {
-            hip_x,
-            hip_y,
-            hat,
-            hip,
-            knee,
-            ankle,
-            stride_duration: duration,
-            forward_speed,
-            heel_contact_phase,
-            segments: embedded.segments,
-            measured_grf,
-            body: s.body,
-        },
+        trajectory,
         sources,
         stride_samples: rows.len(),
         stride_start: t0,
         stride_duration: duration,
-        stride_lines: (line_of(r0), line_of(r1)),
+        stride_lines,
+        warnings,
     })
 }
 
-/// Parses and fits the CSV text of a trial.
+/// The unit checks of [`plausibility::unit_mistake`] on the stride's rows: an error at the
+/// row and column whose value looks like degrees in a `[rad]` column or millimetres in an
+/// `[m]` one.
+fn check_units(trial: &Trial, rows: &[usize]) -> Result<(), TrialError> {
+    use plausibility::UnitCheck;
+    for (c, check) in [
+        (Column::Hip, UnitCheck::Radians { knee: false }),
+        (Column::Knee, UnitCheck::Radians { knee: true }),
+        (Column::Ankle, UnitCheck::Radians { knee: false }),
+        (Column::Hat, UnitCheck::Radians { knee: false }),
+        (Column::HipY, UnitCheck::HipHeightMetres),
+        (Column::HipX, UnitCheck::PositionMetres),
+        (Column::CopX, UnitCheck::PositionMetres),
+    ] {
+        let (Some(values), Some(unit)) = (trial.column(c), trial.unit(c)) else {
+            continue;
+        };
+        if !matches!(unit, "rad" | "m") {
+            continue;
+        }
+        let stride: Vec<f64> = rows.iter().map(|&k| values[k]).collect();
+        if let Some((k, message)) = plausibility::unit_mistake(c.name(), check, &stride) {
+            return Err(TrialError::at(
+                Some(trial.lines[rows[k]]),
+                Some((trial.file_column(c).unwrap_or(0), c.name())),
+                message,
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Parses and fits the CSV text of a trial; the hip-height check uses the model geometry of
+/// the trial's own segment lengths (`Geometry::new(&gait.segments)`).
 pub fn load_trial(text: &str, embedded: &GaitTrajectory) -> Result<TrialFit, TrialError> {
-    fit_trial(&parse_trial(text)?, embedded)
+    load_trial_with(text, embedded, default_geometry)
+}
+
+/// The geometry of a fitted trial's segment lengths.
+pub fn default_geometry(gait: &GaitTrajectory) -> Geometry {
+    Geometry::new(&gait.segments)
+}
+
+/// [`load_trial`] with the model geometry of the hip-height check given by `geometry` from
+/// the fitted trial (e.g. with the patient's parameters applied to its body settings).
+pub fn load_trial_with(
+    text: &str,
+    embedded: &GaitTrajectory,
+    geometry: impl FnOnce(&GaitTrajectory) -> Geometry,
+) -> Result<TrialFit, TrialError> {
+    fit_trial_with(&parse_trial(text)?, embedded, geometry)
 }
 
 /// The ground reaction columns of an exported trial, per row: grf_x, grf_y (N), cop_x (m,
@@ -999,5 +1115,202 @@ mod tests {
         assert_eq!(e.line, Some(7), "{e}");
         assert_eq!(e.column, Some((2, "hip".to_string())), "{e}");
         assert!(e.message.contains("not a finite number"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod plausibility_tests {
+    use super::*;
+
+    /// Winter's stride as a trial CSV (hip position and HAT included): two comment lines,
+    /// the header on line 3, data from line 4.
+    fn winter(grf: bool) -> String {
+        let w = GaitTrajectory::winter();
+        let rows =
+            grf.then(|| crate::model::mechanics::measured_grf::estimated_rows(&w, 57.75, 200));
+        export_csv(&w, 200, rows.as_ref(), "Winter").expect("export")
+    }
+
+    /// The CSV with a function applied to the fields of each data row.
+    fn map_rows(text: &str, f: impl Fn(usize, &mut Vec<String>)) -> String {
+        let mut out = String::new();
+        for (k, line) in text.lines().enumerate() {
+            if line.starts_with('#') || line.starts_with("time") {
+                out.push_str(line);
+            } else {
+                let mut fields: Vec<String> = line.split(',').map(str::to_string).collect();
+                f(k + 1, &mut fields);
+                out.push_str(&fields.join(","));
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    #[test]
+    fn winter_through_the_csv_has_no_warning() {
+        let fit = load_trial(&winter(true), &GaitTrajectory::winter()).expect("valid");
+        assert_eq!(fit.warnings, Vec::new());
+    }
+
+    #[test]
+    fn a_negated_knee_is_warned() {
+        let text = map_rows(&winter(false), |_, f| {
+            let k: f64 = f[2].parse().expect("knee");
+            f[2] = format!("{}", -k);
+        });
+        let fit = load_trial(&text, &GaitTrajectory::winter()).expect("used as given");
+        assert_eq!(fit.warnings.len(), 1, "{:?}", fit.warnings);
+        let w = &fit.warnings[0];
+        assert_eq!(w.kind, plausibility::WarningKind::NegatedKnee);
+        assert_eq!(w.lines, (4, 203));
+        assert!(w.to_string().contains("looks like a negated knee"), "{w}");
+    }
+
+    /// Winter's stride started at heel contact (rows rotated by the heel-contact phase, times
+    /// kept increasing): the first rows carry the estimated stance force.
+    #[test]
+    fn a_stride_starting_at_heel_contact_is_warned() {
+        let text = winter(true);
+        let lines: Vec<&str> = text.lines().collect();
+        let (head, data) = (&lines[..3], &lines[3..203]);
+        let shift = (GaitTrajectory::winter().heel_contact_phase * 200.0).round() as usize;
+        let d = GaitTrajectory::winter().stride_duration;
+        let mut out: Vec<String> = vec!["# free".into(), head[2].to_string()];
+        for k in 0..=200 {
+            let src = data[(k + shift) % 200];
+            let mut f: Vec<String> = src.split(',').map(str::to_string).collect();
+            f[0] = format!("{:.9}", d * k as f64 / 200.0);
+            // hip_x is periodic after detrending only: keep it continuous by the stride
+            // length for the wrapped rows.
+            if k + shift >= 200 {
+                let x: f64 = f[4].parse().expect("hip_x");
+                let c: f64 = f[9].parse().expect("cop_x");
+                let l = GaitTrajectory::winter().stride_length();
+                f[4] = format!("{}", x + l);
+                f[9] = format!("{}", c + l);
+            }
+            out.push(f.join(","));
+        }
+        let fit = load_trial(&out.join("\n"), &GaitTrajectory::winter()).expect("used");
+        let w: Vec<_> = fit
+            .warnings
+            .iter()
+            .filter(|w| w.kind == plausibility::WarningKind::StartsInStance)
+            .collect();
+        assert_eq!(w.len(), 1, "{:?}", fit.warnings);
+        assert_eq!(w[0].lines.0, 3);
+        assert!(w[0].to_string().contains("not at heel contact"), "{}", w[0]);
+    }
+
+    #[test]
+    fn a_hip_too_high_for_the_legs_is_warned() {
+        let text = map_rows(&winter(false), |_, f| {
+            let y: f64 = f[5].parse().expect("hip_y");
+            f[5] = format!("{}", y + 0.14);
+        });
+        let fit = load_trial(&text, &GaitTrajectory::winter()).expect("used");
+        assert_eq!(fit.warnings.len(), 1, "{:?}", fit.warnings);
+        let w = &fit.warnings[0];
+        assert_eq!(w.kind, plausibility::WarningKind::HipHeight);
+        assert_eq!(w.column, Some((6, "hip_y".to_string())));
+        assert!(w.message.contains("cm above the floor"), "{w}");
+        // The same trial checked with legs 14 cm longer in total touches the floor again.
+        let fit = load_trial_with(&text, &GaitTrajectory::winter(), |g| {
+            let mut s = g.segments;
+            s.thigh += 0.07;
+            s.leg += 0.07;
+            Geometry::new(&s)
+        })
+        .expect("used");
+        assert_eq!(fit.warnings, Vec::new());
+    }
+
+    #[test]
+    fn degrees_labelled_rad_are_an_error_naming_the_unit() {
+        let text = winter(false).replace("knee [deg]", "knee [rad]");
+        let e = load_trial(&text, &GaitTrajectory::winter()).expect_err("degrees");
+        assert_eq!(e.column, Some((3, "knee".to_string())));
+        assert!(e.line.is_some_and(|l| (4..=203).contains(&l)), "{e}");
+        assert!(
+            e.message.contains("look like degrees: write 'knee [deg]'"),
+            "{e}"
+        );
+        let text = winter(false).replace("hat [deg]", "hat [rad]");
+        let e = load_trial(&text, &GaitTrajectory::winter()).expect_err("degrees");
+        assert!(
+            e.to_string()
+                .starts_with("line 4, column 7 (hat): hat [rad] is"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn millimetres_labelled_m_are_an_error_naming_the_unit() {
+        let text = map_rows(&winter(false), |_, f| {
+            for j in [4, 5] {
+                let v: f64 = f[j].parse().expect("position");
+                f[j] = format!("{}", 1000.0 * v);
+            }
+        });
+        let e = load_trial(&text, &GaitTrajectory::winter()).expect_err("millimetres");
+        assert_eq!(e.column, Some((6, "hip_y".to_string())), "{e}");
+        assert!(
+            e.message
+                .contains("look like millimetres: write 'hip_y [mm]'"),
+            "{e}"
+        );
+        // Declared as mm, the same numbers are the Winter stride again.
+        let ok = text.replace("hip_x [m],hip_y [m]", "hip_x [mm],hip_y [mm]");
+        assert_eq!(
+            load_trial(&ok, &GaitTrajectory::winter())
+                .expect("mm")
+                .warnings,
+            Vec::new()
+        );
+        let only_x = map_rows(&winter(false), |_, f| {
+            let v: f64 = f[4].parse().expect("position");
+            f[4] = format!("{}", 1000.0 * v);
+        });
+        let e = load_trial(&only_x, &GaitTrajectory::winter()).expect_err("mm");
+        assert!(e.message.contains("write 'hip_x [mm]'"), "{e}");
+    }
+
+    /// CRLF, lone-CR and BOM texts report the same lines as LF (csv alone put every row
+    /// after the first CRLF one line early).
+    #[test]
+    fn line_numbers_are_right_with_crlf_and_a_bom() {
+        let lf = map_rows(&winter(false), |line, f| {
+            if line == 20 {
+                f[2] = "NaN".into();
+            }
+        });
+        let crlf = lf.replace('\n', "\r\n");
+        let cr = lf.replace('\n', "\r");
+        for (name, text) in [
+            ("LF", lf.clone()),
+            ("CRLF", crlf.clone()),
+            ("CR", cr),
+            ("BOM+CRLF", format!("\u{feff}{crlf}")),
+            ("BOM+LF", format!("\u{feff}{lf}")),
+        ] {
+            let e = parse_trial(&text).expect_err(name);
+            assert_eq!(e.line, Some(20), "{name}: {e}");
+            assert_eq!(e.column, Some((3, "knee".to_string())), "{name}: {e}");
+        }
+        // And a valid CRLF trial with a BOM fits to the same stride lines and settings.
+        let good = format!("\u{feff}{}", winter(false).replace('\n', "\r\n"));
+        let fit = load_trial(&good, &GaitTrajectory::winter()).expect("valid");
+        assert_eq!(fit.stride_lines, (4, 203));
+        let plain = load_trial(&winter(false), &GaitTrajectory::winter()).expect("valid");
+        assert_eq!(fit.trajectory, plain.trajectory);
+        let e = parse_trial("time [s],hip [deg],knee [grad],ankle [deg]\r\n").expect_err("unit");
+        assert_eq!(e.line, Some(1));
+        let e = parse_trial(
+            &"# a\r\n# b\r\ntime [s],hip [deg],knee [deg],ankle [deg]\r\n0,1,2,3\r\n0.1,1,2\r\n"
+                .to_string(),
+        )
+        .expect_err("fields");
+        assert_eq!(e.line, Some(5), "{e}");
     }
 }
