@@ -161,12 +161,19 @@ struct FitGaitArgs {
 
 #[derive(Args)]
 struct InverseDynamicsArgs {
-    /// Body mass [kg] (default 57.75).
+    /// Body mass [kg] (default: the trial's body_mass setting, else 57.75).
     #[arg(long, value_name = "M", value_parser = finite)]
     body_mass: Option<f64>,
     /// A gait trial CSV (docs/gait-trials.md) instead of Winter's stride.
     #[arg(long, value_name = "FILE.csv")]
     trial: Option<PathBuf>,
+    /// With --trial: body height [m], replacing the trial's height setting.
+    #[arg(long, value_name = "M", value_parser = finite, requires = "trial")]
+    height: Option<f64>,
+    /// With --trial: a segment length [m], replacing the trial's setting (NAME: thigh, leg,
+    /// hat, heel, toe, ankle_height); repeatable.
+    #[arg(long = "segment", value_name = "NAME=M", action = clap::ArgAction::Append, value_parser = segment, requires = "trial")]
+    segments: Vec<(usize, f64)>,
     /// The CSV written.
     #[arg(long, value_name = "FILE.csv")]
     out: PathBuf,
@@ -189,9 +196,43 @@ struct StudyArgs {
     #[arg(long, value_name = "PATH")]
     fmu: Option<PathBuf>,
     /// A gait trial CSV (docs/gait-trials.md) as the reference instead of Winter's stride
-    /// (gait.trial_file of every simulation).
+    /// (gait.trial_file of every simulation); its plausibility warnings go to stderr.
     #[arg(long, value_name = "FILE.csv")]
     trial: Option<PathBuf>,
+    /// Body mass [kg] (patient.body_mass; default: the patient file's, else the trial's
+    /// body_mass setting, else 57.75).
+    #[arg(long, value_name = "KG", value_parser = finite)]
+    body_mass: Option<f64>,
+    /// Body height [m] (patient.height; set only when given here or in the patient file).
+    #[arg(long, value_name = "M", value_parser = finite)]
+    height: Option<f64>,
+    /// A segment length [m]: NAME = thigh, leg, hat, heel, toe (patient.NAME_length) or
+    /// ankle_height (patient.ankle_height); repeatable; set only when given.
+    #[arg(long = "segment", value_name = "NAME=M", action = clap::ArgAction::Append, value_parser = segment)]
+    segments: Vec<(usize, f64)>,
+}
+
+impl StudyArgs {
+    fn body(&self) -> study::BodyOptions {
+        study::BodyOptions {
+            body_mass: self.body_mass,
+            height: self.height,
+            segments: segment_slots(&self.segments),
+        }
+    }
+}
+
+/// `--segment` values by [`study::SEGMENTS`] index (the last given wins).
+fn segment_slots(given: &[(usize, f64)]) -> [Option<f64>; 6] {
+    let mut slots = [None; 6];
+    for &(k, v) in given {
+        slots[k] = Some(v);
+    }
+    slots
+}
+
+fn segment(s: &str) -> Result<(usize, f64), String> {
+    study::parse_segment(s)
 }
 
 #[derive(Args)]
@@ -220,6 +261,9 @@ struct TuneArgs {
     /// Grid points per gain, N in 2..=100 (default 13).
     #[arg(long, value_name = "N", value_parser = grid)]
     grid: Option<usize>,
+    /// Cycle duration t_f [s] (default: the --trial's stride duration, else 0.987).
+    #[arg(long, value_name = "S", value_parser = finite)]
+    duration: Option<f64>,
     #[command(flatten)]
     study: StudyArgs,
 }
@@ -313,7 +357,9 @@ fn build(a: &BuildArgs) -> Result<Vec<PathBuf>, String> {
     }
     let trial = match &a.trial {
         Some(f) => {
-            kafo::study::check_trial(f)?;
+            for w in kafo::study::load_trial_file(f)?.warning_lines() {
+                eprintln!("kafo build: {w}");
+            }
             let bytes =
                 std::fs::read(f).map_err(|e| format!("cannot read {}: {e}", f.display()))?;
             Some(vec![(
@@ -461,12 +507,45 @@ fn open_kafo_fmu(s: &StudyArgs) -> Result<Fmu, String> {
     })
 }
 
-/// `--patient FILE` (with β from `beta` unless the file has one), else the AIS C patient.
-fn study_patient(s: &StudyArgs, beta: Option<f64>) -> Result<StudyPatient, String> {
-    match &s.patient {
-        Some(file) => study::load_patient_file(file, beta),
-        None => Ok(StudyPatient::ais_c(beta.unwrap_or(0.5))),
+/// `--patient FILE` (with β from `beta` unless the file has one), else the AIS C patient;
+/// then the body of the command line, the file and the `--trial` (whose plausibility
+/// warnings are printed on stderr): see [`study::apply_body`].
+fn study_patient(
+    s: &StudyArgs,
+    beta: Option<f64>,
+) -> Result<(StudyPatient, study::MassSource, Option<study::LoadedTrial>), String> {
+    let (mut patient, file_mass) = match &s.patient {
+        Some(file) => study::load_patient_file_with_mass(file, beta)?,
+        None => (StudyPatient::ais_c(beta.unwrap_or(0.5)), None),
+    };
+    let trial = s.trial.as_deref().map(study::load_trial_file).transpose()?;
+    if let Some(t) = &trial {
+        for w in t.warning_lines() {
+            eprintln!("kafo: {w}");
+        }
     }
+    let source = study::apply_body(
+        &mut patient,
+        &s.body(),
+        file_mass,
+        trial.as_ref().map(|t| &t.fit.trajectory.body),
+    );
+    patient.validate()?;
+    Ok((patient, source, trial))
+}
+
+/// The patient's body for the printout: mass (and its source), height and segments given.
+fn body_text(patient: &StudyPatient, source: study::MassSource) -> String {
+    let mut t = format!("{} kg ({})", patient.body_mass, source.label());
+    if let Some(h) = patient.height {
+        t.push_str(&format!(", height {h} m"));
+    }
+    for ((name, _), v) in study::SEGMENTS.iter().zip(patient.segments) {
+        if let Some(v) = v {
+            t.push_str(&format!(", {name} {v} m"));
+        }
+    }
+    t
 }
 
 fn tune(a: &TuneArgs) -> Result<(), String> {
@@ -474,7 +553,7 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
     if beta.is_none() && a.study.patient.is_none() {
         return Err("tune needs --beta B (or a --patient FILE with a beta)".to_string());
     }
-    let mut patient = study_patient(&a.study, beta)?;
+    let (mut patient, mass_source, trial) = study_patient(&a.study, beta)?;
     if let Some(b) = beta {
         patient.beta = b;
     }
@@ -487,17 +566,31 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
         opts.periodic_start = p;
     }
     opts.trial = a.study.trial.clone();
+    // The cycle: --duration, else the trial's own stride, else Winter's.
+    let duration_source = match (a.duration, &trial) {
+        (Some(d), _) => {
+            opts.duration = d;
+            "--duration"
+        }
+        (None, Some(t)) => {
+            opts.duration = t.fit.stride_duration;
+            "the trial's stride"
+        }
+        (None, None) => "Winter's stride",
+    };
     let fmu = open_kafo_fmu(&a.study)?;
     let r = study::tune(&fmu, &patient, &opts).map_err(|e| e.to_string())?;
     // One recorded cycle at the tuned gains for what J does not say: how the knee torque is
-    // shared and the peak muscle power (population studies report them per patient).
-    let cycle = study::report::record_cycle_from(
+    // shared and the peak muscle power (population studies report them per patient), on
+    // the same reference as the tuning.
+    let cycle = study::report::record_cycle_on(
         &fmu,
         &patient,
         r.kp,
         r.ki,
         opts.duration,
         opts.periodic_start,
+        trial.as_ref().map(|t| t.path.as_str()),
     )
     .and_then(|c| study::report::summarize(&c, r.kp, r.ki))
     .map_err(|e| format!("recording the tuned cycle: {e}"))?;
@@ -516,6 +609,9 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
             "grid_simulations": r.grid_simulations,
             "infeasible": r.infeasible,
             "duration": opts.duration,
+            "body_mass": patient.body_mass,
+            "height": patient.height,
+            "trial": trial.as_ref().map(|t| t.path.clone()),
             "grid": opts.grid.0,
             "orthosis_share": cycle.orthosis_share(),
             "orthosis_knee_impulse": cycle.orthosis_knee_impulse,
@@ -528,8 +624,12 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
         println!("{j}");
     } else {
         println!(
-            "patient {} (beta = {}), one cycle of {} s, periodic start {}",
-            patient.name, patient.beta, opts.duration, opts.periodic_start
+            "patient {} (beta = {}, {}), one cycle of {} s ({duration_source}), periodic start {}",
+            patient.name,
+            patient.beta,
+            body_text(&patient, mass_source),
+            opts.duration,
+            opts.periodic_start
         );
         println!("kp = {:.4} V/rad, ki = {:.4} V/(rad·s)", r.kp, r.ki);
         println!(
@@ -563,7 +663,7 @@ fn final_time(a: &FinalTimeArgs) -> Result<(), String> {
     if kp < 0.0 || ki < 0.0 {
         return Err(format!("gains must be ≥ 0, got --kp {kp} --ki {ki}"));
     }
-    let patient = study_patient(&a.study, Some(0.5))?;
+    let (patient, mass_source, _) = study_patient(&a.study, Some(0.5))?;
     let mut opts = FinalTimeOptions::default();
     if let Some(t) = a.threshold {
         if t <= 0.0 {
@@ -588,6 +688,8 @@ fn final_time(a: &FinalTimeArgs) -> Result<(), String> {
             "lower_mise": r.lower_mise,
             "at_range_start": r.at_range_start,
             "simulations": r.simulations,
+            "body_mass": patient.body_mass,
+            "height": patient.height,
         });
         println!("{j}");
     } else {
@@ -596,6 +698,11 @@ fn final_time(a: &FinalTimeArgs) -> Result<(), String> {
         } else {
             ""
         };
+        println!(
+            "patient {} ({})",
+            patient.name,
+            body_text(&patient, mass_source)
+        );
         println!(
             "final time t_f = {:.4} s{note}: MISE = {:.6} rad² < {} rad² for every longer duration up to {} s",
             r.final_time, r.mise, opts.threshold, opts.range.1
@@ -616,15 +723,40 @@ fn fit_gait(a: &FitGaitArgs) -> Result<(), String> {
 }
 
 fn inverse_dynamics(a: &InverseDynamicsArgs) -> Result<(), String> {
-    let mass = a.body_mass.unwrap_or(mechanics::DEFAULT_BODY_MASS);
-    mechanics::BodyParameters::new(mass).validate()?;
-    let (csv, frames) = match &a.trial {
+    let (csv, frames, mass) = match &a.trial {
         Some(f) => {
             let text = std::fs::read_to_string(f)
                 .map_err(|e| format!("cannot read {}: {e}", f.display()))?;
-            let fit = gait::trial::load_trial(&text, &gait::GaitTrajectory::winter())
+            let mut fit = gait::trial::load_trial(&text, &gait::GaitTrajectory::winter())
                 .map_err(|e| format!("{}: {e}", f.display()))?;
+            for w in &fit.warnings {
+                eprintln!("kafo: warning: trial {}: {w}", f.display());
+            }
             println!("{}", fit.report());
+            // The command line's body replaces the trial's settings.
+            let body = &mut fit.trajectory.body;
+            if a.height.is_some() {
+                body.height = a.height;
+            }
+            let slots = segment_slots(&a.segments);
+            let names = [
+                "thigh_length",
+                "leg_length",
+                "hat_length",
+                "heel_length",
+                "toe_length",
+                "ankle_height",
+            ];
+            for (name, v) in names.iter().zip(slots) {
+                if let (Some(v), Some(slot)) = (v, body.slot(name)) {
+                    *slot = Some(v);
+                }
+            }
+            let mass = a
+                .body_mass
+                .or(body.body_mass)
+                .unwrap_or(mechanics::DEFAULT_BODY_MASS);
+            mechanics::BodyParameters::new(mass).validate()?;
             let frames = fit.stride_samples + 1;
             (
                 mechanics::inverse_dynamics::inverse_dynamics_csv_for(
@@ -633,9 +765,14 @@ fn inverse_dynamics(a: &InverseDynamicsArgs) -> Result<(), String> {
                     frames,
                 ),
                 frames,
+                mass,
             )
         }
-        None => (mechanics::inverse_dynamics_csv(mass), 70),
+        None => {
+            let mass = a.body_mass.unwrap_or(mechanics::DEFAULT_BODY_MASS);
+            mechanics::BodyParameters::new(mass).validate()?;
+            (mechanics::inverse_dynamics_csv(mass), 70, mass)
+        }
     };
     std::fs::write(&a.out, csv).map_err(|e| format!("cannot write {}: {e}", a.out.display()))?;
     println!(

@@ -291,3 +291,112 @@ fn export_trial_round_trips_through_inverse_dynamics() {
         stderr(&o)
     );
 }
+
+/// Winter's stride (`kafo export-trial`) with the knee negated, as a knee in OpenSim's sign
+/// would come.
+fn negated_knee_trial(dir: &std::path::Path) -> PathBuf {
+    let plain = dir.join("winter.csv");
+    let o = kafo(&["export-trial", "--out", plain.to_str().expect("utf-8")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&plain).expect("trial");
+    let negated: Vec<String> = text
+        .lines()
+        .map(|l| {
+            if l.starts_with('#') || l.starts_with("time") {
+                return l.to_string();
+            }
+            let mut f: Vec<String> = l.split(',').map(str::to_string).collect();
+            let knee: f64 = f[2].parse().expect("knee");
+            f[2] = format!("{}", -knee);
+            f.join(",")
+        })
+        .collect();
+    let path = dir.join("negated.csv");
+    std::fs::write(&path, negated.join("\n")).expect("write");
+    path
+}
+
+/// A trial's plausibility warning reaches stderr and the command still succeeds: the
+/// inverse dynamics of a negated knee, and `kafo build --trial` packing it. Winter's own
+/// stride prints no warning.
+#[test]
+fn trial_warnings_go_to_stderr_with_exit_0() {
+    let dir = scratch("warn");
+    let trial = negated_knee_trial(&dir);
+    let out = dir.join("id.csv");
+    let o = kafo(&[
+        "inverse-dynamics",
+        "--trial",
+        trial.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("kafo: warning: trial ")
+            && e.contains("lines 4-203, column 3 (knee): the knee is below -5 deg")
+            && e.contains("looks like a negated knee"),
+        "{e}"
+    );
+    assert!(!stdout(&o).contains("warning"), "{}", stdout(&o));
+    let o = kafo(&[
+        "inverse-dynamics",
+        "--trial",
+        dir.join("winter.csv").to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+
+    let library = std::path::Path::new(env!("CARGO_BIN_EXE_kafo"))
+        .parent()
+        .expect("target/release")
+        .join("libkafo_fmu.so");
+    let fmus = dir.join("fmus");
+    let o = kafo(&[
+        "build",
+        "--trial",
+        trial.to_str().expect("utf-8"),
+        "--library",
+        library.to_str().expect("utf-8"),
+        "--out-dir",
+        fmus.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("kafo build: warning: trial ")
+            && stderr(&o).contains("looks like a negated knee"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(fmus.join("KafoOrthosis.fmu").is_file());
+}
+
+/// A unit mistake is an error naming the column, the line and the unit to write (exit 1).
+#[test]
+fn unit_mistakes_name_the_unit_to_write() {
+    let dir = scratch("units");
+    let plain = dir.join("winter.csv");
+    let o = kafo(&["export-trial", "--out", plain.to_str().expect("utf-8")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&plain).expect("trial");
+    let bad = dir.join("rad.csv");
+    std::fs::write(&bad, text.replace("knee [deg]", "knee [rad]")).expect("write");
+    let out = dir.join("id.csv");
+    let o = kafo(&[
+        "inverse-dynamics",
+        "--trial",
+        bad.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(
+        e.contains(", column 3 (knee): knee [rad] is ")
+            && e.contains("the values look like degrees: write 'knee [deg]'"),
+        "{e}"
+    );
+}

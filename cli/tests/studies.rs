@@ -346,3 +346,155 @@ fn cli_rejects_bad_arguments() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("/no/such.fmu"));
 }
+
+/// Winter's stride as a trial 10 % slower (times × 1.1) recorded on a 65 kg body, so that
+/// its cycle and body differ from the defaults: (path, stride duration).
+fn slower_trial(name: &str) -> (std::path::PathBuf, f64) {
+    use kafo_fmu::model::gait::{trial::export_csv, GaitTrajectory};
+    let w = GaitTrajectory::winter();
+    let text = export_csv(&w, 200, None, "Winter, 10 % slower").expect("export");
+    let mut out = String::from("# body_mass = 65\n");
+    for l in text.lines() {
+        if l.starts_with('#') || l.starts_with("time") {
+            if let Some(v) = l.strip_prefix("# heel_contact = ") {
+                let t: f64 = v.parse().expect("heel contact");
+                out.push_str(&format!("# heel_contact = {}\n", 1.1 * t));
+                continue;
+            }
+            out.push_str(l);
+        } else {
+            let (t, rest) = l.split_once(',').expect("row");
+            let t: f64 = t.parse().expect("time");
+            out.push_str(&format!("{},{rest}", 1.1 * t));
+        }
+        out.push('\n');
+    }
+    let path = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("{name}-{}.csv", std::process::id()));
+    std::fs::write(&path, out).expect("write trial");
+    (path, 1.1 * w.stride_duration)
+}
+
+/// `kafo tune --trial F` tunes on the trial's own cycle (its stride duration) and body mass,
+/// and its "at the tuned gains" summary is a simulation of the trial at those gains: equal
+/// to a direct recording on the trial, and different from Winter's stride at the same gains
+/// (the summary used to be Winter's whatever the trial).
+#[test]
+fn tune_on_a_trial_uses_its_duration_body_and_reference_in_the_summary() {
+    let (trial, stride) = slower_trial("tune-trial");
+    let t = json(&kafo(&[
+        "tune",
+        "--beta",
+        "0.5",
+        "--grid",
+        "2",
+        "--trial",
+        trial.to_str().expect("utf-8"),
+        "--json",
+    ]));
+    let duration = t["duration"].as_f64().expect("duration");
+    assert!((duration - stride).abs() < 1e-9, "{t}");
+    assert_eq!(t["body_mass"], 65.0, "{t}");
+    let (kp, ki) = (t["kp"].as_f64().unwrap(), t["ki"].as_f64().unwrap());
+    let fmu = fmu();
+    let patient = StudyPatient {
+        body_mass: 65.0,
+        ..StudyPatient::ais_c(0.5)
+    };
+    let path = std::path::absolute(&trial).expect("absolute");
+    let on_trial = study::report::record_cycle_on(
+        &fmu,
+        &patient,
+        kp,
+        ki,
+        duration,
+        true,
+        Some(path.to_str().expect("utf-8")),
+    )
+    .and_then(|c| study::report::summarize(&c, kp, ki))
+    .expect("trial cycle");
+    let winter = study::report::record_cycle_from(&fmu, &patient, kp, ki, duration, true)
+        .and_then(|c| study::report::summarize(&c, kp, ki))
+        .expect("Winter cycle");
+    let printed = |k: &str| t[k].as_f64().expect(k);
+    println!(
+        "summary: peak muscle power {} W, orthosis knee torque {} N·m; trial {} / {}; Winter {} / {}",
+        printed("peak_muscle_power"),
+        printed("peak_orthosis_knee_torque"),
+        on_trial.peak_muscle_power,
+        on_trial.peak_orthosis_knee_torque,
+        winter.peak_muscle_power,
+        winter.peak_orthosis_knee_torque
+    );
+    assert_eq!(printed("peak_muscle_power"), on_trial.peak_muscle_power);
+    assert_eq!(
+        printed("peak_orthosis_knee_torque"),
+        on_trial.peak_orthosis_knee_torque
+    );
+    assert_eq!(
+        printed("orthosis_knee_impulse"),
+        on_trial.orthosis_knee_impulse
+    );
+    assert_eq!(printed("muscle_knee_impulse"), on_trial.muscle_knee_impulse);
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(
+        rel(
+            winter.peak_orthosis_knee_torque,
+            on_trial.peak_orthosis_knee_torque
+        ) > 1e-3
+            || rel(winter.peak_muscle_power, on_trial.peak_muscle_power) > 1e-3,
+        "the trial's summary equals Winter's: {on_trial:?}"
+    );
+    // --duration and --body-mass win over the trial's.
+    let t = json(&kafo(&[
+        "final-time",
+        "--kp",
+        "15",
+        "--ki",
+        "20",
+        "--body-mass",
+        "70",
+        "--trial",
+        trial.to_str().expect("utf-8"),
+        "--json",
+    ]));
+    assert_eq!(t["body_mass"], 70.0, "{t}");
+}
+
+/// `--height` and `--segment` become patient.height and patient.<name>_length. An FMU
+/// without these parameters (before the patient geometry of issue 20 part 1) refuses them
+/// by name; one with them simulates a different cycle for a taller body.
+#[test]
+fn height_and_segments_reach_the_fmu_parameters() {
+    let fmu = fmu();
+    let tall = StudyPatient {
+        height: Some(1.9),
+        segments: [Some(0.46), None, None, None, None, None],
+        ..StudyPatient::ais_c(0.5)
+    };
+    let has = fmu.model_description().require("patient.height").is_ok()
+        && fmu
+            .model_description()
+            .require("patient.thigh_length")
+            .is_ok();
+    let runner = CycleRunner::new(&fmu, &tall, true);
+    if !has {
+        let e = runner
+            .err()
+            .expect("refused without patient.height")
+            .to_string();
+        assert!(e.contains("patient.height"), "{e}");
+        eprintln!("this FMU has no patient.height: the parameters are refused by name");
+        return;
+    }
+    let tall_cost = runner
+        .unwrap()
+        .run(15.0, 20.0, NOMINAL_DURATION)
+        .unwrap()
+        .cost;
+    let base = cost(&fmu, &StudyPatient::ais_c(0.5), 15.0, 20.0);
+    assert!(
+        (tall_cost - base).abs() > 1e-6 * base.abs(),
+        "{tall_cost} vs {base}"
+    );
+}

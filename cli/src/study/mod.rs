@@ -25,7 +25,10 @@ use kafo_fmu::model::patient::Patient;
 use kafo_master::{Fmu, MasterError};
 
 pub use final_time::{final_time, final_time_with_cache, FinalTimeOptions, FinalTimeResult};
-pub use patient_file::{load_patient_file, parse_patient_json};
+pub use patient_file::{
+    load_patient_file, load_patient_file_with_mass, parse_patient_json,
+    parse_patient_json_with_mass,
+};
 pub use tune::{tune, tune_with_cache, TuneOptions, TuneResult};
 
 /// The nominal cycle duration: Winter's stride, toe-off to toe-off [s].
@@ -78,6 +81,106 @@ pub struct StudyPatient {
     pub body_mass: f64,
     /// T*_o at hip, knee, ankle [N·m].
     pub orthosis_max_torque: [f64; 3],
+    /// Body height [m] (`patient.height`); `None`: the FMU's default (the trial's, else
+    /// Winter's subject), and the parameter is not set.
+    pub height: Option<f64>,
+    /// Segment lengths [m] in [`SEGMENTS`] order (`patient.<name>_length`,
+    /// `patient.ankle_height`); `None`: not set (from the trial, else scaled with height).
+    pub segments: [Option<f64>; 6],
+}
+
+/// The segments a study may set: (name in `--segment NAME=M` and the patient JSON's
+/// "segments", FMU parameter).
+pub const SEGMENTS: [(&str, &str); 6] = [
+    ("thigh", "patient.thigh_length"),
+    ("leg", "patient.leg_length"),
+    ("hat", "patient.hat_length"),
+    ("heel", "patient.heel_length"),
+    ("toe", "patient.toe_length"),
+    ("ankle_height", "patient.ankle_height"),
+];
+
+/// A `--segment NAME=M` value: the index in [`SEGMENTS`] and the length (finite, > 0 m).
+pub fn parse_segment(s: &str) -> Result<(usize, f64), String> {
+    let names: Vec<&str> = SEGMENTS.iter().map(|(n, _)| *n).collect();
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("needs NAME=M (NAME one of {}), got '{s}'", names.join(", ")))?;
+    let name = name.trim();
+    let k = names
+        .iter()
+        .position(|n| *n == name)
+        .ok_or_else(|| format!("unknown segment '{name}' (known: {})", names.join(", ")))?;
+    let v: f64 = value
+        .trim()
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite() && *v > 0.0)
+        .ok_or_else(|| {
+            format!(
+                "segment {name}: needs a length > 0 in m, got '{}'",
+                value.trim()
+            )
+        })?;
+    Ok((k, v))
+}
+
+/// The body a study's command line gives (`--body-mass`, `--height`, `--segment`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyOptions {
+    pub body_mass: Option<f64>,
+    pub height: Option<f64>,
+    pub segments: [Option<f64>; 6],
+}
+
+/// Where the study's body mass came from, for the printout.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MassSource {
+    CommandLine,
+    PatientFile,
+    Trial,
+    Default,
+}
+
+impl MassSource {
+    pub fn label(self) -> &'static str {
+        match self {
+            MassSource::CommandLine => "--body-mass",
+            MassSource::PatientFile => "the patient file",
+            MassSource::Trial => "the trial's body_mass",
+            MassSource::Default => "default",
+        }
+    }
+}
+
+/// The study's body: the command line's values over the patient's (from its file); the
+/// mass, when neither gives it (`file_mass` is the file's `body_mass` if it has one), is the
+/// trial's `body_mass` setting, else the default 57.75 kg. The trial's height and segment
+/// lengths are not copied: the FMU reads them from the trial itself (`patient.height` and
+/// the segment parameters stay unset unless the command line or the file gives them).
+pub fn apply_body(
+    patient: &mut StudyPatient,
+    options: &BodyOptions,
+    file_mass: Option<f64>,
+    trial: Option<&kafo_fmu::model::gait::TrialBody>,
+) -> MassSource {
+    let trial_mass = trial.and_then(|t| t.body_mass);
+    let (mass, source) = match (options.body_mass, file_mass, trial_mass) {
+        (Some(m), _, _) => (m, MassSource::CommandLine),
+        (None, Some(m), _) => (m, MassSource::PatientFile),
+        (None, None, Some(m)) => (m, MassSource::Trial),
+        (None, None, None) => (DEFAULT_BODY_MASS, MassSource::Default),
+    };
+    patient.body_mass = mass;
+    if options.height.is_some() {
+        patient.height = options.height;
+    }
+    for (slot, v) in patient.segments.iter_mut().zip(options.segments) {
+        if v.is_some() {
+            *slot = v;
+        }
+    }
+    source
 }
 
 impl StudyPatient {
@@ -89,6 +192,8 @@ impl StudyPatient {
             weakness: AIS_C_WEAKNESS,
             body_mass: DEFAULT_BODY_MASS,
             orthosis_max_torque: DEFAULT_MAX_TORQUE,
+            height: None,
+            segments: [None; 6],
         }
     }
 
@@ -100,6 +205,8 @@ impl StudyPatient {
             weakness: p.weakness,
             body_mass: p.body_mass,
             orthosis_max_torque: DEFAULT_MAX_TORQUE,
+            height: None,
+            segments: [None; 6],
         }
     }
 
@@ -119,6 +226,15 @@ impl StudyPatient {
                 self.body_mass
             ));
         }
+        let lengths = std::iter::once(("height", self.height))
+            .chain(SEGMENTS.iter().map(|(n, _)| *n).zip(self.segments));
+        for (name, v) in lengths {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(format!("{name} must be a length > 0 m, got {v}"));
+                }
+            }
+        }
         for (j, t) in self.orthosis_max_torque.iter().enumerate() {
             if !(t.is_finite() && *t >= 0.0) {
                 return Err(format!(
@@ -130,7 +246,8 @@ impl StudyPatient {
         Ok(())
     }
 
-    /// The FMU parameter assignments of the patient (β, mass, weakness, T*_o).
+    /// The FMU parameter assignments of the patient (β, mass, weakness, T*_o, and height and
+    /// segment lengths where given).
     pub fn fmu_parameters(&self) -> Vec<(String, f64)> {
         let mut p = vec![
             ("cost.beta".to_string(), self.beta),
@@ -141,6 +258,15 @@ impl StudyPatient {
         }
         for (j, t) in self.orthosis_max_torque.iter().enumerate() {
             p.push((format!("orthosis.max_torque[{}]", j + 1), *t));
+        }
+        // The body's lengths only when given (an FMU without them keeps working otherwise).
+        if let Some(h) = self.height {
+            p.push(("patient.height".to_string(), h));
+        }
+        for ((_, name), v) in SEGMENTS.iter().zip(self.segments) {
+            if let Some(v) = v {
+                p.push((name.to_string(), v));
+            }
         }
         p
     }
@@ -269,6 +395,8 @@ struct TrajectoryKey {
     weakness: [u64; 8],
     body_mass: u64,
     orthosis_max_torque: [u64; 3],
+    height: Option<u64>,
+    segments: [Option<u64>; 6],
     periodic_start: bool,
     human: bool,
     voltage_limit: Option<u64>,
@@ -489,6 +617,8 @@ impl<'a> CycleRunner<'a> {
             weakness: p.weakness.map(f64::to_bits),
             body_mass: p.body_mass.to_bits(),
             orthosis_max_torque: p.orthosis_max_torque.map(f64::to_bits),
+            height: p.height.map(f64::to_bits),
+            segments: p.segments.map(|v| v.map(f64::to_bits)),
             periodic_start: self.periodic_start,
             human: self.human,
             voltage_limit: self.model.voltage_limit.map(f64::to_bits),
@@ -636,17 +766,104 @@ impl<'a> CycleRunner<'a> {
 /// returns its absolute path (the FMU resolves relative names against its resources, not
 /// the working directory) and the FNV-1a of its text.
 pub fn check_trial(file: &std::path::Path) -> Result<(String, u64), String> {
+    let t = load_trial_file(file)?;
+    Ok((t.path, t.fnv))
+}
+
+/// A trial file read and fitted as the FMU will.
+#[derive(Clone, Debug)]
+pub struct LoadedTrial {
+    /// The absolute path (UTF-8), as `gait.trial_file` gets it.
+    pub path: String,
+    /// FNV-1a of the text.
+    pub fnv: u64,
+    pub fit: kafo_fmu::model::gait::trial::TrialFit,
+}
+
+impl LoadedTrial {
+    /// The plausibility warnings, one line each, as the CLI prints them on stderr:
+    /// `warning: trial FILE: line …`.
+    pub fn warning_lines(&self) -> Vec<String> {
+        self.fit
+            .warnings
+            .iter()
+            .map(|w| format!("warning: trial {}: {w}", self.path))
+            .collect()
+    }
+}
+
+/// Reads and fits a gait trial as the FMU will (errors name the file, line and column),
+/// with its plausibility warnings.
+pub fn load_trial_file(file: &std::path::Path) -> Result<LoadedTrial, String> {
     let abs = std::path::absolute(file).map_err(|e| format!("trial {}: {e}", file.display()))?;
     let text = std::fs::read_to_string(&abs)
         .map_err(|e| format!("cannot read trial {}: {e}", abs.display()))?;
-    kafo_fmu::model::gait::trial::load_trial(
+    let fit = kafo_fmu::model::gait::trial::load_trial(
         &text,
         &kafo_fmu::model::gait::GaitTrajectory::winter(),
     )
     .map_err(|e| format!("trial {}: {e}", abs.display()))?;
-    let name = abs
+    let path = abs
         .to_str()
         .ok_or_else(|| format!("trial path {} is not UTF-8", abs.display()))?
         .to_string();
-    Ok((name, kafo_fmu::model::gait::fit::fnv1a64(text.as_bytes())))
+    Ok(LoadedTrial {
+        path,
+        fnv: kafo_fmu::model::gait::fit::fnv1a64(text.as_bytes()),
+        fit,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_options_parse_and_name_the_mistake() {
+        assert_eq!(parse_segment("thigh=0.43"), Ok((0, 0.43)));
+        assert_eq!(parse_segment("ankle_height = 0.07"), Ok((5, 0.07)));
+        for (bad, says) in [
+            (
+                "shank=0.4",
+                "unknown segment 'shank' (known: thigh, leg, hat, heel, toe, ankle_height)",
+            ),
+            ("leg", "needs NAME=M"),
+            ("leg=-1", "needs a length > 0 in m, got '-1'"),
+            ("leg=x", "got 'x'"),
+        ] {
+            let e = parse_segment(bad).unwrap_err();
+            assert!(e.contains(says), "{bad}: {e}");
+        }
+    }
+
+    /// Command line over file over trial over default, for the mass; height and segments
+    /// only from the command line or the file (the FMU reads the trial's itself).
+    #[test]
+    fn body_precedence() {
+        let trial = kafo_fmu::model::gait::TrialBody {
+            body_mass: Some(72.6),
+            height: Some(1.8),
+            ..Default::default()
+        };
+        let mut p = StudyPatient::ais_c(0.5);
+        let src = apply_body(&mut p, &BodyOptions::default(), None, Some(&trial));
+        assert_eq!(
+            (p.body_mass, src, p.height),
+            (72.6, MassSource::Trial, None)
+        );
+        let src = apply_body(&mut p, &BodyOptions::default(), Some(70.0), Some(&trial));
+        assert_eq!((p.body_mass, src), (70.0, MassSource::PatientFile));
+        let opts = BodyOptions {
+            body_mass: Some(80.0),
+            height: Some(1.7),
+            segments: [None, Some(0.45), None, None, None, None],
+        };
+        let src = apply_body(&mut p, &opts, Some(70.0), Some(&trial));
+        assert_eq!((p.body_mass, src), (80.0, MassSource::CommandLine));
+        assert_eq!((p.height, p.segments[1]), (Some(1.7), Some(0.45)));
+        let mut q = StudyPatient::ais_c(0.5);
+        let src = apply_body(&mut q, &BodyOptions::default(), None, None);
+        assert_eq!((q.body_mass, src), (DEFAULT_BODY_MASS, MassSource::Default));
+        assert_eq!(q, StudyPatient::ais_c(0.5));
+    }
 }

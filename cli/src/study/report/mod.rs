@@ -146,6 +146,20 @@ pub fn record_cycle_from(
     duration: f64,
     periodic_start: bool,
 ) -> StudyResult<SimulationResult> {
+    record_cycle_on(fmu, patient, kp, ki, duration, periodic_start, None)
+}
+
+/// [`record_cycle_from`] on a gait trial: `trial` is passed as `gait.trial_file` (an
+/// absolute path, e.g. [`super::LoadedTrial::path`]); `None` is Winter's stride.
+pub fn record_cycle_on(
+    fmu: &Fmu,
+    patient: &StudyPatient,
+    kp: f64,
+    ki: f64,
+    duration: f64,
+    periodic_start: bool,
+    trial: Option<&str>,
+) -> StudyResult<SimulationResult> {
     patient.validate().map_err(StudyError::Invalid)?;
     if !(duration.is_finite() && duration > 0.0) {
         return Err(StudyError::Invalid(format!(
@@ -165,6 +179,9 @@ pub fn record_cycle_from(
         "controller.periodic_start".into(),
         Value::Boolean(periodic_start),
     ));
+    if let Some(t) = trial {
+        parameters.push(("gait.trial_file".into(), Value::String(t.to_string())));
+    }
     let opts = SimulationOptions {
         start_time: 0.0,
         stop_time: duration,
