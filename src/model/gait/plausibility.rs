@@ -149,10 +149,15 @@ pub fn check_stance_start(
     if mean <= STANCE_START_FORCE {
         return None;
     }
-    // Where the foot first unloads: a likely toe-off to start from.
-    let unload = grf_y
+    // Where the loaded foot first unloads: a likely toe-off to start from.
+    let loaded = grf_y
+        .iter()
+        .position(|&f| f > STANCE_START_FORCE)
+        .unwrap_or(0);
+    let unload = grf_y[loaded..]
         .iter()
         .position(|&f| f < STANCE_START_FORCE)
+        .map(|k| k + loaded)
         .map(|k| {
             format!(
                 "; grf_y first falls below {STANCE_START_FORCE} N at t = {} s (line {}), \
@@ -308,13 +313,14 @@ pub fn unit_mistake(name: &str, check: UnitCheck, values: &[f64]) -> Option<(usi
             None
         }
         UnitCheck::HipHeightMetres => {
-            let (k, m) = argmax(&|v| v);
-            (m > MM_AS_M_HIP_Y).then(|| {
+            // The first row above 5 m.
+            values.iter().position(|&v| v > MM_AS_M_HIP_Y).map(|k| {
                 (
                     k,
                     format!(
-                        "{name} [m] is {m} here, a hip more than {MM_AS_M_HIP_Y} m above the floor: \
-                         the values look like millimetres: write '{name} [mm]'"
+                        "{name} [m] is {} here, a hip more than {MM_AS_M_HIP_Y} m above the floor: \
+                         the values look like millimetres: write '{name} [mm]'",
+                        values[k]
                     ),
                 )
             })
