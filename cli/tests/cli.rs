@@ -176,7 +176,7 @@ fn version_prints_the_package_version() {
 
 #[test]
 fn usage_errors_exit_non_zero_and_name_the_problem() {
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 11] = [
         (&["tune", "--no-such-option"], "'--no-such-option'"),
         (&["build", "--bogus", "x"], "'--bogus'"),
         (&["inverse-dynamics", "--out"], "--out"),
@@ -213,6 +213,22 @@ fn usage_errors_exit_non_zero_and_name_the_problem() {
             "--periodic-start",
         ),
         (&["final-time", "--kp", "1", "--ki", "-inf"], "--ki"),
+        (
+            &["tune", "--beta", "0.5", "--segment", "shank=0.4"],
+            "unknown segment 'shank' (known: thigh, leg, hat, heel, toe, ankle_height)",
+        ),
+        (
+            &["final-time", "--kp", "1", "--ki", "1", "--segment", "leg=0"],
+            "segment leg: needs a length > 0 in m, got '0'",
+        ),
+        (
+            &["tune", "--beta", "0.5", "--duration", "nan"],
+            "--duration",
+        ),
+        (
+            &["inverse-dynamics", "--height", "1.8", "--out", "x.csv"],
+            "--trial",
+        ),
     ];
     for (args, needle) in cases {
         let o = kafo(args);

@@ -445,7 +445,25 @@ fn tune_on_a_trial_uses_its_duration_body_and_reference_in_the_summary() {
             || rel(winter.peak_muscle_power, on_trial.peak_muscle_power) > 1e-3,
         "the trial's summary equals Winter's: {on_trial:?}"
     );
-    // --duration and --body-mass win over the trial's.
+    // The text says where the cycle and the mass came from; --duration and --body-mass
+    // win over the trial's.
+    let o = kafo(&[
+        "tune",
+        "--beta",
+        "0.5",
+        "--grid",
+        "2",
+        "--trial",
+        trial.to_str().expect("utf-8"),
+        "--duration",
+        "0.9",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        text.contains("65 kg (the trial's body_mass)), one cycle of 0.9 s (--duration)"),
+        "{text}"
+    );
     let t = json(&kafo(&[
         "final-time",
         "--kp",

@@ -162,7 +162,8 @@ mod tests {
         // Without them, no such parameter is set.
         let plain = parse_patient_json(OK, Some(0.5)).unwrap().fmu_parameters();
         assert!(plain.iter().all(|(k, _)| k == "patient.body_mass"
-            || !(k.starts_with("patient.") && !k.starts_with("patient.weakness"))));
+            || !k.starts_with("patient.")
+            || k.starts_with("patient.weakness")));
     }
 
     #[test]

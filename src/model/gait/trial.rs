@@ -43,6 +43,13 @@
 //! reproduce is an error. The hip x is
 //! detrended by the endpoint difference x(toe_off + T) − x(toe_off) (linear interpolation),
 //! as for Winter's stride.
+//!
+//! **Plausibility** ([`super::plausibility`]): before the fit, values that look like the
+//! wrong unit (degrees in a `[rad]` column, millimetres in an `[m]` one) are an error naming
+//! the unit to write; after it, [`TrialFit::warnings`] holds what the trial's data make
+//! doubtful (a negated knee, a stride starting in stance, a hip height the leg geometry
+//! cannot reach). Line numbers count LF, CRLF and CR line endings alike, after an optional
+//! UTF-8 byte-order mark.
 
 use std::f64::consts::PI;
 use std::fmt;
@@ -1307,8 +1314,7 @@ mod plausibility_tests {
         let e = parse_trial("time [s],hip [deg],knee [grad],ankle [deg]\r\n").expect_err("unit");
         assert_eq!(e.line, Some(1));
         let e = parse_trial(
-            &"# a\r\n# b\r\ntime [s],hip [deg],knee [deg],ankle [deg]\r\n0,1,2,3\r\n0.1,1,2\r\n"
-                .to_string(),
+            "# a\r\n# b\r\ntime [s],hip [deg],knee [deg],ankle [deg]\r\n0,1,2,3\r\n0.1,1,2\r\n",
         )
         .expect_err("fields");
         assert_eq!(e.line, Some(5), "{e}");
