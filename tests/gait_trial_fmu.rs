@@ -336,10 +336,12 @@ fn serialized_state_carries_the_trial() {
 /// A knee in OpenSim's sign (Winter's stride with the knee negated) is used as given, and
 /// fmi2ExitInitializationMode says why it looks wrong: one record under logStatusWarning
 /// (status fmi2Warning, logged without debug logging switched on), while the call returns
-/// fmi2OK. Winter's own stride logs no such warning.
+/// fmi2OK; the same in PatientGait. Winter's own stride logs no such warning.
 #[test]
 fn a_negated_knee_is_warned_under_log_status_warning_and_initialization_returns_ok() {
-    let fmu = Fmu::open(common::kafo_fmu()).expect("open");
+    let kafo = Fmu::open(common::kafo_fmu()).expect("open");
+    let patient_gait =
+        Fmu::open(common::fmu_dir().join("PatientGait.fmu")).expect("open PatientGait");
     let negated: String = winter_csv()
         .lines()
         .map(|l| {
@@ -353,12 +355,13 @@ fn a_negated_knee_is_warned_under_log_status_warning_and_initialization_returns_
         })
         .collect::<Vec<_>>()
         .join("\n");
-    for (name, text, warned) in [
-        ("negated.csv", negated, true),
-        ("plain.csv", winter_csv(), false),
+    for (fmu, name, text, warned) in [
+        (&kafo, "negated.csv", negated.clone(), true),
+        (&kafo, "plain.csv", winter_csv(), false),
+        (&patient_gait, "negated.csv", negated, true),
     ] {
         let path = write(name, &text);
-        let mut i = start(&fmu, Some(path.to_str().expect("UTF-8")));
+        let mut i = start(fmu, Some(path.to_str().expect("UTF-8")));
         let status = i.exit_initialization_mode().expect("initialized");
         assert_eq!(status, kafo_master::Status::Ok, "{name}");
         let warnings: Vec<_> = i
