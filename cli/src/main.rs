@@ -57,7 +57,8 @@ enum Command {
     /// hip_torque,knee_torque,ankle_torque; SI units; default M: 57.75 kg.
     #[command(args_override_self = true, allow_negative_numbers = true)]
     InverseDynamics(InverseDynamicsArgs),
-    /// PI gains (k_p, k_i) minimizing J over one nominal cycle (0.987 s).
+    /// PI gains (k_p, k_i) minimizing J over one cycle (0.987 s; with --trial its stride
+    /// duration, or --duration).
     ///
     /// N×N grid over k_p ∈ [0.1, 100], k_i ∈ [0, 100] (default N 13), then Nelder–Mead;
     /// FILE: patient JSON (default: AIS C patient); --beta overrides the file's beta
