@@ -201,6 +201,7 @@ fn composed_system() -> System {
         name: name.into(),
         source: format!("{model}.fmu"),
         connectors: connectors(&open(model)),
+        parameter_bindings: vec![],
     };
     let connection = |a: &str, con: &str, b: &str| Connection {
         start_element: a.into(),

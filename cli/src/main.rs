@@ -119,8 +119,12 @@ struct SimulateArgs {
     /// An SSP package to run instead (its components through the system master).
     #[arg(long, value_name = "FILE.ssp")]
     ssp: Option<PathBuf>,
-    /// With --ssp: the parameter set (low, fair, high).
+    /// With --ssp: the system description to run — a patient (low, fair, high), a root
+    /// .ssd file of the archive, or its name [default: SystemStructure.ssd, the fair patient].
     #[arg(long, value_name = "NAME", requires = "ssp")]
+    variant: Option<String>,
+    /// Removed: each patient is a variant of the system now (use --variant NAME).
+    #[arg(long, value_name = "NAME", hide = true)]
     parameter_set: Option<String>,
     /// With --ssp: gauss-seidel (default), jacobi, or fmpy (fmpy's simulate_ssp exactly).
     #[arg(long, value_name = "ALGORITHM", requires = "ssp")]
@@ -346,7 +350,7 @@ fn build(a: &BuildArgs) -> Result<Vec<PathBuf>, String> {
             write_fmu(&contents, &a.out_dir)
         })
         .collect::<Result<Vec<_>, _>>()?;
-    paths.push(kafo::ssp::write_kafo_system(&a.out_dir)?);
+    paths.extend(kafo::ssp::write_kafo_system(&a.out_dir)?);
     Ok(paths)
 }
 
@@ -388,10 +392,15 @@ fn write_model_descriptions(a: &ModelDescriptionArgs) -> Result<(), String> {
 }
 
 fn simulate(a: &SimulateArgs) -> Result<(), String> {
+    if let Some(set) = &a.parameter_set {
+        return Err(format!(
+            "--parameter-set was removed: each patient is a system description of its own now; use --ssp FILE --variant {set}"
+        ));
+    }
     if let Some(ssp) = &a.ssp {
         return kafo::ssp::simulate_command(&kafo::ssp::SspRun {
             path: ssp,
-            parameter_set: a.parameter_set.as_deref(),
+            variant: a.variant.as_deref(),
             algorithm: a.algorithm.as_deref(),
             start_time: a.start_time,
             stop_time: a.stop_time,

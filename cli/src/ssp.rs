@@ -1,6 +1,10 @@
 //! The SSP package of the composed orthosis loop (SPEC §10), `fmu-out/KafoSystem.ssp`, and
 //! `kafo simulate --ssp`: the system of KneeController, KneeMotor and PatientGait, one
-//! parameter set per paper patient, run by the Rust system master
+//! system description per paper patient (SystemStructure.ssd: the default patient, fair;
+//! `KafoSystem-low.ssd`, `KafoSystem-high.ssd`: variants at the archive root, SSP 1.0
+//! §"SSP archive"), each binding exactly one parameter set; and, for masters that read only
+//! SystemStructure.ssd (fmpy's `simulate_ssp`), one package per other patient
+//! (`KafoSystem-low.ssp`, `KafoSystem-high.ssp`). Run by the Rust system master
 //! ([`kafo_master::system`]).
 
 use std::path::{Path, PathBuf};
@@ -20,8 +24,9 @@ use kafo_master::ssp::{
 use kafo_master::system::{Algorithm, SspPackage, SystemOptions};
 
 pub const SYSTEM_NAME: &str = "KafoSystem";
-/// The parameter set the Rust master applies when none is named.
-pub const DEFAULT_SET: &str = "fair";
+/// The default patient: the one SystemStructure.ssd binds (the Rust master's default
+/// before variants existed; the SSP text gives no reason to prefer another).
+pub const DEFAULT_PATIENT: &str = "fair";
 
 /// Components in stepping order (Gauss–Seidel: the patient from the knee at t_k, then the
 /// motor with the held voltage, then the controller with the new knee angle).
@@ -70,8 +75,47 @@ fn unit_of<M>(table: &VariableTable<M>, name: &str) -> Option<String> {
     }
 }
 
-/// The system structure (components, connectors, connections, units, experiment).
+/// The default system description (SystemStructure.ssd: the fair patient).
 pub fn system_structure() -> SystemStructure {
+    system_structure_of(default_patient())
+}
+
+fn default_patient() -> &'static Patient {
+    PRESETS
+        .iter()
+        .find(|p| p.name == DEFAULT_PATIENT)
+        .expect("the default patient is a preset")
+}
+
+/// The paper patients: the default first, then the variants.
+pub fn patients() -> Vec<&'static Patient> {
+    let mut v = vec![default_patient()];
+    v.extend(PRESETS.iter().filter(|p| p.name != DEFAULT_PATIENT));
+    v
+}
+
+/// The `name` of a patient's system description (unique among the archive's root SSDs,
+/// as SSP 1.0.1 requires): KafoSystem for the default, KafoSystem-<patient> otherwise.
+pub fn system_name(p: &Patient) -> String {
+    if p.name == DEFAULT_PATIENT {
+        SYSTEM_NAME.to_string()
+    } else {
+        format!("{SYSTEM_NAME}-{}", p.name)
+    }
+}
+
+/// The archive-root file of a patient's system description.
+pub fn ssd_file(p: &Patient) -> String {
+    if p.name == DEFAULT_PATIENT {
+        "SystemStructure.ssd".to_string()
+    } else {
+        format!("{}.ssd", system_name(p))
+    }
+}
+
+/// A patient's system description: the components, connectors, connections, units and
+/// experiment of every variant, and exactly one parameter binding, resources/<patient>.ssv.
+pub fn system_structure_of(p: &Patient) -> SystemStructure {
     let components: Vec<Component> = COMPONENTS
         .iter()
         .map(|(name, model)| {
@@ -96,6 +140,7 @@ pub fn system_structure() -> SystemStructure {
                 name: name.to_string(),
                 source: format!("resources/{model}.fmu"),
                 connectors,
+                parameter_bindings: vec![ssv_file(p, name)],
             }
         })
         .collect();
@@ -122,8 +167,8 @@ pub fn system_structure() -> SystemStructure {
         })
         .collect();
     SystemStructure {
-        name: SYSTEM_NAME.to_string(),
-        description: "Stance-control KAFO loop as three FMUs: PatientGait (gait reference, inverse dynamics, muscles, load sharing, MISE and J), KneeMotor (P(s) = K/(s(tau s+1))), KneeController (PI)".to_string(),
+        name: system_name(p),
+        description: format!("Stance-control KAFO loop as three FMUs, {} patient (beta = {}): PatientGait (gait reference, inverse dynamics, muscles, load sharing, MISE and J), KneeMotor (P(s) = K/(s(tau s+1))), KneeController (PI)", p.name, p.beta),
         components,
         connections: CONNECTIONS
             .iter()
@@ -143,23 +188,51 @@ pub fn system_structure() -> SystemStructure {
             step_size: 1e-3,
             tolerance: 1e-4,
         }),
-        parameter_bindings: parameter_set_order()
-            .iter()
-            .map(|p| format!("resources/{}.ssv", p.name))
-            .collect(),
+        // Bound per component (bare names): libcosim applies component bindings only.
+        parameter_bindings: vec![],
     }
 }
 
-/// The bound order: low, high, then fair, so that a tool applying every binding in order
-/// (SSP semantics) ends with the fair patient, the Rust master's default.
-fn parameter_set_order() -> Vec<&'static Patient> {
-    ["low", "high", "fair"]
-        .iter()
-        .filter_map(|n| PRESETS.iter().find(|p| p.name == *n))
-        .collect()
+/// The .ssv of one component for one patient: resources/<patient>/<Component>.ssv.
+pub fn ssv_file(p: &Patient, component: &str) -> String {
+    format!("resources/{}/{component}.ssv", p.name)
 }
 
-/// A paper patient: β, Table 1 gains, weakness, body mass, and the loop's periodic start.
+/// A patient's parameter set split by component, with bare variable names (what each
+/// component of the patient's system description binds).
+pub fn component_parameter_sets(p: &Patient) -> Result<Vec<(String, ParameterSet)>, String> {
+    let all = parameter_set(p)?;
+    Ok(COMPONENTS
+        .iter()
+        .map(|(c, _)| {
+            let prefix = format!("{c}.");
+            let parameters = all
+                .parameters
+                .iter()
+                .filter_map(|(n, v)| n.strip_prefix(&prefix).map(|n| (n.to_string(), v.clone())))
+                .collect();
+            (
+                c.to_string(),
+                ParameterSet {
+                    name: p.name.to_string(),
+                    description: all.description.clone(),
+                    parameters,
+                },
+            )
+        })
+        .collect())
+}
+
+/// The .ssv files of a patient: (package path, bytes).
+pub fn ssv_files(p: &Patient) -> Result<Vec<(String, Vec<u8>)>, String> {
+    Ok(component_parameter_sets(p)?
+        .iter()
+        .map(|(c, set)| (ssv_file(p, c), ssp::write_ssv(set).into_bytes()))
+        .collect())
+}
+
+/// A paper patient: β, Table 1 gains, weakness, body mass, and the loop's periodic start
+/// (names `<Component>.<variable>`; the package binds it split by component).
 pub fn parameter_set(p: &Patient) -> Result<ParameterSet, String> {
     let params = KafoParameters {
         kp: p.kp,
@@ -230,33 +303,48 @@ pub fn parameter_set(p: &Patient) -> Result<ParameterSet, String> {
     })
 }
 
-/// Writes `<fmu_dir>/KafoSystem.ssp` around the FMUs already built in `fmu_dir`.
-pub fn write_kafo_system(fmu_dir: &Path) -> Result<PathBuf, String> {
-    let mut files = Vec::new();
+/// Writes `<fmu_dir>/KafoSystem.ssp` (SystemStructure.ssd for the default patient, a
+/// variant .ssd per other patient, every patient's .ssv) and, for masters that read only
+/// SystemStructure.ssd, `<fmu_dir>/KafoSystem-<patient>.ssp` per other patient (its
+/// SystemStructure.ssd is that patient's). Returns the paths, KafoSystem.ssp first.
+pub fn write_kafo_system(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut fmus = Vec::new();
     for (_, model) in COMPONENTS {
         let path = fmu_dir.join(format!("{model}.fmu"));
         let bytes =
             std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        files.push((format!("resources/{model}.fmu"), bytes));
+        fmus.push((format!("resources/{model}.fmu"), bytes));
     }
-    for p in parameter_set_order() {
-        let set = parameter_set(p)?;
-        files.push((
-            format!("resources/{}.ssv", p.name),
-            ssp::write_ssv(&set).into_bytes(),
-        ));
+    let mut ssvs = Vec::new();
+    for p in patients() {
+        ssvs.push(ssv_files(p)?);
     }
+    let mut files = Vec::new();
+    for p in patients().into_iter().skip(1) {
+        files.push((ssd_file(p), ssp::write_ssd(&system_structure_of(p)).into_bytes()));
+    }
+    files.extend(fmus.iter().cloned());
+    files.extend(ssvs.iter().flatten().cloned());
     let out = fmu_dir.join(format!("{SYSTEM_NAME}.ssp"));
     ssp::write_ssp(&out, &system_structure(), &files).map_err(|e| e.to_string())?;
-    Ok(out)
+    let mut paths = vec![out];
+    for (p, ssv) in patients().into_iter().zip(&ssvs).skip(1) {
+        let mut files = fmus.clone();
+        files.extend(ssv.iter().cloned());
+        let out = fmu_dir.join(format!("{}.ssp", system_name(p)));
+        ssp::write_ssp(&out, &system_structure_of(p), &files).map_err(|e| e.to_string())?;
+        paths.push(out);
+    }
+    Ok(paths)
 }
 
-/// `kafo simulate --ssp FILE [--parameter-set NAME] --stop-time T --step H --out FILE.csv
-/// [--start-time T0] [--algorithm gauss-seidel|jacobi|fmpy]`.
-/// What `kafo simulate --ssp` was asked for (None: the package's defaults).
+/// What `kafo simulate --ssp FILE [--variant NAME] [--stop-time T] [--step H] --out
+/// FILE.csv [--start-time T0] [--algorithm gauss-seidel|jacobi|fmpy]` was asked for (None:
+/// the package's defaults).
 pub struct SspRun<'a> {
     pub path: &'a Path,
-    pub parameter_set: Option<&'a str>,
+    /// A patient (low, fair, high), a root .ssd file or its name; None: SystemStructure.ssd.
+    pub variant: Option<&'a str>,
     pub algorithm: Option<&'a str>,
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
@@ -268,7 +356,7 @@ pub struct SspRun<'a> {
 pub fn simulate_command(run: &SspRun) -> Result<(), String> {
     let path = run.path;
     let out = run.out.display();
-    let package = SspPackage::open(path).map_err(|e| e.to_string())?;
+    let package = SspPackage::open_variant(path, run.variant).map_err(|e| e.to_string())?;
     let experiment = package.structure.experiment;
     let start = run
         .start_time
@@ -283,8 +371,15 @@ pub fn simulate_command(run: &SspRun) -> Result<(), String> {
         .or(package.structure.fixed_step.map(|f| f.step_size))
         .ok_or("simulate needs --step H")?;
     let algorithm: Algorithm = run.algorithm.unwrap_or("gauss-seidel").parse()?;
-    let set = run.parameter_set.unwrap_or(DEFAULT_SET);
-    let parameters = package.parameters(set).map_err(|e| e.to_string())?;
+    let parameters = package.bound_parameters();
+    let mut sets: Vec<&str> = package
+        .parameter_sets
+        .iter()
+        .chain(package.component_parameter_sets.iter().map(|(_, p)| p))
+        .map(|p| p.name.as_str())
+        .collect();
+    sets.dedup();
+    let sets = sets.join(", ");
     let system = package.system().map_err(|e| e.to_string())?;
     let started = std::time::Instant::now();
     let r = system
@@ -299,9 +394,10 @@ pub fn simulate_command(run: &SspRun) -> Result<(), String> {
     let elapsed = started.elapsed().as_secs_f64();
     r.write_csv(run.out).map_err(|e| e.to_string())?;
     println!(
-        "{} rows of {} connectors written to {out} ({algorithm:?}, parameter set {set}, {elapsed:.3} s)",
+        "{} rows of {} connectors written to {out} ({algorithm:?}, {} with parameter set {sets}, {elapsed:.3} s)",
         r.time.len(),
-        r.names.len()
+        r.names.len(),
+        package.variant
     );
     Ok(())
 }

@@ -10,9 +10,9 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use kafo::ssp::{parameter_set, system_structure, write_kafo_system};
+use kafo::ssp::{ssv_files, system_structure, write_kafo_system};
 use kafo_fmu::model::patient::PRESETS;
-use kafo_master::ssp::{write_ssp, write_ssv};
+use kafo_master::ssp::write_ssp;
 
 fn scratch() -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("python-actuator");
@@ -65,7 +65,7 @@ fn pythonfmu_actuator_replaces_the_knee_motor() {
         dir.to_str().unwrap(),
     ]);
     let fmus = common::fmu_dir();
-    let reference_ssp = write_kafo_system(&fmus).unwrap();
+    let reference_ssp = write_kafo_system(&fmus).unwrap().remove(0);
 
     // The second package: KneeActuator.fmu in place of KneeMotor.fmu, same connectors.
     let mut s = system_structure();
@@ -87,10 +87,7 @@ fn pythonfmu_actuator_replaces_the_knee_motor() {
         ),
     ];
     for p in &PRESETS {
-        files.push((
-            format!("resources/{}.ssv", p.name),
-            write_ssv(&parameter_set(p).unwrap()).into_bytes(),
-        ));
+        files.extend(ssv_files(p).unwrap());
     }
     let ssp = dir.join("KafoSystemActuator.ssp");
     write_ssp(&ssp, &s, &files).unwrap();
@@ -115,7 +112,7 @@ fn pythonfmu_actuator_replaces_the_knee_motor() {
         let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
             .args(["simulate", "--ssp", package.to_str().unwrap()])
             .args([
-                "--parameter-set",
+                "--variant",
                 "fair",
                 "--stop-time",
                 "0.987",

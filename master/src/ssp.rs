@@ -50,6 +50,8 @@ pub struct Component {
     /// Path of the .fmu inside the package, e.g. resources/KneeMotor.fmu.
     pub source: String,
     pub connectors: Vec<Connector>,
+    /// Sources of the .ssv files bound to this component (bare variable names), in order.
+    pub parameter_bindings: Vec<String>,
 }
 
 /// startElement.startConnector → endElement.endConnector.
@@ -208,6 +210,13 @@ pub fn write_ssd(s: &SystemStructure) -> String {
             x.end("ssd:Connector");
         }
         x.end("ssd:Connectors");
+        if !c.parameter_bindings.is_empty() {
+            x.start("ssd:ParameterBindings", &[]);
+            for src in &c.parameter_bindings {
+                x.empty("ssd:ParameterBinding", &[("source", src.clone())]);
+            }
+            x.end("ssd:ParameterBindings");
+        }
         x.end("ssd:Component");
     }
     x.end("ssd:Elements");
@@ -480,7 +489,18 @@ pub fn read_ssd(xml: &str) -> Result<SystemStructure> {
                     name: need(a, "name", "Component")?.to_string(),
                     source: need(a, "source", "Component")?.to_string(),
                     connectors: Vec::new(),
+                    parameter_bindings: Vec::new(),
                 });
+            }
+            [_, "System", "Elements", "Component", "ParameterBindings", "ParameterBinding"] => {
+                let src = a
+                    .get("source")
+                    .ok_or_else(|| ssp_err("inline parameter values are not supported"))?;
+                if a.get("prefix").is_some_and(|x| !x.is_empty()) {
+                    return Err(ssp_err("parameter binding prefixes are not supported"));
+                }
+                let c = s.components.last_mut().expect("inside a component");
+                c.parameter_bindings.push(src.clone());
             }
             [_, "System", "Elements", "Component", "Connectors", "Connector"] => {
                 let kind = match need(a, "kind", "Connector")? {

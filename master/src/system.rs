@@ -216,64 +216,8 @@ impl System {
                 o.start_time, o.stop_time, o.step_size
             )));
         }
-        let mut run = Run {
-            system: self,
-            instances: Vec::new(),
-            slots: self
-                .slots
-                .iter()
-                .map(|&(component, vr, kind)| Slot {
-                    component,
-                    vr,
-                    kind,
-                    value: 0.0,
-                    last_set: None,
-                })
-                .collect(),
-        };
+        let mut run = self.start(o)?;
         let fmpy = o.algorithm == Algorithm::Fmpy;
-        if fmpy {
-            // fmpy 0.3's get_connections gives an unconnected input the source of the
-            // input before it (a loop variable left over), or fails on the first one.
-            for (i, s) in self.slots.iter().enumerate() {
-                if s.2 == ConnectorKind::Input && !self.connections.iter().any(|&(_, b)| b == i) {
-                    return Err(MasterError::InvalidArgument(format!(
-                        "fmpy mode: the input connector {} is not connected (fmpy's simulate_ssp would wire it to another input's source); leave it out of the SSD",
-                        self.names[i]
-                    )));
-                }
-            }
-        }
-        for m in &self.members {
-            let mut inst = m.fmu.instantiate(&m.name, false, false)?;
-            let stop = (!fmpy).then_some(o.stop_time);
-            inst.setup_experiment(None, o.start_time, stop)?;
-            run.instances.push(inst);
-        }
-        for (name, value) in &o.parameters {
-            let (ci, var) = self
-                .members
-                .iter()
-                .enumerate()
-                .find_map(|(i, m)| {
-                    name.strip_prefix(m.name.as_str())
-                        .and_then(|r| r.strip_prefix('.'))
-                        .map(|v| (i, v))
-                })
-                .ok_or_else(|| {
-                    MasterError::UnknownVariable(format!("{name} (no component of that name)"))
-                })?;
-            run.instances[ci].set_value_by_name(var, value)?;
-        }
-        for inst in &mut run.instances {
-            inst.enter_initialization_mode()?;
-        }
-        if !fmpy {
-            run.propagate()?;
-        }
-        for inst in &mut run.instances {
-            inst.exit_initialization_mode()?;
-        }
         let mut result = SystemResult {
             names: self.names.clone(),
             ..SystemResult::default()
@@ -324,6 +268,91 @@ impl System {
             inst.free();
         }
         Ok(result)
+    }
+
+    /// Instantiates every component, applies the parameters and initializes (with the
+    /// propagation of the chosen algorithm): the instances at the start time.
+    fn start(&self, o: &SystemOptions) -> Result<Run<'_>> {
+        let mut run = Run {
+            system: self,
+            instances: Vec::new(),
+            slots: self
+                .slots
+                .iter()
+                .map(|&(component, vr, kind)| Slot {
+                    component,
+                    vr,
+                    kind,
+                    value: 0.0,
+                    last_set: None,
+                })
+                .collect(),
+        };
+        let fmpy = o.algorithm == Algorithm::Fmpy;
+        if fmpy {
+            // fmpy 0.3's get_connections gives an unconnected input the source of the
+            // input before it (a loop variable left over), or fails on the first one.
+            for (i, s) in self.slots.iter().enumerate() {
+                if s.2 == ConnectorKind::Input && !self.connections.iter().any(|&(_, b)| b == i) {
+                    return Err(MasterError::InvalidArgument(format!(
+                        "fmpy mode: the input connector {} is not connected (fmpy's simulate_ssp would wire it to another input's source); leave it out of the SSD",
+                        self.names[i]
+                    )));
+                }
+            }
+        }
+        for m in &self.members {
+            let mut inst = m.fmu.instantiate(&m.name, false, false)?;
+            let stop = (!fmpy).then_some(o.stop_time);
+            inst.setup_experiment(None, o.start_time, stop)?;
+            run.instances.push(inst);
+        }
+        for (name, value) in &o.parameters {
+            let (ci, var) = self.member_of(name)?;
+            run.instances[ci].set_value_by_name(var, value)?;
+        }
+        for inst in &mut run.instances {
+            inst.enter_initialization_mode()?;
+        }
+        if !fmpy {
+            run.propagate()?;
+        }
+        for inst in &mut run.instances {
+            inst.exit_initialization_mode()?;
+        }
+        Ok(run)
+    }
+
+    /// The values of `names` (`<Component>.<variable>`, Real) right after initialization
+    /// with these options: what the components were given (parameters, start values).
+    pub fn initial_values(&self, o: &SystemOptions, names: &[&str]) -> Result<Vec<f64>> {
+        let mut run = self.start(o)?;
+        let mut out = Vec::new();
+        for name in names {
+            let (ci, var) = self.member_of(name)?;
+            out.push(run.instances[ci].get_real_by_name(var)?);
+        }
+        for inst in run.instances.drain(..) {
+            let mut inst = inst;
+            inst.terminate()?;
+            inst.free();
+        }
+        Ok(out)
+    }
+
+    /// The component (index) and variable of `<Component>.<variable>`.
+    fn member_of<'n>(&self, name: &'n str) -> Result<(usize, &'n str)> {
+        self.members
+            .iter()
+            .enumerate()
+            .find_map(|(i, m)| {
+                name.strip_prefix(m.name.as_str())
+                    .and_then(|r| r.strip_prefix('.'))
+                    .map(|v| (i, v))
+            })
+            .ok_or_else(|| {
+                MasterError::UnknownVariable(format!("{name} (no component of that name)"))
+            })
     }
 }
 
@@ -404,16 +433,126 @@ impl Run<'_> {
     }
 }
 
-/// An unpacked SSP package: its structure, its parameter sets and its folder.
+/// An unpacked SSP package: the structure of one of its system descriptions (the default
+/// SystemStructure.ssd or a variant), that description's parameter sets and its folder.
 pub struct SspPackage {
     pub structure: SystemStructure,
+    /// The archive-root .ssd file the structure comes from.
+    pub variant: String,
+    /// The .ssv files the description binds to the system (names `<Component>.<variable>`),
+    /// in binding order.
     pub parameter_sets: Vec<ParameterSet>,
+    /// The .ssv files bound to components (bare variable names): (component, set), in the
+    /// order of the components and their bindings.
+    pub component_parameter_sets: Vec<(String, ParameterSet)>,
     dir: tempfile::TempDir,
+}
+
+/// The default system description of an SSP archive (SSP 1.0, "SSP archive").
+pub const DEFAULT_SSD: &str = "SystemStructure.ssd";
+
+/// A system description at the archive root: its file and its `name` attribute.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variant {
+    pub file: String,
+    pub name: String,
+    /// The names of the parameter sets it binds.
+    pub parameter_sets: Vec<String>,
+}
+
+fn entry_text(path: &Path, name: &str) -> Result<String> {
+    String::from_utf8(ssp::read_entry(path, name)?)
+        .map_err(|_| MasterError::Archive(format!("{name} is not UTF-8")))
 }
 
 impl SspPackage {
     /// Unpacks the .ssp and reads SystemStructure.ssd and every bound .ssv.
     pub fn open(path: &Path) -> Result<SspPackage> {
+        Self::open_variant(path, None)
+    }
+
+    /// The system descriptions at the root of the archive (SSP 1.0: SystemStructure.ssd is
+    /// the default variant, every other root .ssd a variant), SystemStructure.ssd first.
+    pub fn variants(path: &Path) -> Result<Vec<Variant>> {
+        let f = std::fs::File::open(path)
+            .map_err(|e| MasterError::io(format!("cannot open {}", path.display()), e))?;
+        let z = zip::ZipArchive::new(f)
+            .map_err(|e| MasterError::Archive(format!("{}: {e}", path.display())))?;
+        let mut files: Vec<String> = z
+            .file_names()
+            .filter_map(|n| n.ok())
+            .filter(|n| !n.contains('/') && n.ends_with(".ssd"))
+            .map(|n| n.into_owned())
+            .collect();
+        files.sort_by_key(|n| (n != DEFAULT_SSD, n.clone()));
+        if files.first().map(String::as_str) != Some(DEFAULT_SSD) {
+            return Err(MasterError::Archive(format!(
+                "{}: no {DEFAULT_SSD} at the archive root",
+                path.display()
+            )));
+        }
+        let mut out = Vec::new();
+        for file in files {
+            let s = ssp::read_ssd(&entry_text(path, &file)?)
+                .map_err(|e| MasterError::Archive(format!("{file}: {e}")))?;
+            let mut sets: Vec<String> = Vec::new();
+            let sources = s
+                .parameter_bindings
+                .iter()
+                .chain(s.components.iter().flat_map(|c| &c.parameter_bindings));
+            for src in sources {
+                let name = ssp::read_ssv(&entry_text(path, src)?)?.name;
+                if !sets.contains(&name) {
+                    sets.push(name);
+                }
+            }
+            out.push(Variant {
+                file,
+                name: s.name,
+                parameter_sets: sets,
+            });
+        }
+        Ok(out)
+    }
+
+    /// Unpacks the .ssp and reads one of its system descriptions and the .ssv files it
+    /// binds. `variant`: None for SystemStructure.ssd, else a root .ssd file (with or
+    /// without `.ssd`), the `name` of a root system description, or the name of the one
+    /// parameter set a root system description binds.
+    pub fn open_variant(path: &Path, variant: Option<&str>) -> Result<SspPackage> {
+        let variants = Self::variants(path)?;
+        let chosen = match variant {
+            None => &variants[0],
+            Some(v) => {
+                let by = |f: &dyn Fn(&Variant) -> bool| -> Vec<&Variant> {
+                    variants.iter().filter(|x| f(x)).collect()
+                };
+                let mut found = by(&|x| x.file == v || x.file == format!("{v}.ssd"));
+                if found.is_empty() {
+                    found = by(&|x| x.name == v);
+                }
+                if found.is_empty() {
+                    found = by(&|x| x.parameter_sets.len() == 1 && x.parameter_sets[0] == v);
+                }
+                match found.as_slice() {
+                    [one] => *one,
+                    _ => {
+                        let list = variants
+                            .iter()
+                            .map(|x| {
+                                format!("{} (name {}, parameter sets {})", x.file, x.name, x.parameter_sets.join(", "))
+                            })
+                            .collect::<Vec<_>>()
+                            .join("; ");
+                        let what = if found.is_empty() { "no" } else { "more than one" };
+                        return Err(MasterError::InvalidArgument(format!(
+                            "{}: {what} system description matches variant '{v}' (the archive has: {list})",
+                            path.display()
+                        )));
+                    }
+                }
+            }
+        };
         let dir =
             tempfile::tempdir().map_err(|e| MasterError::io("cannot create a temp dir", e))?;
         let f = std::fs::File::open(path)
@@ -422,20 +561,37 @@ impl SspPackage {
             .map_err(|e| MasterError::Archive(format!("{}: {e}", path.display())))?;
         z.extract(dir.path())
             .map_err(|e| MasterError::Archive(format!("{}: {e}", path.display())))?;
-        let text = |name: &str| -> Result<String> {
-            String::from_utf8(ssp::read_entry(path, name)?)
-                .map_err(|_| MasterError::Archive(format!("{name} is not UTF-8")))
-        };
-        let structure = ssp::read_ssd(&text("SystemStructure.ssd")?)?;
+        let structure = ssp::read_ssd(&entry_text(path, &chosen.file)?)?;
         let mut parameter_sets = Vec::new();
         for src in &structure.parameter_bindings {
-            parameter_sets.push(ssp::read_ssv(&text(src)?)?);
+            parameter_sets.push(ssp::read_ssv(&entry_text(path, src)?)?);
+        }
+        let mut component_parameter_sets = Vec::new();
+        for c in &structure.components {
+            for src in &c.parameter_bindings {
+                component_parameter_sets
+                    .push((c.name.clone(), ssp::read_ssv(&entry_text(path, src)?)?));
+            }
         }
         Ok(SspPackage {
             structure,
+            variant: chosen.file.clone(),
             parameter_sets,
+            component_parameter_sets,
             dir,
         })
+    }
+
+    /// Every bound parameter set, the system's then the components', each in binding order
+    /// (SSP semantics: a later binding overrides an earlier one), as master assignments
+    /// (`<Component>.<variable>`).
+    pub fn bound_parameters(&self) -> Vec<(String, Value)> {
+        let mut out: Vec<(String, Value)> =
+            self.parameter_sets.iter().flat_map(assignments).collect();
+        for (c, set) in &self.component_parameter_sets {
+            out.extend(assignments(set).into_iter().map(|(n, v)| (format!("{c}.{n}"), v)));
+        }
+        out
     }
 
     pub fn root(&self) -> &Path {
@@ -446,23 +602,36 @@ impl SspPackage {
         System::open(&self.structure, self.root())
     }
 
-    /// The values of a parameter set (by its name) as master assignments.
+    /// The values of the parameter sets of this name (bound to the system or to
+    /// components) as master assignments (`<Component>.<variable>`).
     pub fn parameters(&self, set: &str) -> Result<Vec<(String, Value)>> {
-        let p = self
+        let mut out: Vec<(String, Value)> = self
             .parameter_sets
             .iter()
-            .find(|p| p.name == set)
-            .ok_or_else(|| {
-                MasterError::InvalidArgument(format!(
-                    "no parameter set '{set}' (the package has: {})",
-                    self.parameter_sets
-                        .iter()
-                        .map(|p| p.name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ))
-            })?;
-        Ok(assignments(p))
+            .filter(|p| p.name == set)
+            .flat_map(assignments)
+            .collect();
+        let mut found = self.parameter_sets.iter().filter(|p| p.name == set).count();
+        for (c, p) in &self.component_parameter_sets {
+            if p.name == set {
+                found += 1;
+                out.extend(assignments(p).into_iter().map(|(n, v)| (format!("{c}.{n}"), v)));
+            }
+        }
+        if found == 0 {
+            let mut names: Vec<&str> = self
+                .parameter_sets
+                .iter()
+                .chain(self.component_parameter_sets.iter().map(|(_, p)| p))
+                .map(|p| p.name.as_str())
+                .collect();
+            names.dedup();
+            return Err(MasterError::InvalidArgument(format!(
+                "no parameter set '{set}' (the system description binds: {})",
+                names.join(", ")
+            )));
+        }
+        Ok(out)
     }
 }
 

@@ -1,5 +1,6 @@
 """Validates every .ssd/.ssv of an SSP package against fmpy's SSP 1.0 schemas (lxml), and
-with --simulate runs fmpy's simulate_ssp on it with one of its bound parameter sets and
+with --simulate runs fmpy's simulate_ssp on its SystemStructure.ssd with the parameter set
+it binds (SET: that set's name, checked) and
 writes every recorded connector as CSV (repr: round-trip precision).
 
 usage: fmpy_ssp.py PACKAGE.ssp [--simulate SET STOP STEP OUT.csv]
@@ -42,9 +43,10 @@ with zipfile.ZipFile(ssp) as z:
 
 if len(sys.argv) > 2 and sys.argv[2] == '--simulate':
     set_name, stop, step, out = sys.argv[3], float(sys.argv[4]), float(sys.argv[5]), sys.argv[6]
-    ssd = read_ssd(ssp)
-    sets = [v for b in ssd.system.parameterBindings for v in b.parameterValues]
-    chosen = [s for s in sets if s.name == set_name][0]
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from cosim_ssp import bound_parameter_set
+    chosen = bound_parameter_set(read_ssd(ssp))
+    assert chosen.name == set_name, 'SystemStructure.ssd binds %s, not %s' % (chosen.name, set_name)
     started = time.time()
     result = simulate_ssp(ssp, stop_time=stop, step_size=step, parameter_set=chosen)
     print('fmpy seconds %.6f' % (time.time() - started))
