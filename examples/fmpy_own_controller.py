@@ -16,6 +16,7 @@ with a_ref the reference acceleration (difference of the patient's knee.velocity
 import argparse
 import os
 import shutil
+from types import SimpleNamespace
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
@@ -58,7 +59,10 @@ def run(fmu_dir, ssv, step, controller):
     of = lambda comp: {k.split('.', 1)[1]: v for k, v in params.items() if k.startswith(comp + '.')}
     patient = Fmu(os.path.join(fmu_dir, 'PatientGait.fmu'), 'patient')
     motor = Fmu(os.path.join(fmu_dir, 'KneeMotor.fmu'), 'motor')
-    patient.set_named(of('Patient'))
+    # The .ssv also starts the knee inputs on the PI loop's orbit; the PD loop starts on
+    # the reference (PatientGait's default knee inputs).
+    patient.set_named({k: v for k, v in of('Patient').items()
+                       if controller == 'pi' or not k.startswith('knee.')})
     pi = None
     patient.fmu.enterInitializationMode()
     if controller == 'pi':
@@ -113,7 +117,12 @@ def main():
     ap.add_argument('--kd', type=float, default=0.5)
     ap.add_argument('--step', type=float, default=1e-3)
     a = ap.parse_args()
-    ssv = read_ssv(os.path.join(a.fmu_dir, 'KafoSystem.ssp'), resource='resources/%s.ssv' % a.patient)
+    # The patient's parameter set, bound per component in KafoSystem.ssp (bare names).
+    ssp = os.path.join(a.fmu_dir, 'KafoSystem.ssp')
+    ssv = SimpleNamespace(parameters=[
+        SimpleNamespace(name='%s.%s' % (c, p.name), value=p.value)
+        for c in ('Patient', 'Motor', 'Controller')
+        for p in read_ssv(ssp, resource='resources/%s/%s.ssv' % (a.patient, c)).parameters])
     print('patient %s, one cycle (%.3f s), communication step %g s' % (a.patient, STOP, a.step))
     print('%-34s %12s %9s %9s %9s' % ('controller', 'MISE [rad2]', 'J', 'J_musc', 'J_track'))
     for label, c in [('PI (KneeController, Table 1)', 'pi'),

@@ -20,9 +20,10 @@ fi
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
-if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib, scipy, pythonfmu' >/dev/null 2>&1; then
-  # scipy: fmpy.cross_check's result validation; pythonfmu: the Python device FMU of cli/tests/python_actuator.rs
-  .venv/bin/python -m pip install -q --disable-pip-version-check fmpy lxml matplotlib scipy pythonfmu
+if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib, scipy, pythonfmu, libcosimpy' >/dev/null 2>&1; then
+  # scipy: fmpy.cross_check's result validation; pythonfmu: the Python device FMU of cli/tests/python_actuator.rs;
+  # libcosimpy: libcosim, the second SSP master of cli/tests/ssp.rs
+  .venv/bin/python -m pip install -q --disable-pip-version-check fmpy lxml matplotlib scipy pythonfmu libcosimpy==0.0.6
 fi
 # Population studies (python/kafo_population, cli/tests/population.rs): Dask, Parquet, the
 # progress bar, pytest, and the package itself (editable, from this checkout).

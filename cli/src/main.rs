@@ -126,7 +126,8 @@ struct SimulateArgs {
     /// Removed: each patient is a variant of the system now (use --variant NAME).
     #[arg(long, value_name = "NAME", hide = true)]
     parameter_set: Option<String>,
-    /// With --ssp: gauss-seidel (default), jacobi, or fmpy (fmpy's simulate_ssp exactly).
+    /// With --ssp: gauss-seidel (default), jacobi, jacobi-start-values (Jacobi with no
+    /// exchange before the first step), or fmpy (fmpy's simulate_ssp exactly).
     #[arg(long, value_name = "ALGORITHM", requires = "ssp")]
     algorithm: Option<String>,
     /// Stop time [s] (with --ssp default: the SSD's DefaultExperiment).

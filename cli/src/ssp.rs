@@ -15,7 +15,7 @@ use kafo_fmu::fmu::patient_gait::PatientGait;
 use kafo_fmu::fmu::slave::FmuModel;
 use kafo_fmu::fmu::units;
 use kafo_fmu::fmu::variables::{Access, Causality, VariableTable};
-use kafo_fmu::model::kafo::{periodic_start, KafoParameters};
+use kafo_fmu::model::kafo::{periodic_signals, KafoParameters};
 use kafo_fmu::model::patient::{Patient, PRESETS};
 use kafo_master::ssp::{
     self, Component, Connection, Connector, ConnectorKind, Experiment, FixedStep, ParameterSet,
@@ -239,7 +239,8 @@ pub fn parameter_set(p: &Patient) -> Result<ParameterSet, String> {
         ki: p.ki,
         ..KafoParameters::default()
     };
-    let start = periodic_start(&params, 0.0)?;
+    let signals = periodic_signals(&params, 0.0)?;
+    let start = signals.state;
     let real = |component: &str, name: &str, value: f64, unit: Option<String>| {
         (
             format!("{component}.{name}"),
@@ -280,6 +281,34 @@ pub fn parameter_set(p: &Patient) -> Result<ParameterSet, String> {
             start.velocity,
             unit_of(m, "knee.velocity_start"),
         ),
+        // The connected inputs start on the orbit too: a master that sets no input before
+        // the first step (it keeps the start values) starts from what the others exchange.
+        real(
+            "Controller",
+            "knee.angle_ref",
+            signals.angle_ref,
+            unit_of(c, "knee.angle_ref"),
+        ),
+        real("Controller", "knee.angle", start.angle, unit_of(c, "knee.angle")),
+        real(
+            "Motor",
+            "motor.voltage",
+            signals.voltage,
+            unit_of(m, "motor.voltage"),
+        ),
+        real("Patient", "knee.angle", start.angle, unit_of(g, "knee.angle")),
+        real(
+            "Patient",
+            "knee.velocity",
+            start.velocity,
+            unit_of(g, "knee.velocity"),
+        ),
+        real(
+            "Patient",
+            "knee.acceleration",
+            signals.acceleration,
+            unit_of(g, "knee.acceleration"),
+        ),
         real("Patient", "cost.beta", p.beta, unit_of(g, "cost.beta")),
         real(
             "Patient",
@@ -296,7 +325,7 @@ pub fn parameter_set(p: &Patient) -> Result<ParameterSet, String> {
     Ok(ParameterSet {
         name: p.name.to_string(),
         description: Some(format!(
-            "{} (beta = {}, Table 1 gains k_p = {}, k_i = {}), loop on its periodic orbit at t = 0",
+            "{} (beta = {}, Table 1 gains k_p = {}, k_i = {}), loop and connected inputs on the periodic orbit at t = 0",
             p.disability, p.beta, p.kp, p.ki
         )),
         parameters,

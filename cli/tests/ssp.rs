@@ -323,6 +323,7 @@ fn every_master_runs_the_same_patient_from_each_ssd_and_reproduces_the_preset() 
             ("Rust Gauss-Seidel", Algorithm::GaussSeidel),
             ("Rust Jacobi", Algorithm::Jacobi),
             ("Rust fmpy mode", Algorithm::Fmpy),
+            ("Rust no exchange", Algorithm::JacobiStartValues),
         ] {
             let o = SystemOptions {
                 start_time: 0.0,
@@ -344,6 +345,38 @@ fn every_master_runs_the_same_patient_from_each_ssd_and_reproduces_the_preset() 
                 last("Patient.metrics.cost"),
             ));
         }
+        // A master that sets no input before the first step starts from the inputs' start
+        // values, which the .ssv files put on the periodic orbit: Jacobi exactly. Without
+        // those bindings (the FMUs' default inputs) it does not.
+        let (jacobi, no_exchange) = (rows[1], rows[3]);
+        assert!((no_exchange.1 - jacobi.1).abs() <= 1e-12 * jacobi.1, "{jacobi:?} {no_exchange:?}");
+        assert!((no_exchange.2 - jacobi.2).abs() <= 1e-12 * jacobi.2, "{jacobi:?} {no_exchange:?}");
+        let inputs = ["Controller.knee.angle_ref", "Controller.knee.angle", "Motor.motor.voltage", "Patient.knee.angle", "Patient.knee.velocity", "Patient.knee.acceleration"];
+        let without: Vec<(String, Value)> = pkg
+            .bound_parameters()
+            .into_iter()
+            .filter(|(n, _)| !inputs.contains(&n.as_str()))
+            .collect();
+        assert_eq!(without.len() + inputs.len(), pkg.bound_parameters().len());
+        let r = system
+            .run(&SystemOptions {
+                start_time: 0.0,
+                stop_time: CYCLE,
+                step_size: STEP,
+                algorithm: Algorithm::JacobiStartValues,
+                parameters: without,
+            })
+            .unwrap();
+        let unbound = (
+            *r.column("Patient.metrics.mise").unwrap().last().unwrap(),
+            *r.column("Patient.metrics.cost").unwrap().last().unwrap(),
+        );
+        println!(
+            "{:<5} no exchange, default input start values: MISE {:+.2e}, J {:+.2e} relative to the bound ones",
+            p.name,
+            (unbound.0 - jacobi.1) / jacobi.1,
+            (unbound.1 - jacobi.2) / jacobi.2
+        );
         // fmpy and libcosim read only SystemStructure.ssd: the patient's own package.
         let own = package_of_or_default(p);
         let (stop, step) = (CYCLE.to_string(), STEP.to_string());
@@ -380,7 +413,7 @@ fn every_master_runs_the_same_patient_from_each_ssd_and_reproduces_the_preset() 
             }
         }
         // fmpy's simulate_ssp and the Rust master's fmpy mode are the same algorithm.
-        let (rust, fmpy) = (rows[2], rows[3]);
+        let (rust, fmpy) = (rows[2], rows[4]);
         assert!((rust.1 - fmpy.1).abs() <= 1e-12 * fmpy.1, "{rust:?} {fmpy:?}");
         assert!((rust.2 - fmpy.2).abs() <= 1e-12 * fmpy.2, "{rust:?} {fmpy:?}");
     }

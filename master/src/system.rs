@@ -20,6 +20,10 @@
 //!   its outputs are read. Then propagation at t_{k+1}.
 //! * [`Algorithm::Jacobi`]: every component steps from the consistent values at t_k; then
 //!   propagation at t_{k+1}.
+//! * [`Algorithm::JacobiStartValues`]: Jacobi, but nothing is exchanged before the first
+//!   step (no propagation in initialization mode or at t_0): every connected input keeps
+//!   its start value for the step from t_0, as in a master that never exchanges outputs
+//!   before the first step; from t_1 on as Jacobi.
 //! * [`Algorithm::Fmpy`]: exactly fmpy's `simulate_ssp` (fmpy 0.3): every connector starts
 //!   at 0 and there is no propagation at initialization; in each step each component (in
 //!   order) sets all its input connectors, steps and reads its outputs, then every
@@ -40,6 +44,9 @@ use crate::{Fmu, Instance, MasterError, Result, Value};
 pub enum Algorithm {
     GaussSeidel,
     Jacobi,
+    /// Jacobi without any exchange before the first step: every input keeps its start
+    /// value (from the model description or the parameter sets) until t_1.
+    JacobiStartValues,
     Fmpy,
 }
 
@@ -49,9 +56,10 @@ impl std::str::FromStr for Algorithm {
         match s {
             "gauss-seidel" => Ok(Algorithm::GaussSeidel),
             "jacobi" => Ok(Algorithm::Jacobi),
+            "jacobi-start-values" => Ok(Algorithm::JacobiStartValues),
             "fmpy" => Ok(Algorithm::Fmpy),
             _ => Err(format!(
-                "unknown algorithm '{s}' (gauss-seidel, jacobi or fmpy)"
+                "unknown algorithm '{s}' (gauss-seidel, jacobi, jacobi-start-values or fmpy)"
             )),
         }
     }
@@ -237,7 +245,12 @@ impl System {
                 t += h;
             }
         } else {
-            run.propagate()?;
+            if o.algorithm == Algorithm::JacobiStartValues {
+                run.read_outputs(None)?;
+                run.read_inputs()?;
+            } else {
+                run.propagate()?;
+            }
             run.record(&mut result, o.start_time);
             let n = ((o.stop_time - o.start_time) / h - 1e-9).ceil().max(0.0) as u64;
             for k in 0..n {
@@ -314,7 +327,7 @@ impl System {
         for inst in &mut run.instances {
             inst.enter_initialization_mode()?;
         }
-        if !fmpy {
+        if !fmpy && o.algorithm != Algorithm::JacobiStartValues {
             run.propagate()?;
         }
         for inst in &mut run.instances {
@@ -369,6 +382,19 @@ impl Run<'_> {
                 let mut v = [0.0];
                 self.instances[s.component].get_real(&[s.vr], &mut v)?;
                 s.value = v[0];
+            }
+        }
+        Ok(())
+    }
+
+    /// Reads the inputs' current values (their start values before any exchange).
+    fn read_inputs(&mut self) -> Result<()> {
+        for s in &mut self.slots {
+            if s.kind == ConnectorKind::Input {
+                let mut v = [0.0];
+                self.instances[s.component].get_real(&[s.vr], &mut v)?;
+                s.value = v[0];
+                s.last_set = Some(v[0]);
             }
         }
         Ok(())

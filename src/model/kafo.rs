@@ -884,6 +884,45 @@ pub fn periodic_start(params: &KafoParameters, t0: f64) -> Result<LoopState, Str
     }
 }
 
+/// The loop's signals at t0 on its periodic orbit: what a composed KneeController +
+/// KneeMotor + PatientGait system exchanges at the start (the start values of its connected
+/// inputs, so that a master that sets no input before the first step starts consistent).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PeriodicSignals {
+    /// θ_ref(t0) [rad].
+    pub angle_ref: f64,
+    /// θ_k, θ̇_k [rad, rad/s] and the loop state.
+    pub state: LoopState,
+    /// θ̈_k(t0) [rad/s²] (the motor at the voltage below).
+    pub acceleration: f64,
+    /// V(t0) [V] (no disturbance).
+    pub voltage: f64,
+}
+
+/// [`periodic_start`] with the signals of the loop at t0.
+pub fn periodic_signals(params: &KafoParameters, t0: f64) -> Result<PeriodicSignals, String> {
+    let mut m = KafoModel {
+        params: KafoParameters {
+            periodic_start: true,
+            human_enabled: false,
+            ..params.clone()
+        },
+        ..KafoModel::default()
+    };
+    m.validate()?;
+    m.restart(t0);
+    if let Some(e) = m.start_error {
+        return Err(e);
+    }
+    let (r, _) = m.knee_reference(t0);
+    Ok(PeriodicSignals {
+        angle_ref: r,
+        state: m.knee_loop.state,
+        acceleration: m.knee_loop.acceleration(r, 0.0),
+        voltage: m.knee_loop.voltage(r, 0.0),
+    })
+}
+
 /// Cubic Hermite interpolation of the knee angle between two loop states.
 struct Hermite {
     a: f64,
