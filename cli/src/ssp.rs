@@ -289,14 +289,24 @@ pub fn parameter_set(p: &Patient) -> Result<ParameterSet, String> {
             signals.angle_ref,
             unit_of(c, "knee.angle_ref"),
         ),
-        real("Controller", "knee.angle", start.angle, unit_of(c, "knee.angle")),
+        real(
+            "Controller",
+            "knee.angle",
+            start.angle,
+            unit_of(c, "knee.angle"),
+        ),
         real(
             "Motor",
             "motor.voltage",
             signals.voltage,
             unit_of(m, "motor.voltage"),
         ),
-        real("Patient", "knee.angle", start.angle, unit_of(g, "knee.angle")),
+        real(
+            "Patient",
+            "knee.angle",
+            start.angle,
+            unit_of(g, "knee.angle"),
+        ),
         real(
             "Patient",
             "knee.velocity",
@@ -350,7 +360,10 @@ pub fn write_kafo_system(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
     }
     let mut files = Vec::new();
     for p in patients().into_iter().skip(1) {
-        files.push((ssd_file(p), ssp::write_ssd(&system_structure_of(p)).into_bytes()));
+        files.push((
+            ssd_file(p),
+            ssp::write_ssd(&system_structure_of(p)).into_bytes(),
+        ));
     }
     files.extend(fmus.iter().cloned());
     files.extend(ssvs.iter().flatten().cloned());

@@ -47,7 +47,9 @@ fn package_of(p: &Patient) -> PathBuf {
 }
 
 fn script(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/python")
+        .join(name)
 }
 
 #[test]
@@ -217,17 +219,32 @@ fn the_rust_master_selects_a_variant_by_patient_file_or_name() {
         .err()
         .unwrap()
         .to_string();
-    assert!(e.contains("no system description matches variant 'medium'"), "{e}");
-    assert!(e.contains("KafoSystem-low.ssd (name KafoSystem-low, parameter sets low)"), "{e}");
+    assert!(
+        e.contains("no system description matches variant 'medium'"),
+        "{e}"
+    );
+    assert!(
+        e.contains("KafoSystem-low.ssd (name KafoSystem-low, parameter sets low)"),
+        "{e}"
+    );
     // The removed option says what replaces it.
     let out = Command::new(env!("CARGO_BIN_EXE_kafo"))
-        .args(["simulate", "--ssp", ssp.to_str().unwrap(), "--parameter-set", "low"])
+        .args([
+            "simulate",
+            "--ssp",
+            ssp.to_str().unwrap(),
+            "--parameter-set",
+            "low",
+        ])
         .args(["--out", "/dev/null"])
         .output()
         .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("--parameter-set was removed") && err.contains("--variant low"), "{err}");
+    assert!(
+        err.contains("--parameter-set was removed") && err.contains("--variant low"),
+        "{err}"
+    );
 }
 
 /// KafoSystem.ssp for the default patient, else KafoSystem-<patient>.ssp.
@@ -349,9 +366,22 @@ fn every_master_runs_the_same_patient_from_each_ssd_and_reproduces_the_preset() 
         // values, which the .ssv files put on the periodic orbit: Jacobi exactly. Without
         // those bindings (the FMUs' default inputs) it does not.
         let (jacobi, no_exchange) = (rows[1], rows[3]);
-        assert!((no_exchange.1 - jacobi.1).abs() <= 1e-12 * jacobi.1, "{jacobi:?} {no_exchange:?}");
-        assert!((no_exchange.2 - jacobi.2).abs() <= 1e-12 * jacobi.2, "{jacobi:?} {no_exchange:?}");
-        let inputs = ["Controller.knee.angle_ref", "Controller.knee.angle", "Motor.motor.voltage", "Patient.knee.angle", "Patient.knee.velocity", "Patient.knee.acceleration"];
+        assert!(
+            (no_exchange.1 - jacobi.1).abs() <= 1e-12 * jacobi.1,
+            "{jacobi:?} {no_exchange:?}"
+        );
+        assert!(
+            (no_exchange.2 - jacobi.2).abs() <= 1e-12 * jacobi.2,
+            "{jacobi:?} {no_exchange:?}"
+        );
+        let inputs = [
+            "Controller.knee.angle_ref",
+            "Controller.knee.angle",
+            "Motor.motor.voltage",
+            "Patient.knee.angle",
+            "Patient.knee.velocity",
+            "Patient.knee.acceleration",
+        ];
         let without: Vec<(String, Value)> = pkg
             .bound_parameters()
             .into_iter()
@@ -408,14 +438,24 @@ fn every_master_runs_the_same_patient_from_each_ssd_and_reproduces_the_preset() 
             // error of a held voltage at 1 ms (docs/ssp.md: MISE ≤ 1.12 %, J ≤ 5.1 %; the
             // patients' MISE differ by factors 7 to 380, J by 5 to 22).
             if !label.contains("fmpy") {
-                assert!(e_mise.abs() <= 0.015, "{} {label}: MISE {e_mise:+e}", p.name);
+                assert!(
+                    e_mise.abs() <= 0.015,
+                    "{} {label}: MISE {e_mise:+e}",
+                    p.name
+                );
                 assert!(e_cost.abs() <= 0.06, "{} {label}: J {e_cost:+e}", p.name);
             }
         }
         // fmpy's simulate_ssp and the Rust master's fmpy mode are the same algorithm.
         let (rust, fmpy) = (rows[2], rows[4]);
-        assert!((rust.1 - fmpy.1).abs() <= 1e-12 * fmpy.1, "{rust:?} {fmpy:?}");
-        assert!((rust.2 - fmpy.2).abs() <= 1e-12 * fmpy.2, "{rust:?} {fmpy:?}");
+        assert!(
+            (rust.1 - fmpy.1).abs() <= 1e-12 * fmpy.1,
+            "{rust:?} {fmpy:?}"
+        );
+        assert!(
+            (rust.2 - fmpy.2).abs() <= 1e-12 * fmpy.2,
+            "{rust:?} {fmpy:?}"
+        );
     }
 }
 

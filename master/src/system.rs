@@ -566,11 +566,20 @@ impl SspPackage {
                         let list = variants
                             .iter()
                             .map(|x| {
-                                format!("{} (name {}, parameter sets {})", x.file, x.name, x.parameter_sets.join(", "))
+                                format!(
+                                    "{} (name {}, parameter sets {})",
+                                    x.file,
+                                    x.name,
+                                    x.parameter_sets.join(", ")
+                                )
                             })
                             .collect::<Vec<_>>()
                             .join("; ");
-                        let what = if found.is_empty() { "no" } else { "more than one" };
+                        let what = if found.is_empty() {
+                            "no"
+                        } else {
+                            "more than one"
+                        };
                         return Err(MasterError::InvalidArgument(format!(
                             "{}: {what} system description matches variant '{v}' (the archive has: {list})",
                             path.display()
@@ -615,7 +624,11 @@ impl SspPackage {
         let mut out: Vec<(String, Value)> =
             self.parameter_sets.iter().flat_map(assignments).collect();
         for (c, set) in &self.component_parameter_sets {
-            out.extend(assignments(set).into_iter().map(|(n, v)| (format!("{c}.{n}"), v)));
+            out.extend(
+                assignments(set)
+                    .into_iter()
+                    .map(|(n, v)| (format!("{c}.{n}"), v)),
+            );
         }
         out
     }
@@ -641,7 +654,11 @@ impl SspPackage {
         for (c, p) in &self.component_parameter_sets {
             if p.name == set {
                 found += 1;
-                out.extend(assignments(p).into_iter().map(|(n, v)| (format!("{c}.{n}"), v)));
+                out.extend(
+                    assignments(p)
+                        .into_iter()
+                        .map(|(n, v)| (format!("{c}.{n}"), v)),
+                );
             }
         }
         if found == 0 {
