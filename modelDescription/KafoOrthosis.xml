@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="KafoOrthosis" guid="{86e4ae9a-df5b-600c-ddc9-c239156eb0dc}" description="Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="KafoOrthosis" guid="{d93a29c0-5caf-d8e6-7f00-50f78c1ef6db}" description="Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="KafoOrthosis" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -10,6 +10,9 @@
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
     </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -399,6 +402,62 @@
     <ScalarVariable name="gait.trial_file" valueReference="78" description="User gait trial: a CSV file (path or file: URI; a relative path is resolved against the FMU&apos;s resources directory) of time [s] and hip, knee, ankle angles [deg or rad], optional hip_x/hip_y [m], HAT angle and the right foot&apos;s measured grf_x, grf_y [N], cop_x [m] (used in stance instead of the estimate); one stride is fitted at initialization (format: docs/gait-trials.md in the kafo repository). Empty = Winter&apos;s embedded stride" causality="parameter" variability="fixed">
       <String start=""/>
     </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="patient.height" valueReference="200" description="Body height; 0: the gait trial&apos;s height, else Winter&apos;s subject (1.4875 m = (thigh + leg)/(0.245 + 0.246), Winter Fig. 4.1); lengths not given scale with it" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="3.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="patient.thigh_length" valueReference="201" description="Thigh length, hip -&gt; knee joint; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="patient.leg_length" valueReference="202" description="Leg (shank) length, knee -&gt; ankle joint; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="patient.hat_length" valueReference="203" description="HAT length, hip -&gt; shoulder joint; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="patient.heel_length" valueReference="204" description="Foot: ankle -&gt; heel, along the foot; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="patient.toe_length" valueReference="205" description="Foot: ankle -&gt; toe, along the foot; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="patient.ankle_height" valueReference="206" description="Foot: ankle above the sole; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="patient.effective_height" valueReference="210" description="Body height the model uses" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="patient.effective_thigh_length" valueReference="211" description="Thigh length the model uses (hip -&gt; knee)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="patient.effective_leg_length" valueReference="212" description="Leg length the model uses (knee -&gt; ankle)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="patient.effective_hat_length" valueReference="213" description="HAT length the model uses (hip -&gt; shoulder)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="patient.effective_heel_length" valueReference="214" description="Ankle -&gt; heel length the model uses" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="patient.effective_toe_length" valueReference="215" description="Ankle -&gt; toe length the model uses" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="patient.effective_ankle_height" valueReference="216" description="Ankle height above the sole the model uses" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -496,6 +555,13 @@
       <Unknown index="79"/>
       <Unknown index="80"/>
       <Unknown index="81"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PatientGait" guid="{f3ce8380-78ea-8ebc-0077-822e8f626d61}" description="Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PatientGait" guid="{47960639-d5f7-c075-6305-aa6323827721}" description="Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PatientGait" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -10,6 +10,9 @@
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
     </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -314,6 +317,62 @@
     <ScalarVariable name="gait.trial_file" valueReference="66" description="User gait trial: a CSV file (path or file: URI; a relative path is resolved against the FMU&apos;s resources directory) of time [s] and hip, knee, ankle angles [deg or rad], optional hip_x/hip_y [m], HAT angle and the right foot&apos;s measured grf_x, grf_y [N], cop_x [m] (used in stance instead of the estimate); one stride is fitted at initialization (format: docs/gait-trials.md in the kafo repository). Empty = Winter&apos;s embedded stride" causality="parameter" variability="fixed">
       <String start=""/>
     </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="patient.height" valueReference="200" description="Body height; 0: the gait trial&apos;s height, else Winter&apos;s subject (1.4875 m = (thigh + leg)/(0.245 + 0.246), Winter Fig. 4.1); lengths not given scale with it" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="3.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="patient.thigh_length" valueReference="201" description="Thigh length, hip -&gt; knee joint; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="patient.leg_length" valueReference="202" description="Leg (shank) length, knee -&gt; ankle joint; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="patient.hat_length" valueReference="203" description="HAT length, hip -&gt; shoulder joint; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="patient.heel_length" valueReference="204" description="Foot: ankle -&gt; heel, along the foot; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="patient.toe_length" valueReference="205" description="Foot: ankle -&gt; toe, along the foot; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="patient.ankle_height" valueReference="206" description="Foot: ankle above the sole; 0: from the gait trial if it gives one, else scaled with the height" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="patient.effective_height" valueReference="210" description="Body height the model uses" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="patient.effective_thigh_length" valueReference="211" description="Thigh length the model uses (hip -&gt; knee)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="patient.effective_leg_length" valueReference="212" description="Leg length the model uses (knee -&gt; ankle)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="patient.effective_hat_length" valueReference="213" description="HAT length the model uses (hip -&gt; shoulder)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="patient.effective_heel_length" valueReference="214" description="Ankle -&gt; heel length the model uses" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="patient.effective_toe_length" valueReference="215" description="Ankle -&gt; toe length the model uses" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="patient.effective_ankle_height" valueReference="216" description="Ankle height above the sole the model uses" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -401,6 +460,13 @@
       <Unknown index="64"/>
       <Unknown index="65"/>
       <Unknown index="66"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

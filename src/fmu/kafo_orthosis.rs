@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::documentation::ModelText;
 use super::gait_trial::{self, AppliedTrial};
 use super::model_description::{self, DefaultExperiment, FmuInfo};
+use super::patient_body::{self, HasBody};
 use super::slave::{condition_outcome, FmuModel, StepOutcome};
 use super::variables::{
     Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
@@ -97,6 +98,18 @@ fmi2Discard and leaves the model as before the step.</p>"#,
 };
 
 type M = KafoOrthosis;
+
+impl HasBody for KafoOrthosis {
+    fn body(&self) -> &crate::model::mechanics::BodyDimensions {
+        &self.model.params.body
+    }
+    fn body_mut(&mut self) -> &mut crate::model::mechanics::BodyDimensions {
+        &mut self.model.params.body
+    }
+    fn effective_body(&self) -> crate::model::mechanics::EffectiveBody {
+        self.model.effective_body()
+    }
+}
 
 fn real(
     vr: u32,
@@ -790,6 +803,8 @@ fn build_table() -> VariableTable<M> {
         |m, _| m.trial_file.clone(),
         Some(|m, _, v| m.trial_file = v.to_string()),
     );
+    // The patient's body (value references 200-216).
+    patient_body::add(&mut t, 200, 7, true);
     t.build()
 }
 

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use super::documentation::ModelText;
 use super::model_description::{self, DefaultExperiment, FmuInfo};
+use super::patient_body;
 use super::slave::{condition_outcome, FmuModel, StepOutcome};
 use super::variables::{
     Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
@@ -32,6 +33,11 @@ pub struct LoadSharingParameters {
     pub human: HumanParameters,
     /// Subtract M_passive from the net torque (SPEC §5: T = T_net − M_passive).
     pub passive_enabled: bool,
+    /// `patient.height`, `patient.thigh_length`, `patient.leg_length` (the others stay 0):
+    /// the muscle table (Winter-sized) is scaled with the lower limb, as in KafoOrthosis
+    /// and PatientGait ([`crate::model::mechanics::body_dimensions`]).
+    #[serde(default)]
+    pub body: crate::model::mechanics::BodyDimensions,
 }
 
 impl Default for LoadSharingParameters {
@@ -39,6 +45,7 @@ impl Default for LoadSharingParameters {
         LoadSharingParameters {
             human: HumanParameters::default(),
             passive_enabled: true,
+            body: Default::default(),
         }
     }
 }
@@ -48,14 +55,22 @@ impl LoadSharingParameters {
     /// moments are scaled by 0 (exactly zero, whatever the angles).
     pub fn effective(&self) -> HumanParameters {
         let mut p = self.human.clone();
+        p.muscles = p.muscles.scaled(self.effective_body().muscle_scale);
         if !self.passive_enabled {
             p.passive.scale = 0.0;
         }
         p
     }
 
+    /// The body the muscles are scaled for (no gait trial here: Winter's lengths scaled
+    /// with the height, unless given).
+    pub fn effective_body(&self) -> crate::model::mechanics::EffectiveBody {
+        self.body.resolve(&crate::model::gait::coefficients::WINTER)
+    }
+
     /// Every parameter checked, each error naming its variable.
     pub fn validate(&self) -> Result<(), String> {
+        self.body.validate()?;
         let h = &self.human;
         let check = |ok: bool, name: String, value: f64, what: &str| {
             if ok {
@@ -262,6 +277,18 @@ const ANGLES_AND_VELOCITIES: [&str; 6] = [
     "joint.velocity[2]",
     "joint.velocity[3]",
 ];
+
+impl patient_body::HasBody for LoadSharing {
+    fn body(&self) -> &crate::model::mechanics::BodyDimensions {
+        &self.params.body
+    }
+    fn body_mut(&mut self) -> &mut crate::model::mechanics::BodyDimensions {
+        &mut self.params.body
+    }
+    fn effective_body(&self) -> crate::model::mechanics::EffectiveBody {
+        self.params.effective_body()
+    }
+}
 
 fn build_table() -> VariableTable<M> {
     let mut t = TableBuilder::<M>::default();
@@ -748,6 +775,8 @@ fn build_table() -> VariableTable<M> {
         |m, _| m.warning_status,
         Some(|m, _, v| m.warning_status = v),
     );
+    // The patient's body (value references 200-216).
+    patient_body::add(&mut t, 200, 3, true);
     t.build()
 }
 

@@ -6,6 +6,7 @@ pub mod knee_controller;
 pub mod knee_motor;
 pub mod load_sharing;
 pub mod model_description;
+pub mod patient_body;
 pub mod patient_gait;
 pub mod slave;
 pub mod state_codec;

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::documentation::ModelText;
 use super::gait_trial::{self, AppliedTrial};
 use super::model_description::{self, DefaultExperiment, FmuInfo};
+use super::patient_body;
 use super::slave::{condition_outcome, FmuModel, StepOutcome};
 use super::variables::{
     Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
@@ -107,6 +108,18 @@ fn bounded(mut spec: RealSpec<M>, min: f64, max: Option<f64>) -> RealSpec<M> {
     spec.min = Some(min);
     spec.max = max;
     spec
+}
+
+impl patient_body::HasBody for PatientGait {
+    fn body(&self) -> &crate::model::mechanics::BodyDimensions {
+        &self.model.params.body
+    }
+    fn body_mut(&mut self) -> &mut crate::model::mechanics::BodyDimensions {
+        &mut p(self).body
+    }
+    fn effective_body(&self) -> crate::model::mechanics::EffectiveBody {
+        self.model.effective_body()
+    }
 }
 
 fn p(m: &mut M) -> &mut KafoParameters {
@@ -555,6 +568,8 @@ fn build_table() -> VariableTable<M> {
         |m, _| m.trial_file.clone(),
         Some(|m, _, v| m.trial_file = v.to_string()),
     );
+    // The patient's body (value references 200-216).
+    patient_body::add(&mut t, 200, 7, true);
     t.build()
 }
 

@@ -9,6 +9,7 @@ use super::controller::PiController;
 use super::gait::{wrap_phase, CoordinateSample, GaitTrajectory};
 use super::human::{HumanFrame, HumanModel, HumanParameters, InfeasibleEpisode};
 use super::knee_loop::{KneeLoop, LoopState, Reference};
+use super::mechanics::body_dimensions::BodyDimensions;
 use super::mechanics::inverse_dynamics::joint_torques;
 use super::mechanics::segments::BodyParameters;
 use super::metrics::{self, CostWeights};
@@ -56,6 +57,10 @@ pub struct KafoParameters {
     pub cycle_duration: f64,
     /// Body mass [kg] (human model).
     pub body_mass: f64,
+    /// Height and segment lengths [m] (0: from the trial, else scaled with the height;
+    /// [`crate::model::mechanics::body_dimensions`]).
+    #[serde(default)]
+    pub body: BodyDimensions,
     /// Weakness factors p_j ∈ [0, 1] (human model).
     pub weakness: [f64; 8],
     pub use_external_reference: bool,
@@ -91,6 +96,7 @@ impl Default for KafoParameters {
             solver: SolverChoice::Structured,
             cycle_duration: 0.987,
             body_mass: 57.75,
+            body: BodyDimensions::default(),
             weakness: AIS_C_WEAKNESS,
             use_external_reference: false,
             knee_angle_start_offset: 0.0,
@@ -166,6 +172,7 @@ impl KafoParameters {
                 self.body_mass
             ));
         }
+        self.body.validate()?;
         for (j, p) in self.weakness.iter().enumerate() {
             if !(p.is_finite() && (0.0..=1.0).contains(p)) {
                 return Err(format!(
@@ -188,8 +195,10 @@ impl KafoParameters {
         Ok(())
     }
 
-    pub fn human(&self) -> HumanParameters {
-        let mut muscles = MuscleSet::gait2d();
+    /// The human model's parameters on `gait` (raw or effective: the muscles scale with
+    /// the body the trajectory and [`KafoParameters::body`] resolve to).
+    pub fn human(&self, gait: &GaitTrajectory) -> HumanParameters {
+        let mut muscles = MuscleSet::gait2d().scaled(self.body.resolve(gait).muscle_scale);
         muscles.hill.b_r = self.muscle_b_r;
         HumanParameters {
             muscles,
@@ -258,7 +267,12 @@ pub struct StepReport {
 pub struct KafoModel {
     pub params: KafoParameters,
     pub inputs: KafoInputs,
+    /// The trajectory the model runs on: `trial` under `params.body`
+    /// ([`BodyDimensions::apply`], rebuilt at restart when the body changed).
     gait: Arc<GaitTrajectory>,
+    /// The trial as given (Winter's stride or a user trial) and the body `gait` is for.
+    trial: Arc<GaitTrajectory>,
+    gait_body: BodyDimensions,
     time: f64,
     start_time: f64,
     knee_loop: KneeLoop,
@@ -333,7 +347,9 @@ impl KafoModel {
             body: BodyParameters::new(params.body_mass),
             params,
             inputs: KafoInputs::default(),
-            gait,
+            gait: Arc::new(BodyDimensions::default().apply(&gait)),
+            trial: gait,
+            gait_body: BodyDimensions::default(),
             time: 0.0,
             start_time: 0.0,
             knee_loop,
@@ -355,14 +371,23 @@ impl KafoModel {
         self.time
     }
 
+    /// The trajectory the model runs on: the trial with the body's lengths
+    /// ([`BodyDimensions::apply`]).
     pub fn gait(&self) -> &GaitTrajectory {
         &self.gait
+    }
+
+    /// The body in use: `patient.*` resolved against the trial.
+    pub fn effective_body(&self) -> crate::model::mechanics::EffectiveBody {
+        self.params.body.resolve(&self.trial)
     }
 
     /// Replaces the gait reference (a user trial); [`KafoModel::restart`] or
     /// [`KafoModel::initialize`] then derive the start (periodic orbit, P_ref) from it.
     pub fn set_gait(&mut self, gait: Arc<GaitTrajectory>) {
-        self.gait = gait;
+        self.gait = Arc::new(self.params.body.apply(&gait));
+        self.gait_body = self.params.body;
+        self.trial = gait;
     }
 
     /// Phase s = frac(t / t_f) of the gait cycle at time t (0 = right toe-off).
@@ -412,6 +437,10 @@ impl KafoModel {
     /// in static equilibrium). Parameters are not checked here (see
     /// [`KafoModel::validate`]); P_ref is set by [`KafoModel::initialize`].
     pub fn restart(&mut self, t0: f64) {
+        if self.gait_body != self.params.body {
+            self.gait = Arc::new(self.params.body.apply(&self.trial));
+            self.gait_body = self.params.body;
+        }
         self.time = t0;
         self.start_time = t0;
         let (r, dr) = if self.params.use_external_reference {
@@ -458,20 +487,21 @@ impl KafoModel {
         self.human_error = None;
         if self.params.human_enabled && self.params.validate().is_ok() {
             let (hip, ankle) = self.hip_ankle(t0);
-            let built = HumanModel::new(self.params.human(), [hip.q, state.angle, ankle.q])
-                .and_then(|mut h| {
-                    share_at(
-                        &mut h,
-                        &self.gait,
-                        &self.body,
-                        self.params.cycle_duration,
-                        t0,
-                        &self.knee_loop,
-                        r,
-                        self.inputs,
-                    )?;
-                    Ok(h)
-                });
+            let built =
+                HumanModel::new(self.params.human(&self.gait), [hip.q, state.angle, ankle.q])
+                    .and_then(|mut h| {
+                        share_at(
+                            &mut h,
+                            &self.gait,
+                            &self.body,
+                            self.params.cycle_duration,
+                            t0,
+                            &self.knee_loop,
+                            r,
+                            self.inputs,
+                        )?;
+                        Ok(h)
+                    });
             match built {
                 Ok(h) => self.human = Some(h),
                 Err(e) => self.human_error = Some(e),
@@ -506,7 +536,7 @@ impl KafoModel {
     /// RMS muscle power over one cycle from t0 with the knee exactly on the gait reference.
     pub fn reference_muscle_power(&self, t0: f64) -> Result<f64, String> {
         reference_muscle_power(
-            self.params.human(),
+            self.params.human(&self.gait),
             &self.gait,
             &self.body,
             self.params.cycle_duration,
@@ -948,6 +978,8 @@ impl KafoModel {
             params,
             inputs,
             gait: _,
+            trial: _,
+            gait_body: _,
             time,
             start_time,
             knee_loop,
@@ -986,6 +1018,8 @@ impl KafoModel {
             params: s.params,
             inputs: s.inputs,
             gait: Arc::clone(&self.gait),
+            trial: Arc::clone(&self.trial),
+            gait_body: self.gait_body,
             time: s.time,
             start_time: s.start_time,
             knee_loop: s.knee_loop,
@@ -1000,5 +1034,10 @@ impl KafoModel {
             periodic_memo: self.periodic_memo.take(),
             outputs: s.outputs,
         };
+        // The saved parameters may describe another body than the trajectory in use.
+        if self.gait_body != self.params.body {
+            self.gait = Arc::new(self.params.body.apply(&self.trial));
+            self.gait_body = self.params.body;
+        }
     }
 }

@@ -36,6 +36,7 @@ use super::kafo::{
     hip_ankle, human_piece, knee_sample, reference_muscle_power, share_frame, KafoParameters,
     HUMAN_STEP,
 };
+use super::mechanics::body_dimensions::BodyDimensions;
 use super::mechanics::segments::BodyParameters;
 use super::metrics::{self, CostWeights};
 
@@ -80,7 +81,10 @@ pub struct PatientOutputs {
 pub struct PatientGaitModel {
     pub params: KafoParameters,
     pub inputs: KneeInputs,
+    /// The trajectory the model runs on: `trial` under `params.body` (as KafoModel).
     gait: Arc<GaitTrajectory>,
+    trial: Arc<GaitTrajectory>,
+    gait_body: BodyDimensions,
     state: PatientState,
 }
 
@@ -114,7 +118,9 @@ impl Default for PatientGaitModel {
                 acceleration: r.ddq,
             },
             params,
-            gait,
+            gait: Arc::new(BodyDimensions::default().apply(&gait)),
+            trial: gait,
+            gait_body: BodyDimensions::default(),
             state: PatientState {
                 time: 0.0,
                 start_time: 0.0,
@@ -150,6 +156,10 @@ impl PatientGaitModel {
     /// At t0: integrals 0, muscles in static equilibrium at (reference hip, input knee,
     /// reference ankle), the frame at t0 shared.
     pub fn restart(&mut self, t0: f64) {
+        if self.gait_body != self.params.body {
+            self.gait = Arc::new(self.params.body.apply(&self.trial));
+            self.gait_body = self.params.body;
+        }
         let s = &mut self.state;
         s.time = t0;
         s.start_time = t0;
@@ -165,8 +175,8 @@ impl PatientGaitModel {
             let (hip, ankle) = hip_ankle(&self.gait, duration, t0);
             let body = self.body();
             let knee = self.inputs.at(0.0);
-            let built =
-                HumanModel::new(self.params.human(), [hip.q, knee.q, ankle.q]).and_then(|mut h| {
+            let built = HumanModel::new(self.params.human(&self.gait), [hip.q, knee.q, ankle.q])
+                .and_then(|mut h| {
                     share_frame(&mut h, &self.gait, &body, duration, t0, knee)?;
                     Ok(h)
                 });
@@ -189,7 +199,7 @@ impl PatientGaitModel {
             self.params.p_ref
         } else {
             reference_muscle_power(
-                self.params.human(),
+                self.params.human(&self.gait),
                 &self.gait,
                 &self.body(),
                 self.params.cycle_duration,
@@ -321,7 +331,19 @@ impl PatientGaitModel {
     /// Replaces the gait reference (a user trial); [`PatientGaitModel::initialize`] then
     /// starts from it.
     pub fn set_gait(&mut self, gait: Arc<GaitTrajectory>) {
-        self.gait = gait;
+        self.gait = Arc::new(self.params.body.apply(&gait));
+        self.gait_body = self.params.body;
+        self.trial = gait;
+    }
+
+    /// The trajectory the model runs on (the trial with the body's lengths).
+    pub fn gait(&self) -> &GaitTrajectory {
+        &self.gait
+    }
+
+    /// The body in use: `patient.*` resolved against the trial.
+    pub fn effective_body(&self) -> crate::model::mechanics::EffectiveBody {
+        self.params.body.resolve(&self.trial)
     }
 
     pub fn save(&self) -> (KafoParameters, KneeInputs, PatientState) {
@@ -331,6 +353,10 @@ impl PatientGaitModel {
     /// Back to a saved state; the gait trajectory stays this model's.
     pub fn restore(&mut self, saved: (KafoParameters, KneeInputs, PatientState)) {
         (self.params, self.inputs, self.state) = saved;
+        if self.gait_body != self.params.body {
+            self.gait = Arc::new(self.params.body.apply(&self.trial));
+            self.gait_body = self.params.body;
+        }
     }
 }
 

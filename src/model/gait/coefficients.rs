@@ -147,4 +147,5 @@ pub const WINTER: GaitTrajectory = GaitTrajectory {
     },
     measured_grf: None,
     body: TrialBody::NONE,
+    hip_path_measured: false,
 };

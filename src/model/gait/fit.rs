@@ -334,6 +334,7 @@ pub fn fit_gait(raw_text: &str) -> Result<GaitFit, String> {
         segments,
         measured_grf: None,
         body: TrialBody::NONE,
+        hip_path_measured: false,
     };
     Ok(GaitFit {
         trajectory,
@@ -523,6 +524,7 @@ pub fn generate_rust_source(fit: &GaitFit) -> String {
     let _ = writeln!(o, "    }},");
     let _ = writeln!(o, "    measured_grf: None,");
     let _ = writeln!(o, "    body: TrialBody::NONE,");
+    let _ = writeln!(o, "    hip_path_measured: false,");
     let _ = writeln!(o, "}};");
     o
 }

@@ -73,6 +73,11 @@ pub struct TrialBody {
     pub toe_length: Option<f64>,
     /// Ankle above the sole.
     pub ankle_height: Option<f64>,
+    /// δ, the angle of the ankle → knee line from the leg-angle line (rad; the setting is
+    /// in deg): Winter's markers 1.18° (the default), 0 for angles from joint centres
+    /// (an OpenSim import).
+    #[serde(default)]
+    pub leg_line_offset: Option<f64>,
 }
 
 impl TrialBody {
@@ -86,10 +91,11 @@ impl TrialBody {
         heel_length: None,
         toe_length: None,
         ankle_height: None,
+        leg_line_offset: None,
     };
 
-    /// The settings in trial-CSV order: (setting key, value).
-    pub fn entries(&self) -> [(&'static str, Option<f64>); 8] {
+    /// The settings in trial-CSV order: (setting key, value in SI units: m, kg, rad).
+    pub fn entries(&self) -> [(&'static str, Option<f64>); 9] {
         [
             ("height", self.height),
             ("body_mass", self.body_mass),
@@ -99,6 +105,7 @@ impl TrialBody {
             ("heel_length", self.heel_length),
             ("toe_length", self.toe_length),
             ("ankle_height", self.ankle_height),
+            ("leg_line_offset", self.leg_line_offset),
         ]
     }
 
@@ -113,6 +120,7 @@ impl TrialBody {
             "heel_length" => &mut self.heel_length,
             "toe_length" => &mut self.toe_length,
             "ankle_height" => &mut self.ankle_height,
+            "leg_line_offset" => &mut self.leg_line_offset,
             _ => return None,
         })
     }
@@ -146,6 +154,11 @@ pub struct GaitTrajectory {
     /// The body the trial describes, if it does (a user trial's settings).
     #[serde(default)]
     pub body: TrialBody,
+    /// The hip path (hip_x, hip_y, stride length) was measured in the trial; otherwise it
+    /// is Winter's, scaled with the body
+    /// ([`crate::model::mechanics::body_dimensions::BodyDimensions::apply`]).
+    #[serde(default)]
+    pub hip_path_measured: bool,
 }
 
 /// Position, velocity and acceleration of one coordinate.

@@ -29,7 +29,11 @@
 //! `body_mass`, and lengths between joint centres `thigh_length` (hip → knee),
 //! `leg_length` (knee → ankle), `hat_length` (hip → shoulder), `heel_length` and
 //! `toe_length` (ankle → heel and ankle → toe along the foot), `ankle_height` (ankle above
-//! the sole); they are carried as [`super::TrialBody`] in the fitted trajectory.
+//! the sole), and `leg_line_offset` (deg, either sign, |δ| ≤ 30°: the ankle → knee line
+//! from the leg-angle line, Winter's markers 1.18°, the default; 0 for angles from joint
+//! centres, e.g. an OpenSim import); they are carried as [`super::TrialBody`] in the
+//! fitted trajectory and become the model's geometry by
+//! [`crate::model::mechanics::body_dimensions`].
 //! A comment line of the form `# word = ...` with an unknown word is an error (a misspelt
 //! setting must not be ignored); other comment lines are free text.
 //!
@@ -55,6 +59,9 @@ use super::fit::{
 };
 use super::{GaitTrajectory, TrialBody, COORDINATE_NAMES};
 use crate::model::mechanics::measured_grf::MeasuredGrf;
+
+/// Largest |leg_line_offset| accepted (deg); Winter's markers give 1.18°.
+pub const MAX_LEG_LINE_OFFSET_DEG: f64 = 30.0;
 
 /// Fewest samples a stride must have: enough for every N ≤ [`MAX_HARMONICS`].
 pub const MIN_STRIDE_SAMPLES: usize = 2 * MAX_HARMONICS + 1;
@@ -175,12 +182,13 @@ pub struct TrialSettings {
     pub heel_contact: Option<Setting>,
     pub body: TrialBody,
     /// The line of each body setting given, in [`TrialBody::entries`] order.
-    pub body_lines: [Option<u64>; 8],
+    pub body_lines: [Option<u64>; 9],
 }
 
 /// The known setting keys, for the error on an unknown one.
 const SETTING_KEYS: &str = "toe_off, stride_duration, heel_contact, height, body_mass, \
-                            thigh_length, leg_length, hat_length, heel_length, toe_length, ankle_height";
+                            thigh_length, leg_length, hat_length, heel_length, toe_length, ankle_height, \
+                            leg_line_offset";
 
 /// A parsed trial: every value in SI units (s, rad, m, N).
 #[derive(Debug, Clone, PartialEq)]
@@ -240,10 +248,26 @@ fn parse_settings(text: &str) -> Result<TrialSettings, TrialError> {
         let value = value.trim();
         let twice = || TrialError::at(Some(line), None, format!("setting '{key}' given twice"));
         if let Some(k) = body_index(key) {
-            // A body setting: a positive length in m (or a mass in kg).
-            let unit = if key == "body_mass" { "kg" } else { "m" };
-            let v = setting_number(key, value, unit, line)?;
-            if v <= 0.0 {
+            // A body setting: a positive length in m (or a mass in kg), or the leg-line
+            // offset, an angle in deg of either sign up to 30°.
+            let unit = match key {
+                "body_mass" => "kg",
+                "leg_line_offset" => "deg",
+                _ => "m",
+            };
+            let mut v = setting_number(key, value, unit, line)?;
+            if unit == "deg" {
+                if v.abs() > MAX_LEG_LINE_OFFSET_DEG {
+                    return Err(TrialError::at(
+                        Some(line),
+                        None,
+                        format!(
+                            "setting '{key}' must be within +-{MAX_LEG_LINE_OFFSET_DEG} deg, got {value}"
+                        ),
+                    ));
+                }
+                v = v.to_radians();
+            } else if v <= 0.0 {
                 return Err(TrialError::at(
                     Some(line),
                     None,
@@ -293,6 +317,7 @@ fn setting_number(key: &str, value: &str, unit: &str, line: u64) -> Result<f64, 
     let what = match unit {
         "s" => "a time in s",
         "kg" => "a mass in kg",
+        "deg" => "an angle in deg",
         _ => "a length in m",
     };
     let v: f64 = number.parse().map_err(|_| {
@@ -738,6 +763,7 @@ pub fn fit_trial(trial: &Trial, embedded: &GaitTrajectory) -> Result<TrialFit, T
         return Err(TrialError::at(None, None, "internal: missing angle fit"));
     };
 
+    let hip_path_measured = hip_x_of_row.is_some();
     let measured_grf = match (
         trial.column(Column::GrfX),
         trial.column(Column::GrfY),
@@ -769,6 +795,7 @@ pub fn fit_trial(trial: &Trial, embedded: &GaitTrajectory) -> Result<TrialFit, T
             segments: embedded.segments,
             measured_grf,
             body: s.body,
+            hip_path_measured,
         },
         sources,
         stride_samples: rows.len(),
@@ -818,8 +845,14 @@ pub fn export_csv(
     }
     let _ = writeln!(out, "# heel_contact = {:.9}", gait.heel_contact_phase * d);
     for (key, value) in gait.body.entries() {
-        if let Some(v) = value {
-            let _ = writeln!(out, "# {key} = {v}");
+        match value {
+            Some(v) if key == "leg_line_offset" => {
+                let _ = writeln!(out, "# {key} = {}", v.to_degrees());
+            }
+            Some(v) => {
+                let _ = writeln!(out, "# {key} = {v}");
+            }
+            None => {}
         }
     }
     out.push_str("time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg]");

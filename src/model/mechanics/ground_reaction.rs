@@ -356,7 +356,7 @@ pub fn pendulum_impulse(
     samples: usize,
 ) -> (f64, f64) {
     use super::kinematics::{body_kinematics, BodyState};
-    let geometry = Geometry::new(&gait.segments);
+    let geometry = Geometry::of(gait);
     let d = gait.stride_duration;
     let n = samples.max(2);
     let (mut at_com, mut slope) = (0.0, 0.0);
@@ -476,7 +476,7 @@ pub fn cop_model_comparison(
     samples: usize,
 ) -> CopComparison {
     use super::kinematics::{body_kinematics, BodyState};
-    let geometry = Geometry::new(&gait.segments);
+    let geometry = Geometry::of(gait);
     let hc = gait.heel_contact_phase;
     let d = gait.stride_duration;
     let at = |s: f64, model| {

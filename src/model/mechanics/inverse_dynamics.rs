@@ -147,7 +147,7 @@ pub fn joint_torques_for_state(
     state: &BodyState,
     cop_model: CopModel,
 ) -> JointTorques {
-    let geometry = Geometry::new(&gait.segments);
+    let geometry = Geometry::of(gait);
     let kin = body_kinematics(state, &geometry);
     let grf = ground_reaction::estimate(
         &kin,
@@ -244,7 +244,7 @@ pub fn stance_ranges(
     samples: usize,
     candidate: HorizontalCandidate,
 ) -> StanceRanges {
-    let geometry = Geometry::new(&gait.segments);
+    let geometry = Geometry::of(gait);
     let hc = gait.heel_contact_phase;
     let d = gait.stride_duration;
     let (weight, mass) = (body.mass * GRAVITY, body.mass);
@@ -491,7 +491,7 @@ mod tests {
     #[test]
     fn whole_body_force_balance_closes() {
         let (gait, body) = winter();
-        let geometry = Geometry::new(&gait.segments);
+        let geometry = Geometry::of(&gait);
         let d = gait.stride_duration;
         let g = Vector2::new(0.0, -GRAVITY);
         for k in 0..100 {
@@ -550,7 +550,7 @@ mod tests {
     #[test]
     fn pendulum_balances() {
         let (gait, body) = winter();
-        let geometry = Geometry::new(&gait.segments);
+        let geometry = Geometry::of(&gait);
         let d = gait.stride_duration;
         let g = Vector2::new(0.0, -GRAVITY);
         let tol = 1e-9 * body.mass * GRAVITY;

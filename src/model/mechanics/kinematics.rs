@@ -159,6 +159,14 @@ impl Geometry {
         }
     }
 
+    /// The geometry of a trajectory: its segments and the body its trial describes
+    /// (`# thigh_length = …`, `# height = …`), resolved by
+    /// [`super::body_dimensions::BodyDimensions`]'s rule with no parameters given. For
+    /// Winter's stride exactly [`Geometry::new`] of its segments.
+    pub fn of(gait: &GaitTrajectory) -> Self {
+        super::body_dimensions::BodyDimensions::default().geometry(gait)
+    }
+
     /// Foot length for Table 4.1 (ankle → 5th metatarsal marker).
     pub fn foot_length(&self) -> f64 {
         self.mt5.norm()

@@ -10,6 +10,7 @@
 //! | SPEC §4 equation | file |
 //! |---|---|
 //! | segment masses, CoM, radii of gyration (Table 4.1) | [`segments`] |
+//! | the patient's height and segment lengths → geometry, hip path, muscle scale | [`body_dimensions`] |
 //! | segment angles, joint and CoM positions, velocities, accelerations | [`kinematics`] |
 //! | vertical force Σ mᵢ(aᵢ,y + g), double-support split, CoP, horizontal force toward an impulse-balanced point by the CoM (inverted pendulum) | [`ground_reaction`] |
 //! | Newton–Euler foot → leg → thigh, net joint torques | [`inverse_dynamics`] |
@@ -30,6 +31,7 @@ net torques      planar Newton-Euler foot -> leg -> thigh: T_hip = M_hip, T_knee
                  T_ankle = M_ankle (SPEC 2 signs: flexor / dorsiflexor positive)
 ";
 
+pub mod body_dimensions;
 pub mod ground_reaction;
 pub mod inverse_dynamics;
 pub mod kinematics;
@@ -37,6 +39,7 @@ pub mod measured_grf;
 pub mod segments;
 pub mod winter_reference;
 
+pub use body_dimensions::{effective_geometry, BodyDimensions, EffectiveBody};
 pub use ground_reaction::{GroundReaction, GroundReactionEstimate, HorizontalModel};
 pub use inverse_dynamics::{inverse_dynamics_csv, joint_torques, JointTorques};
 pub use kinematics::{BodyKinematics, BodyState, Geometry, JointKinematics};

@@ -139,6 +139,26 @@ impl MuscleSet {
     }
 }
 
+impl MuscleSet {
+    /// The set for a body whose lower limb (thigh + leg) is `s` times Winter's
+    /// ([`crate::model::mechanics::body_dimensions`]): L0, l_ts, l_ce,opt and the moment
+    /// arms × s; F_max, the widths and the Hill constants kept. The normalized fibre length
+    /// l_ce/l_ce,opt at given joint angles is unchanged; s = 1 returns the set bit for bit.
+    pub fn scaled(mut self, s: f64) -> Self {
+        if s != 1.0 {
+            for m in &mut self.muscles {
+                m.l0 *= s;
+                m.l_ts *= s;
+                m.l_ce_opt *= s;
+                for d in &mut m.moment_arms {
+                    *d *= s;
+                }
+            }
+        }
+        self
+    }
+}
+
 impl Default for MuscleSet {
     fn default() -> Self {
         Self::gait2d()
@@ -148,6 +168,46 @@ impl Default for MuscleSet {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Scaled muscles (a 1.80 m body, s ≈ 1.21): at given joint angles and activation the
+    /// static-equilibrium fibre length relative to l_ce,opt and the tendon force are
+    /// Winter's; moments d·F scale with s. s = 1 is the table itself.
+    #[test]
+    fn scaled_muscles_keep_the_normalized_fibre_length() {
+        use crate::model::muscle::contraction::MuscleDynamics;
+        use crate::model::muscle::path::mtu_lengths;
+        let w = MuscleSet::gait2d();
+        assert_eq!(w.scaled(1.0), w);
+        let s = 1.2106;
+        let big = w.scaled(s);
+        for angles in [[0.0, 0.0, 0.0], [0.4, 0.9, -0.2], [-0.1, 0.1, 0.25]] {
+            let (lw, lb) = (mtu_lengths(&w, angles), mtu_lengths(&big, angles));
+            for j in 0..MUSCLE_COUNT {
+                assert!((lb[j] - s * lw[j]).abs() < 1e-12);
+                let (dw, db) = (
+                    MuscleDynamics::new(&w.muscles[j], &w.hill),
+                    MuscleDynamics::new(&big.muscles[j], &big.hill),
+                );
+                for a in [0.05, 0.5, 1.0] {
+                    let (cw, cb) = (
+                        dw.static_equilibrium(a, lw[j]),
+                        db.static_equilibrium(a, lb[j]),
+                    );
+                    let (nw, nb) = (cw / w.muscles[j].l_ce_opt, cb / big.muscles[j].l_ce_opt);
+                    assert!((nw - nb).abs() < 1e-9, "muscle {j}: {nw} vs {nb}");
+                    let (fw, fb) = (dw.tendon_force(lw[j], cw), db.tendon_force(lb[j], cb));
+                    assert!((fw - fb).abs() < 1e-6 * fw.abs().max(1.0), "{fw} vs {fb}");
+                }
+                assert_eq!(big.muscles[j].f_max, w.muscles[j].f_max);
+                for k in 0..3 {
+                    assert!(
+                        (big.muscles[j].moment_arms[k] - s * w.muscles[j].moment_arms[k]).abs()
+                            < 1e-15
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn max_shortening_velocity_of_both_b_r_choices() {
