@@ -1,7 +1,7 @@
 """The cohort model: how virtual patient `index` of cohort `seed` is sampled.
 
 Everything a patient is made of is a pure function of (seed, index): the generator is
-``random.Random(f"kafo-cohort-v1:{seed}:{index}")`` (Python's string seeding hashes with
+``random.Random(f"kafo-cohort-v2:{seed}:{index}")`` (Python's string seeding hashes with
 SHA-512, and ``random()`` is guaranteed to give the same sequence for the same seed across
 Python versions), normal deviates come from ``statistics.NormalDist().inv_cdf`` of its
 uniforms, and the draws are taken in a fixed order. So a patient does not depend on the
@@ -21,7 +21,13 @@ The model (docs/population.md explains the choices):
   Medians m_g: the hip muscles above a lumbar lesion (iliopsoas, glutei) 0.8 / 1.0 / 1.0 for
   B / C / D, the six others 0.05 / 0.2 / 0.6. The grade-C median is the paper's AIS C
   vector [1, 0.2, 1, 0.2, 0.2, 0.2, 0.2, 0.2].
-* Body mass: normal, mean 72 kg, SD 13 kg, clipped to [45, 120] kg.
+* Body height and mass, drawn together through the body-mass index: height
+  h ~ N(1.70 m, 0.09 m) clipped to [1.45, 2.05] m, BMI ~ N(24, 3.5) kg/m² clipped to
+  [17, 35], mass = BMI·h² (rounded to 0.1 kg; 35.7–147.1 kg by construction). Adult mixed-sex
+  stature (≈ 1.63 m women, 1.76 m men, SD ≈ 0.07 each: pooled SD ≈ 0.09) and a BMI spread
+  typical of adult surveys; the BMI is drawn independently of the height because the BMI
+  is, by design, nearly uncorrelated with stature. The height goes to kafo as
+  ``--height``: the segment lengths scale with it (docs/model.md, "Patient body").
 * β from the weakness: the disability index D = 1 − Σ F_max,j p_j / Σ F_max,j (the share of
   the healthy maximal force that is lost, SPEC §5 table), and
   β = clip(0.5 + 1.2·(D − D_C) + 0.05·z_β, 0.05, 0.95), D_C = 0.657 the AIS C patient's, so
@@ -38,7 +44,7 @@ from dataclasses import dataclass, field
 from statistics import NormalDist
 from typing import Optional
 
-MODEL_VERSION = "kafo-cohort-v1"
+MODEL_VERSION = "kafo-cohort-v2"
 
 MUSCLES = (
     "iliopsoas",
@@ -60,7 +66,8 @@ GRADE_PROBABILITIES = (("B", 0.2), ("C", 0.5), ("D", 0.3))
 GRADE_MEDIANS = {"B": (0.8, 0.05), "C": (1.0, 0.2), "D": (1.0, 0.6)}
 SEVERITY_SD = 0.25
 MUSCLE_SD = 0.35
-MASS_MEAN, MASS_SD, MASS_RANGE = 72.0, 13.0, (45.0, 120.0)
+HEIGHT_MEAN, HEIGHT_SD, HEIGHT_RANGE = 1.70, 0.09, (1.45, 2.05)
+BMI_MEAN, BMI_SD, BMI_RANGE = 24.0, 3.5, (17.0, 35.0)
 BETA_SLOPE, BETA_SD, BETA_RANGE = 1.2, 0.05, (0.05, 0.95)
 KNEE_LIMITS = (60.0, 80.0, 100.0)
 HIP_ANKLE_LIMIT = 100.0
@@ -90,6 +97,8 @@ class VirtualPatient:
     beta: float
     orthosis_max_torque: tuple
     preset: Optional[str] = None
+    # Body height [m]; None: Winter's subject, the model's default (the paper's patients).
+    height: Optional[float] = None
     name: str = field(default="")
 
     @property
@@ -100,6 +109,17 @@ class VirtualPatient:
     @property
     def disability_index(self) -> float:
         return disability_index(self.weakness)
+
+    @property
+    def bmi(self) -> Optional[float]:
+        return None if self.height is None else self.body_mass / self.height**2
+
+    def body_args(self) -> list:
+        """The kafo options of this body: ``--height M --body-mass KG`` (none for the
+        paper's patients, which are Winter's subject at their JSON body mass)."""
+        if self.height is None:
+            return []
+        return ["--height", repr(self.height), "--body-mass", repr(self.body_mass)]
 
     def patient_json(self) -> dict:
         """The kafo patient file (cli/src/study/patient_file.rs)."""
@@ -125,6 +145,7 @@ class VirtualPatient:
         row["mean_weakness"] = self.mean_weakness
         row["disability_index"] = self.disability_index
         row["body_mass"] = self.body_mass
+        row["height"] = self.height
         row["beta"] = self.beta
         for joint, t in zip(("hip", "knee", "ankle"), self.orthosis_max_torque):
             row[f"orthosis_max_torque_{joint}"] = t
@@ -137,6 +158,17 @@ def _normal(rng: random.Random) -> float:
     while u <= 0.0:
         u = rng.random()
     return _NORMAL.inv_cdf(u)
+
+
+def _clip(x: float, lo_hi) -> float:
+    return min(max(x, lo_hi[0]), lo_hi[1])
+
+
+def sample_body(rng: random.Random):
+    """(height [m] rounded to 1 mm, BMI [kg/m²]): two normal draws, in this order."""
+    height = round(_clip(HEIGHT_MEAN + HEIGHT_SD * _normal(rng), HEIGHT_RANGE), 3)
+    bmi = _clip(BMI_MEAN + BMI_SD * _normal(rng), BMI_RANGE)
+    return height, bmi
 
 
 def sample_patient(seed: int, index: int) -> VirtualPatient:
@@ -158,7 +190,7 @@ def sample_patient(seed: int, index: int) -> VirtualPatient:
             name=f"{name} ({preset})",
         )
     rng = random.Random(f"{MODEL_VERSION}:{seed}:{index}")
-    # Fixed draw order: grade, severity, 8 muscles, mass, β noise, knee limit.
+    # Fixed draw order: grade, severity, 8 muscles, height, BMI, β noise, knee limit.
     u = rng.random()
     grade = GRADE_PROBABILITIES[-1][0]
     acc = 0.0
@@ -174,8 +206,8 @@ def sample_patient(seed: int, index: int) -> VirtualPatient:
         median = hip if j in PROXIMAL else other
         p = median * math.exp(SEVERITY_SD * severity + MUSCLE_SD * _normal(rng))
         weakness.append(min(1.0, round(p, 4)))
-    mass = MASS_MEAN + MASS_SD * _normal(rng)
-    mass = round(min(max(mass, MASS_RANGE[0]), MASS_RANGE[1]), 1)
+    height, bmi = sample_body(rng)
+    mass = round(bmi * height * height, 1)
     d = disability_index(weakness)
     beta = 0.5 + BETA_SLOPE * (d - D_AIS_C) + BETA_SD * _normal(rng)
     beta = round(min(max(beta, BETA_RANGE[0]), BETA_RANGE[1]), 3)
@@ -189,4 +221,5 @@ def sample_patient(seed: int, index: int) -> VirtualPatient:
         beta=beta,
         orthosis_max_torque=(HIP_ANKLE_LIMIT, knee, HIP_ANKLE_LIMIT),
         name=name,
+        height=height,
     )

@@ -37,6 +37,7 @@ SCHEMA = pa.schema(
         pa.field("mean_weakness", pa.float64(), nullable=False),
         pa.field("disability_index", pa.float64(), nullable=False),
         pa.field("body_mass", pa.float64(), nullable=False),
+        pa.field("height", pa.float64()),
         pa.field("beta", pa.float64(), nullable=False),
         pa.field("orthosis_max_torque_hip", pa.float64(), nullable=False),
         pa.field("orthosis_max_torque_knee", pa.float64(), nullable=False),

@@ -141,7 +141,7 @@ def run_patient(patient: VirtualPatient, cfg: TaskConfig) -> dict:
             path = os.path.join(tmp, "patient.json")
             with open(path, "w") as f:
                 json.dump(patient.patient_json(), f)
-            common = ["--patient", path, "--fmu", cfg.fmu, "--json"]
+            common = ["--patient", path, *patient.body_args(), "--fmu", cfg.fmu, "--json"]
             tune_args = ["tune", *common]
             if cfg.grid is not None:
                 tune_args += ["--grid", str(cfg.grid)]

@@ -14,7 +14,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from conftest import FMU, GRID, KAFO, N, SEED, cohort_args, kafo_population
-from kafo_population.cohort import AIS_C_WEAKNESS, D_AIS_C, F_MAX, sample_patient
+from kafo_population.cohort import AIS_C_WEAKNESS, D_AIS_C, F_MAX, sample_body, sample_patient
 from kafo_population.localproc import ProcessCluster
 from kafo_population.report import PLOTS
 from kafo_population.store import NONDETERMINISTIC, SCHEMA
@@ -52,6 +52,8 @@ def test_patients_are_a_function_of_seed_and_index():
         for i, (name, beta) in enumerate((("low", 0.1), ("fair", 0.5), ("high", 0.9))):
             p = sample_patient(seed, i)
             assert (p.preset, p.beta, p.weakness, p.body_mass) == (name, beta, AIS_C_WEAKNESS, 57.75)
+            # Winter's subject: no height, no body options on the kafo command line.
+            assert p.height is None and p.body_args() == []
             assert p.orthosis_max_torque == (100.0, 100.0, 100.0)
 
 
@@ -64,7 +66,10 @@ def test_cohort_distributions_match_the_documented_model():
         assert abs(share[g] - expected) < 0.032, share
     for p in ps:
         assert all(0.0 <= w <= 1.0 for w in p.weakness)
-        assert 45.0 <= p.body_mass <= 120.0
+        assert 1.45 <= p.height <= 2.05
+        # mass = BMI·h² with BMI in [17, 35] (mass rounded to 0.1 kg).
+        assert 17.0 - 0.05 / p.height**2 <= p.bmi <= 35.0 + 0.05 / p.height**2
+        assert p.body_args() == ["--height", repr(p.height), "--body-mass", repr(p.body_mass)]
         assert 0.05 <= p.beta <= 0.95
         assert p.orthosis_max_torque[0] == p.orthosis_max_torque[2] == 100.0
         assert p.orthosis_max_torque[1] in (60.0, 80.0, 100.0)
@@ -77,8 +82,36 @@ def test_cohort_distributions_match_the_documented_model():
     # Weaker grades have larger disability and larger β on average.
     mean = lambda g, f: sum(f(p) for p in ps if p.ais_grade == g) / sum(p.ais_grade == g for p in ps)  # noqa: E731
     assert mean("B", lambda p: p.beta) > mean("C", lambda p: p.beta) > mean("D", lambda p: p.beta)
+    # Height N(1.70, 0.09) and BMI N(24, 3.5), little clipped: sample means within 4 SE
+    # (SE 0.0014 m, 0.055), SDs within 5 %; mass = BMI·h² has mean ≈ 24·(1.70² + 0.09²).
+    hs = [p.height for p in ps]
+    bmis = [p.bmi for p in ps]
+    mean_sd = lambda xs: (sum(xs) / n, (sum(x * x for x in xs) / n - (sum(xs) / n) ** 2) ** 0.5)  # noqa: E731
+    (mh, sh), (mb, sb) = mean_sd(hs), mean_sd(bmis)
+    assert abs(mh - 1.70) < 0.006 and abs(sh - 0.09) < 0.0045, (mh, sh)
+    assert abs(mb - 24.0) < 0.25 and abs(sb - 3.5) < 0.2, (mb, sb)
     masses = [p.body_mass for p in ps]
-    assert abs(sum(masses) / n - 72.0) < 1.5
+    assert abs(sum(masses) / n - 24.0 * (1.70**2 + 0.09**2)) < 1.5, sum(masses) / n
+    # Taller patients are heavier (mass ∝ h² at a BMI independent of h).
+    corr = sum((h - mh) * (m - sum(masses) / n) for h, m in zip(hs, masses)) / n
+    corr /= sh * mean_sd(masses)[1]
+    assert 0.3 < corr < 0.7, corr
+
+
+def test_body_sampling_is_the_stated_distribution():
+    import random
+
+    # The clip bounds are reached and respected, the draws are the module's two normals.
+    bodies = [sample_body(random.Random(f"body:{k}")) for k in range(20000)]
+    hs = [h for h, _ in bodies]
+    bmis = [b for _, b in bodies]
+    assert min(hs) >= 1.45 and max(hs) <= 2.05 and min(bmis) >= 17.0 and max(bmis) <= 35.0
+    # P(h < 1.45) = Φ(−2.78) ≈ 0.27 %, P(BMI > 35) = Φ(−3.14) ≈ 0.08 %: the clipped
+    # shares match within a few SE.
+    assert abs(sum(h == 1.45 for h in hs) / 20000 - 0.0027) < 0.0015
+    assert abs(sum(b == 35.0 for b in bmis) / 20000 - 0.00084) < 0.0008
+    # Heights are in mm.
+    assert all(abs(h * 1000 - round(h * 1000)) < 1e-6 for h in hs)
     # The disability index is the F_max-weighted loss; β = 0.5 at the AIS C patient's.
     assert abs(D_AIS_C - (1 - sum(f * w for f, w in zip(F_MAX, AIS_C_WEAKNESS)) / sum(F_MAX))) < 1e-15
 
