@@ -118,11 +118,31 @@ fn leg_line_offset_setting() {
     );
 }
 
+/// LoadSharing (no gait trial) scales its muscle table by the same s from its own
+/// `patient.height`/`thigh_length`/`leg_length`, so a composed system with the values the
+/// patient FMU reports shares the torque with the same muscles.
+#[test]
+fn load_sharing_muscles_scale_like_the_patient_fmus() {
+    use kafo_fmu::fmu::load_sharing::LoadSharingParameters;
+    use kafo_fmu::model::muscle::params::MuscleSet;
+    let plain = LoadSharingParameters::default();
+    assert_eq!(plain.effective().muscles, MuscleSet::gait2d());
+    let mut tall = LoadSharingParameters::default();
+    tall.body.height = 1.80;
+    let s = 1.80 / winter_height();
+    let m = tall.effective().muscles;
+    assert!((m.muscles[4].l0 - s * 0.271).abs() < 1e-12);
+    assert!((m.muscles[5].moment_arms[2] + s * 0.053).abs() < 1e-12);
+    let mut kafo = KafoModel::default();
+    kafo.params.body.height = 1.80;
+    kafo.restart(0.0);
+    assert_eq!(kafo.params.human(kafo.gait()).muscles, m);
+}
+
 fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("patient_body");
     std::fs::create_dir_all(&dir).expect("scratch folder");
-    let p = dir.join(name);
-    p
+    dir.join(name)
 }
 
 fn start(fmu: &Fmu) -> Instance {

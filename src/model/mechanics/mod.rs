@@ -20,6 +20,11 @@
 pub const EQUATIONS: &str = "\
 segments         7-segment planar model (HAT; thigh, leg, foot per side), Winter Table 4.1,
                  body mass patient.body_mass; the left leg is the right one half a stride later
+body             each length = patient.<length> if > 0, else the trial's setting, else
+                 Winter's x H/H_W; H = patient.height, else the trial's, else H_W = 1.4875 m
+                 ((thigh + leg)/(0.245 + 0.246), Winter Fig. 4.1); Winter's hip path and stride
+                 scale with the hip height above the sole; muscles: L0, l_ts, l_ce,opt and d
+                 x (thigh + leg)/(thigh_W + leg_W), F_max kept
 kinematics       q = (hip x - v t, hip y, HAT, hip, knee, ankle) from the Fourier series;
                  the right knee is the actual (orthosis) knee theta_k, theta_k', theta_k''
 ground reaction  F_y = sum_i m_i (a_i,y + g), split between the feet by a quintic smoothstep
