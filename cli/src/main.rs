@@ -769,12 +769,11 @@ fn inverse_dynamics(a: &InverseDynamicsArgs) -> Result<(), String> {
                 .unwrap_or(mechanics::DEFAULT_BODY_MASS);
             mechanics::BodyParameters::new(mass).validate()?;
             let frames = fit.stride_samples + 1;
+            // The body applied as the FMUs apply it: lengths, and Winter's hip path scaled
+            // when the trial gives none.
+            let gait = mechanics::body_dimensions::BodyDimensions::default().apply(&fit.trajectory);
             (
-                mechanics::inverse_dynamics::inverse_dynamics_csv_for(
-                    &fit.trajectory,
-                    mass,
-                    frames,
-                ),
+                mechanics::inverse_dynamics::inverse_dynamics_csv_for(&gait, mass, frames),
                 frames,
                 mass,
             )

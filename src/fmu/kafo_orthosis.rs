@@ -8,12 +8,12 @@ use serde::{Deserialize, Serialize};
 use super::documentation::ModelText;
 use super::gait_trial::{self, AppliedTrial};
 use super::model_description::{self, DefaultExperiment, FmuInfo};
+use super::patient_body::{self, HasBody};
 use super::slave::{condition_outcome, FmuModel, StepOutcome};
 use super::variables::{
     Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
 };
 use crate::model::kafo::{KafoModel, KafoState, MAX_CYCLE_DURATION};
-use crate::model::mechanics::kinematics::Geometry;
 use crate::model::sharing::SolverChoice;
 
 /// The FMU's model plus what the FMU layer adds: start/stop time, initialization flag.
@@ -98,6 +98,18 @@ fmi2Discard and leaves the model as before the step.</p>"#,
 };
 
 type M = KafoOrthosis;
+
+impl HasBody for KafoOrthosis {
+    fn body(&self) -> &crate::model::mechanics::BodyDimensions {
+        &self.model.params.body
+    }
+    fn body_mut(&mut self) -> &mut crate::model::mechanics::BodyDimensions {
+        &mut self.model.params.body
+    }
+    fn effective_body(&self) -> crate::model::mechanics::EffectiveBody {
+        self.model.effective_body()
+    }
+}
 
 fn real(
     vr: u32,
@@ -791,6 +803,8 @@ fn build_table() -> VariableTable<M> {
         |m, _| m.trial_file.clone(),
         Some(|m, _, v| m.trial_file = v.to_string()),
     );
+    // The patient's body (value references 200-216).
+    patient_body::add(&mut t, 200, 7, true);
     t.build()
 }
 
@@ -855,8 +869,10 @@ impl FmuModel for KafoOrthosis {
     fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
         // On a copy: a refused trial or a failed start leaves the instance as it was.
         let mut next = self.clone();
+        // The hip-height check sees the body the model will run on (patient.* applied).
+        let body = next.model.params.body;
         let applied = gait_trial::load(&next.trial_file, next.resources.as_deref(), |g| {
-            Geometry::new(&g.segments)
+            body.geometry(g)
         })?;
         next.model.set_gait(gait_trial::gait_of(applied.as_ref()));
         next.trial = applied.map(Arc::new);

@@ -11,12 +11,12 @@ use serde::{Deserialize, Serialize};
 use super::documentation::ModelText;
 use super::gait_trial::{self, AppliedTrial};
 use super::model_description::{self, DefaultExperiment, FmuInfo};
+use super::patient_body;
 use super::slave::{condition_outcome, FmuModel, StepOutcome};
 use super::variables::{
     Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
 };
 use crate::model::kafo::{KafoParameters, MAX_CYCLE_DURATION};
-use crate::model::mechanics::kinematics::Geometry;
 use crate::model::patient_gait::{KneeInputs, PatientGaitModel, PatientState};
 use crate::model::sharing::SolverChoice;
 
@@ -108,6 +108,18 @@ fn bounded(mut spec: RealSpec<M>, min: f64, max: Option<f64>) -> RealSpec<M> {
     spec.min = Some(min);
     spec.max = max;
     spec
+}
+
+impl patient_body::HasBody for PatientGait {
+    fn body(&self) -> &crate::model::mechanics::BodyDimensions {
+        &self.model.params.body
+    }
+    fn body_mut(&mut self) -> &mut crate::model::mechanics::BodyDimensions {
+        &mut p(self).body
+    }
+    fn effective_body(&self) -> crate::model::mechanics::EffectiveBody {
+        self.model.effective_body()
+    }
 }
 
 fn p(m: &mut M) -> &mut KafoParameters {
@@ -556,6 +568,8 @@ fn build_table() -> VariableTable<M> {
         |m, _| m.trial_file.clone(),
         Some(|m, _, v| m.trial_file = v.to_string()),
     );
+    // The patient's body (value references 200-216).
+    patient_body::add(&mut t, 200, 7, true);
     t.build()
 }
 
@@ -620,8 +634,10 @@ impl FmuModel for PatientGait {
     fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
         // On a copy: a refused trial or a failed start leaves the instance as it was.
         let mut next = self.clone();
+        // The hip-height check sees the body the model will run on (patient.* applied).
+        let body = next.model.params.body;
         let applied = gait_trial::load(&next.trial_file, next.resources.as_deref(), |g| {
-            Geometry::new(&g.segments)
+            body.geometry(g)
         })?;
         next.model.set_gait(gait_trial::gait_of(applied.as_ref()));
         next.trial = applied.map(Arc::new);
