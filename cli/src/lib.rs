@@ -4,5 +4,6 @@
 
 pub mod cross_check;
 pub mod fmu_binary;
+pub mod opensim;
 pub mod ssp;
 pub mod study;

@@ -78,6 +78,11 @@ enum Command {
     /// <Model>_out.csv, passed (or failed) and ReadMe.txt.
     #[command(args_override_self = true)]
     CrossCheck(CrossCheckArgs),
+    /// Convert an OpenSim trial (scaled .osim, IK .mot, force-plate .mot) into a gait-trial
+    /// CSV: joint centres from the model's own kinematics, events from the vertical force,
+    /// the model's body as settings (docs/gait-trials.md, "From OpenSim").
+    #[command(args_override_self = true)]
+    ImportOpensim(kafo::opensim::ImportOpensimArgs),
 }
 
 #[derive(Args)]
@@ -282,6 +287,7 @@ fn main() -> ExitCode {
         Some(Command::Tune(a)) => tune(&a),
         Some(Command::FinalTime(a)) => final_time(&a),
         Some(Command::CrossCheck(a)) => cross_check(&a),
+        Some(Command::ImportOpensim(a)) => kafo::opensim::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

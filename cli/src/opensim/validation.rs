@@ -1,0 +1,176 @@
+//! The converted trial's net joint moments against OpenSim's published inverse dynamics
+//! (`subject01_walk_ID.sto`), over the right stride: the trial is fitted as the FMU fits it
+//! ([`kafo_fmu::model::gait::trial::load_trial`]) and put through the project's inverse
+//! dynamics ([`kafo_fmu::model::mechanics::inverse_dynamics::joint_torques_for_state`]) at
+//! OpenSim's time stamps. OpenSim's moments in SPEC §2 signs: hip = hip_flexion_r_moment
+//! (+ flexor), knee = −knee_angle_r_moment (OpenSim + = extensor), ankle =
+//! ankle_angle_r_moment (+ dorsiflexor).
+
+use std::path::Path;
+
+use kafo_fmu::model::gait::{trial::load_trial, GaitTrajectory};
+use kafo_fmu::model::mechanics::ground_reaction::CopModel;
+use kafo_fmu::model::mechanics::inverse_dynamics::joint_torques_for_state;
+use kafo_fmu::model::mechanics::{BodyParameters, BodyState};
+
+use super::storage::Storage;
+use crate::study::svg_plot::{Plot, Series, PALETTE};
+
+/// kafo vs OpenSim over one stride.
+#[derive(Debug, Clone)]
+pub struct Comparison {
+    /// Stride phase (0 = toe-off) of each compared sample.
+    pub phase: Vec<f64>,
+    /// (hip, knee, ankle) moments, N·m, SPEC signs.
+    pub kafo: [Vec<f64>; 3],
+    pub opensim: [Vec<f64>; 3],
+    /// RMS error in % of OpenSim's range over the stride.
+    pub rms_percent: [f64; 3],
+    /// OpenSim's range (max − min) over the stride, N·m.
+    pub range: [f64; 3],
+    /// Knee-extensor peak in early stance (minimum knee moment from heel contact to
+    /// mid-stance) and plantarflexor peak (minimum ankle moment), N·m: (kafo, OpenSim).
+    pub knee_extensor_peak: (f64, f64),
+    pub plantarflexor_peak: (f64, f64),
+}
+
+impl Comparison {
+    pub fn peak_error_percent(p: (f64, f64)) -> f64 {
+        100.0 * (p.0 - p.1) / p.1.abs()
+    }
+}
+
+/// Compares the trial CSV `trial` (text) with OpenSim's ID file for a body of `mass` kg.
+pub fn compare(trial: &str, id_sto: &Path, mass: f64) -> Result<Comparison, String> {
+    let fit = load_trial(trial, &GaitTrajectory::winter()).map_err(|e| e.to_string())?;
+    let gait = &fit.trajectory;
+    let (t0, duration) = (fit.stride_start, fit.stride_duration);
+    let id = Storage::read(id_sto)?;
+    let cols = [
+        (id.column("hip_flexion_r_moment")?, 1.0),
+        (id.column("knee_angle_r_moment")?, -1.0),
+        (id.column("ankle_angle_r_moment")?, 1.0),
+    ];
+    let body = BodyParameters::new(mass);
+    let mut c = Comparison {
+        phase: vec![],
+        kafo: Default::default(),
+        opensim: Default::default(),
+        rms_percent: [0.0; 3],
+        range: [0.0; 3],
+        knee_extensor_peak: (f64::INFINITY, f64::INFINITY),
+        plantarflexor_peak: (f64::INFINITY, f64::INFINITY),
+    };
+    let hc = gait.heel_contact_phase;
+    let mid_stance = hc + 0.5 * (1.0 - hc);
+    for (i, &t) in id.time().iter().enumerate() {
+        // OpenSim's stamps are the IK times minus 5e-7 s: compare the samples of the stride.
+        let s = (t - t0) / duration;
+        if !(-1e-5..1.0 - 1e-5).contains(&s) {
+            continue;
+        }
+        let s = s.max(0.0);
+        let state = BodyState::from_gait(gait, s * duration, duration);
+        let tq = joint_torques_for_state(gait, &body, &state, CopModel::FootRoll);
+        let k = [tq.hip, tq.knee, tq.ankle];
+        c.phase.push(s);
+        for j in 0..3 {
+            c.kafo[j].push(k[j]);
+            c.opensim[j].push(cols[j].1 * cols[j].0[i]);
+        }
+        if s >= hc && s <= mid_stance {
+            c.knee_extensor_peak.0 = c.knee_extensor_peak.0.min(k[1]);
+            c.knee_extensor_peak.1 = c.knee_extensor_peak.1.min(-cols[1].0[i]);
+        }
+        c.plantarflexor_peak.0 = c.plantarflexor_peak.0.min(k[2]);
+        c.plantarflexor_peak.1 = c.plantarflexor_peak.1.min(cols[2].0[i]);
+    }
+    if c.phase.len() < 10 {
+        return Err(format!(
+            "{}: only {} samples inside the stride",
+            id_sto.display(),
+            c.phase.len()
+        ));
+    }
+    let n = c.phase.len() as f64;
+    for j in 0..3 {
+        let os = &c.opensim[j];
+        let range = os.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - os.iter().cloned().fold(f64::INFINITY, f64::min);
+        let rms = (c.kafo[j]
+            .iter()
+            .zip(os)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            / n)
+            .sqrt();
+        c.range[j] = range;
+        c.rms_percent[j] = 100.0 * rms / range;
+    }
+    Ok(c)
+}
+
+/// One SVG of three panels (hip, knee, ankle): OpenSim's moments and kafo's with the
+/// measured and the estimated ground reaction, over the stride.
+pub fn plot_svg(measured: &Comparison, estimated: &Comparison) -> String {
+    let names = ["hip", "knee", "ankle"];
+    let mut panels = Vec::new();
+    for j in 0..3 {
+        let pts = |c: &Comparison, v: &[f64]| {
+            c.phase
+                .iter()
+                .zip(v)
+                .map(|(p, m)| (100.0 * p, *m))
+                .collect::<Vec<_>>()
+        };
+        let mut p = Plot::new(
+            format!(
+                "OpenSim subject01, right {}: net moment (SPEC signs)",
+                names[j]
+            ),
+            "stride from right toe-off [%]",
+            format!("{} moment [N·m]", names[j]),
+        );
+        p.height = 300.0;
+        p.x_range = Some((0.0, 100.0));
+        p.legend_left = j == 1;
+        p.add(Series::line(
+            "OpenSim ID (published)",
+            pts(measured, &measured.opensim[j]),
+            PALETTE[5],
+        ));
+        p.add(Series::line(
+            format!("kafo, measured GRF ({:.1} %)", measured.rms_percent[j]),
+            pts(measured, &measured.kafo[j]),
+            PALETTE[0],
+        ));
+        p.add(
+            Series::line(
+                format!("kafo, estimated GRF ({:.1} %)", estimated.rms_percent[j]),
+                pts(estimated, &estimated.kafo[j]),
+                PALETTE[1],
+            )
+            .dashed(),
+        );
+        panels.push(p.to_svg());
+    }
+    let (w, h) = (720.0, 300.0);
+    let mut out = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{}\" viewBox=\"0 0 {w} {}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+        3.0 * h,
+        3.0 * h
+    );
+    for (k, svg) in panels.iter().enumerate() {
+        // Each panel is a complete <svg>: nest it at its offset.
+        let body = svg.trim_start_matches(|c| c != '<');
+        let body = body
+            .strip_prefix("<?xml version=\"1.0\" encoding=\"UTF-8\"?>")
+            .unwrap_or(body)
+            .trim_start();
+        let nested = body.replacen("<svg ", &format!("<svg x=\"0\" y=\"{}\" ", k as f64 * h), 1);
+        out.push_str(&nested);
+        out.push('\n');
+    }
+    out.push_str("</svg>\n");
+    out
+}

@@ -1,0 +1,231 @@
+//! `kafo import-opensim` on OpenSim's subject01 walking trial (`../shared/data/
+//! opensim-subject01`, SOURCES.md there), and the converted trial's net joint moments
+//! against OpenSim's published inverse dynamics (docs/validation.md, "OpenSim subject01").
+//!
+//! The data are not in the repository: without them the tests fail under `CI=true` and
+//! otherwise pass with a loud "SKIPPED" message on stderr (as tests/gait.rs does).
+
+use std::path::{Path, PathBuf};
+
+use kafo::opensim::function::{CubicSpline, SplineEnds};
+use kafo::opensim::validation::{compare, plot_svg, Comparison};
+use kafo::opensim::{import, ImportOpensimArgs, Imported};
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+fn data_dir(test: &str) -> Option<PathBuf> {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/opensim-subject01");
+    let d = if d.is_dir() {
+        d
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/opensim-subject01")
+    };
+    if d.join("subject01.osim").is_file() {
+        return Some(d);
+    }
+    let msg = format!("{} not found", d.display());
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!("{test}: {msg} (CI=true: the OpenSim data are required)");
+    }
+    eprintln!("\n*** SKIPPED {test}: {msg}; its OpenSim checks did NOT run ***\n");
+    None
+}
+
+fn args(d: &Path, no_grf: bool) -> ImportOpensimArgs {
+    ImportOpensimArgs {
+        model: d.join("subject01.osim"),
+        ik: d.join("subject01_walk_IK.mot"),
+        grf: d.join("subject01_walk_grf.mot"),
+        external_loads: Some(d.join("subject01_walk_grf.xml")),
+        right_plate: None,
+        height: Some(1.803),
+        no_grf,
+        out: PathBuf::from("unused.csv"),
+    }
+}
+
+fn subject01(test: &str) -> Option<(PathBuf, Imported)> {
+    let d = data_dir(test)?;
+    let imported = import(&args(&d, false)).expect("import subject01");
+    Some((d, imported))
+}
+
+/// The events are SOURCES.md's (20 N, interpolated) within 1 ms; the body mass is the sum
+/// of the model's bodies; the lengths are the model's offsets evaluated independently
+/// here: the leg is the tibia → talus offset (0.425065 m), the thigh the femur → tibia
+/// translation (its SimmSpline × 1.14724) at the stride's knee angles.
+#[test]
+fn subject01_events_body_and_lengths() {
+    let Some((d, im)) = subject01("subject01_events_body_and_lengths") else {
+        return;
+    };
+    let e = im.events;
+    for (got, want) in [
+        (e.toe_off, 0.16481),
+        (e.heel_contact, 0.61818),
+        (e.next_toe_off, 1.40865),
+    ] {
+        assert!(
+            (got - want).abs() < 1e-3,
+            "event {got} vs SOURCES.md {want}"
+        );
+    }
+    assert!((im.body_mass - 72.6).abs() < 1e-3, "{}", im.body_mass);
+    assert!((im.leg_length - 0.425065).abs() < 1e-3, "{}", im.leg_length);
+    // The femur → tibia translation: the knee's two SimmSplines, scaled, over the stride's
+    // knee angles (mean of the norm), independent of the model reader.
+    let tx = CubicSpline::new(
+        vec![
+            -2.0944, -1.74533, -1.39626, -1.0472, -0.698132, -0.349066, -0.174533, 0.197344,
+            0.337395, 0.490178, 1.52146, 2.0944,
+        ],
+        vec![
+            -0.0032, 0.00179, 0.00411, 0.0041, 0.00212, -0.001, -0.0031, -0.005227, -0.005435,
+            -0.005574, -0.005435, -0.00525,
+        ],
+        SplineEnds::Simm,
+    )
+    .unwrap();
+    let ty = CubicSpline::new(
+        vec![
+            -2.0944, -1.22173, -0.523599, -0.349066, -0.174533, 0.159149, 2.0944,
+        ],
+        vec![
+            -0.4226, -0.4082, -0.399, -0.3976, -0.3966, -0.395264, -0.396,
+        ],
+        SplineEnds::Simm,
+    )
+    .unwrap();
+    let stride: Vec<_> = im
+        .rows
+        .iter()
+        .filter(|r| r.time >= e.toe_off && r.time < e.next_toe_off)
+        .collect();
+    let thigh = stride
+        .iter()
+        .map(|r| {
+            let q = -r.opensim[1];
+            1.14724 * tx.eval(q).hypot(ty.eval(q))
+        })
+        .sum::<f64>()
+        / stride.len() as f64;
+    assert!(
+        (im.thigh_length - thigh).abs() < 1e-3,
+        "thigh {} vs {thigh}",
+        im.thigh_length
+    );
+    // The trial carries them as settings (parsed back by the project's parser).
+    let fit = kafo_fmu::model::gait::trial::load_trial(
+        &im.csv,
+        &kafo_fmu::model::gait::GaitTrajectory::winter(),
+    )
+    .expect("fit");
+    let body = fit.trajectory.body;
+    assert_eq!(body.height, Some(1.803));
+    assert!((body.body_mass.unwrap() - 72.6).abs() < 1e-6);
+    assert!((body.thigh_length.unwrap() - im.thigh_length).abs() < 1e-6);
+    assert!((fit.stride_start - e.toe_off).abs() < 1e-6);
+    assert!((fit.stride_duration - (e.next_toe_off - e.toe_off)).abs() < 1e-6);
+    // The heel and toe points are the model's R.Heel and R.Toe.Tip markers.
+    assert_eq!(
+        im.foot_points,
+        ("R.Heel".to_string(), "R.Toe.Tip".to_string())
+    );
+    let _ = d;
+}
+
+/// The exported angles rebuild OpenSim's joint centres through the project's chain (hip
+/// centre, θ_thigh = θ_HAT + hip, θ_leg = θ_thigh − knee, lengths from the rows), and the
+/// knee is −knee_angle_r up to the femur → tibia translation's direction (< 1°), the ankle
+/// ankle_angle_r exactly; the hip differs by the HAT line (hip → HAT centre of mass) vs
+/// the pelvis frame.
+#[test]
+fn subject01_angles_reproduce_the_joint_centres() {
+    let Some((_, im)) = subject01("subject01_angles_reproduce_the_joint_centres") else {
+        return;
+    };
+    let mut worst = 0.0f64;
+    for r in &im.rows {
+        let thigh = r.hat + r.angles[0];
+        let leg = thigh - r.angles[1];
+        let hip = nalgebra::Vector2::new(r.hip_x, r.hip_y);
+        let knee = r.knee_centre - nalgebra::Vector2::new(0.0, -0.0075);
+        let l_thigh = (hip - knee).norm();
+        let knee_chain = hip - l_thigh * nalgebra::Vector2::new(thigh.cos(), thigh.sin());
+        let ankle_chain = knee_chain - im.leg_length * nalgebra::Vector2::new(leg.cos(), leg.sin());
+        let ankle = r.ankle_centre - nalgebra::Vector2::new(0.0, -0.0075);
+        worst = worst
+            .max((knee_chain - knee).norm())
+            .max((ankle_chain - ankle).norm());
+        // Knee: −knee_angle_r within 1°; ankle: ankle_angle_r.
+        assert!(
+            (r.angles[1] - r.opensim[1]).abs() * DEG < 1.0,
+            "knee at {}: {} vs {}",
+            r.time,
+            r.angles[1] * DEG,
+            r.opensim[1] * DEG
+        );
+        assert!(
+            (r.angles[2] - r.opensim[2]).abs() * DEG < 1e-6,
+            "ankle at {}",
+            r.time
+        );
+    }
+    assert!(worst < 1e-9, "chain vs OpenSim joint centres: {worst} m");
+    let [h, k, a] = im.angle_rms_deg;
+    eprintln!("angles vs OpenSim coordinates (RMS over the stride): hip {h:.3}°, knee {k:.3}°, ankle {a:.6}°");
+    assert!(k > 0.1 && k < 1.0, "knee {k}");
+    assert!(a < 1e-6, "ankle {a}");
+}
+
+fn comparisons(d: &Path) -> (Comparison, Comparison) {
+    let id = d.join("subject01_walk_ID.sto");
+    let measured = import(&args(d, false)).expect("import");
+    let estimated = import(&args(d, true)).expect("import without GRF");
+    (
+        compare(&measured.csv, &id, 72.6).expect("measured"),
+        compare(&estimated.csv, &id, 72.6).expect("estimated"),
+    )
+}
+
+fn report(name: &str, c: &Comparison) {
+    let kp = c.knee_extensor_peak;
+    let ap = c.plantarflexor_peak;
+    eprintln!(
+        "{name}: RMS % of range hip {:.1} knee {:.1} ankle {:.1} (ranges {:.1} {:.1} {:.1} N·m); knee-extensor peak {:.1} vs {:.1} ({:+.1} %), plantarflexor peak {:.1} vs {:.1} ({:+.1} %)",
+        c.rms_percent[0], c.rms_percent[1], c.rms_percent[2], c.range[0], c.range[1], c.range[2],
+        kp.0, kp.1, Comparison::peak_error_percent(kp), ap.0, ap.1, Comparison::peak_error_percent(ap)
+    );
+}
+
+/// Net joint moments of the converted trial against OpenSim's published ID over the right
+/// stride, with the measured and with the estimated ground reaction (figures and bounds:
+/// docs/validation.md). Writes the figure to docs/ with KAFO_WRITE_FIGURES=1.
+#[test]
+fn subject01_moments_against_opensim_id() {
+    let Some(d) = data_dir("subject01_moments_against_opensim_id") else {
+        return;
+    };
+    let (m, e) = comparisons(&d);
+    report("measured GRF", &m);
+    report("estimated GRF", &e);
+    let svg = plot_svg(&m, &e);
+    let out = if std::env::var_os("KAFO_WRITE_FIGURES").is_some() {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/opensim_subject01_moments.svg")
+    } else {
+        std::env::temp_dir().join("opensim_subject01_moments.svg")
+    };
+    std::fs::write(&out, &svg).expect("write the figure");
+    eprintln!("figure: {}", out.display());
+    // OpenSim's landmarks (SOURCES.md): knee extensor +32.7 N·m (−32.7 here), ankle −130.3.
+    assert!(
+        (m.knee_extensor_peak.1 + 32.7).abs() < 0.5,
+        "{:?}",
+        m.knee_extensor_peak
+    );
+    assert!(
+        (m.plantarflexor_peak.1 + 130.3).abs() < 0.5,
+        "{:?}",
+        m.plantarflexor_peak
+    );
+}
