@@ -192,6 +192,15 @@ fn report(name: &str, c: &Comparison) {
     let kp = c.knee_extensor_peak;
     let ap = c.plantarflexor_peak;
     eprintln!(
+        "{name}: swing / stance RMS % hip {:.1}/{:.1} knee {:.1}/{:.1} ankle {:.1}/{:.1}",
+        c.swing_percent[0],
+        c.stance_percent[0],
+        c.swing_percent[1],
+        c.stance_percent[1],
+        c.swing_percent[2],
+        c.stance_percent[2]
+    );
+    eprintln!(
         "{name}: RMS % of range hip {:.1} knee {:.1} ankle {:.1} (ranges {:.1} {:.1} {:.1} N·m); knee-extensor peak {:.1} vs {:.1} ({:+.1} %), plantarflexor peak {:.1} vs {:.1} ({:+.1} %)",
         c.rms_percent[0], c.rms_percent[1], c.rms_percent[2], c.range[0], c.range[1], c.range[2],
         kp.0, kp.1, Comparison::peak_error_percent(kp), ap.0, ap.1, Comparison::peak_error_percent(ap)
@@ -209,6 +218,20 @@ fn subject01_moments_against_opensim_id() {
     let (m, e) = comparisons(&d);
     report("measured GRF", &m);
     report("estimated GRF", &e);
+    let measured = import(&args(&d, false)).expect("import");
+    let estimated = import(&args(&d, true)).expect("import without GRF");
+    let gap = kafo::opensim::validation::ground_reaction_gap(&measured.csv, &estimated.csv, 72.6)
+        .expect("gap");
+    for (name, (v, n)) in [
+        "first double support",
+        "single support",
+        "second double support",
+    ]
+    .iter()
+    .zip(gap)
+    {
+        eprintln!("estimated − measured GRF, {name} ({n} samples): RMS Fx {:.1} N, Fy {:.1} N, CoP x {:.1} mm", v[0], v[1], 1000.0 * v[2]);
+    }
     let svg = plot_svg(&m, &e);
     let out = if std::env::var_os("KAFO_WRITE_FIGURES").is_some() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/opensim_subject01_moments.svg")
@@ -216,6 +239,9 @@ fn subject01_moments_against_opensim_id() {
         std::env::temp_dir().join("opensim_subject01_moments.svg")
     };
     std::fs::write(&out, &svg).expect("write the figure");
+    if kafo::study::report::png::AVAILABLE {
+        kafo::study::report::png::svg_to_png(&svg, &out.with_extension("png")).expect("PNG");
+    }
     eprintln!("figure: {}", out.display());
     // OpenSim's landmarks (SOURCES.md): knee extensor +32.7 N·m (−32.7 here), ankle −130.3.
     assert!(

@@ -28,6 +28,9 @@ pub struct Comparison {
     pub rms_percent: [f64; 3],
     /// OpenSim's range (max − min) over the stride, N·m.
     pub range: [f64; 3],
+    /// RMS error in % of the range over swing (before heel contact) and over stance.
+    pub swing_percent: [f64; 3],
+    pub stance_percent: [f64; 3],
     /// Knee-extensor peak in early stance (minimum knee moment from heel contact to
     /// mid-stance) and plantarflexor peak (minimum ankle moment), N·m: (kafo, OpenSim).
     pub knee_extensor_peak: (f64, f64),
@@ -58,6 +61,8 @@ pub fn compare(trial: &str, id_sto: &Path, mass: f64) -> Result<Comparison, Stri
         opensim: Default::default(),
         rms_percent: [0.0; 3],
         range: [0.0; 3],
+        swing_percent: [0.0; 3],
+        stance_percent: [0.0; 3],
         knee_extensor_peak: (f64::INFINITY, f64::INFINITY),
         plantarflexor_peak: (f64::INFINITY, f64::INFINITY),
     };
@@ -106,6 +111,16 @@ pub fn compare(trial: &str, id_sto: &Path, mass: f64) -> Result<Comparison, Stri
             .sqrt();
         c.range[j] = range;
         c.rms_percent[j] = 100.0 * rms / range;
+        for (stance, out) in [
+            (false, &mut c.swing_percent[j]),
+            (true, &mut c.stance_percent[j]),
+        ] {
+            let e: Vec<f64> = (0..c.phase.len())
+                .filter(|&i| (c.phase[i] >= hc) == stance)
+                .map(|i| (c.kafo[j][i] - os[i]).powi(2))
+                .collect();
+            *out = 100.0 * (e.iter().sum::<f64>() / e.len().max(1) as f64).sqrt() / range;
+        }
     }
     Ok(c)
 }
@@ -173,4 +188,50 @@ pub fn plot_svg(measured: &Comparison, estimated: &Comparison) -> String {
     }
     out.push_str("</svg>\n");
     out
+}
+
+/// RMS differences (N, N, m) of the estimated right-foot ground reaction (trial without
+/// GRF columns) from the measured one (the same trial with them), in three parts of right
+/// stance by the model's contact schedule: first double support (right share < 1 before
+/// mid-stance), single support (share 1), second double support; with sample counts.
+pub fn ground_reaction_gap(
+    measured_trial: &str,
+    estimated_trial: &str,
+    mass: f64,
+) -> Result<[([f64; 3], usize); 3], String> {
+    let winter = GaitTrajectory::winter();
+    let gm = load_trial(measured_trial, &winter)
+        .map_err(|e| e.to_string())?
+        .trajectory;
+    let ge = load_trial(estimated_trial, &winter)
+        .map_err(|e| e.to_string())?
+        .trajectory;
+    let body = BodyParameters::new(mass);
+    let d = gm.stride_duration;
+    let mut acc = [([0.0f64; 3], 0usize); 3];
+    for k in 0..1000 {
+        let s = k as f64 / 1000.0;
+        let (sm, se) = (
+            BodyState::from_gait(&gm, s * d, d),
+            BodyState::from_gait(&ge, s * d, d),
+        );
+        let m = joint_torques_for_state(&gm, &body, &sm, CopModel::FootRoll);
+        let e = joint_torques_for_state(&ge, &body, &se, CopModel::FootRoll);
+        if e.right_share <= 0.0 {
+            continue;
+        }
+        let part = if e.right_share >= 1.0 {
+            1
+        } else if s < 0.5 * (1.0 + ge.heel_contact_phase) {
+            0
+        } else {
+            2
+        };
+        let a = &mut acc[part];
+        a.0[0] += (e.grf[0] - m.grf[0]).powi(2);
+        a.0[1] += (e.grf[1] - m.grf[1]).powi(2);
+        a.0[2] += ((e.cop_x - se.hip_x.q) - (m.cop_x - sm.hip_x.q)).powi(2);
+        a.1 += 1;
+    }
+    Ok(acc.map(|(v, n)| (v.map(|x| (x / n.max(1) as f64).sqrt()), n)))
 }
