@@ -255,3 +255,42 @@ fn subject01_moments_against_opensim_id() {
         m.plantarflexor_peak
     );
 }
+
+/// Bad input names the file, the line or element and the cause.
+#[test]
+fn subject01_errors_name_file_line_and_cause() {
+    let Some(d) = data_dir("subject01_errors_name_file_line_and_cause") else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let osim = std::fs::read_to_string(d.join("subject01.osim")).unwrap();
+    // An unsupported function in the right knee (its first SimmSpline).
+    let bad = osim.replacen("<SimmSpline>", "<GCVSpline>", 1).replacen("</SimmSpline>", "</GCVSpline>", 1);
+    let line = bad.lines().position(|l| l.contains("<GCVSpline>")).unwrap() + 1;
+    let p = tmp.path().join("bad.osim");
+    std::fs::write(&p, bad).unwrap();
+    let mut a = args(&d, false);
+    a.model = p.clone();
+    let e = import(&a).unwrap_err();
+    assert!(e.starts_with(&format!("{}: line {line}: <GCVSpline>: unsupported function 'GCVSpline'", p.display())), "{e}");
+    // An IK column the model does not have.
+    let ik = std::fs::read_to_string(d.join("subject01_walk_IK.mot")).unwrap().replacen("knee_angle_r", "knee_angle_x", 1);
+    let line = ik.lines().position(|l| l.starts_with("time")).unwrap() + 1;
+    let p = tmp.path().join("bad.mot");
+    std::fs::write(&p, ik).unwrap();
+    let mut a = args(&d, false);
+    a.ik = p.clone();
+    let e = import(&a).unwrap_err();
+    assert!(e.starts_with(&format!("{}: line {line}: column 'knee_angle_x':", p.display())) && e.contains("unknown coordinate 'knee_angle_x'"), "{e}");
+    // A plate prefix the force file does not have.
+    let mut a = args(&d, false);
+    a.external_loads = None;
+    a.right_plate = Some("2_ground_force_".into());
+    let e = import(&a).unwrap_err();
+    assert_eq!(e, format!("{}: line 7: missing column '2_ground_force_vx'", d.join("subject01_walk_grf.mot").display()));
+    // A model without the right knee's coordinate.
+    let p = tmp.path().join("noknee.osim");
+    std::fs::write(&p, osim.replace("knee_angle_r", "knee_r_angle")).unwrap();
+    let mut a = args(&d, false);
+    a.model = p.clone();
+    let e = import(&a).unwrap_err();
+    assert!(e.starts_with(&format!("{}: unknown coordinate 'knee_angle_r' (the model has: ", p.display())), "{e}");
+}
