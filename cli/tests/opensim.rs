@@ -232,6 +232,88 @@ fn subject01_moments_against_opensim_id() {
     {
         eprintln!("estimated − measured GRF, {name} ({n} samples): RMS Fx {:.1} N, Fy {:.1} N, CoP x {:.1} mm", v[0], v[1], 1000.0 * v[2]);
     }
+    // Which part of the estimate bounds the estimated mode: the estimate with parts of it
+    // replaced by the measured samples.
+    use kafo::opensim::validation::{compare_with, hybrid_torques, Measured};
+    let id = d.join("subject01_walk_ID.sto");
+    for (name, swap) in [
+        (
+            "estimate, no part measured",
+            Measured {
+                fx: false,
+                fy: false,
+                cop: false,
+            },
+        ),
+        (
+            "estimate with the measured CoP",
+            Measured {
+                fx: false,
+                fy: false,
+                cop: true,
+            },
+        ),
+        (
+            "estimate with the measured Fx",
+            Measured {
+                fx: true,
+                fy: false,
+                cop: false,
+            },
+        ),
+        (
+            "estimate with the measured Fy",
+            Measured {
+                fx: false,
+                fy: true,
+                cop: false,
+            },
+        ),
+        (
+            "estimate with the measured force",
+            Measured {
+                fx: true,
+                fy: true,
+                cop: false,
+            },
+        ),
+        (
+            "estimate with the measured Fy and CoP",
+            Measured {
+                fx: false,
+                fy: true,
+                cop: true,
+            },
+        ),
+        (
+            "all measured",
+            Measured {
+                fx: true,
+                fy: true,
+                cop: true,
+            },
+        ),
+    ] {
+        let h = compare_with(&measured.csv, &id, 72.6, |g, b, s| {
+            hybrid_torques(g, b, s, swap)
+        })
+        .expect("hybrid");
+        report(name, &h);
+        // The decomposition is the project's own path at both ends.
+        let ends = match (swap.fx, swap.fy, swap.cop) {
+            (false, false, false) => Some(&e),
+            (true, true, true) => Some(&m),
+            _ => None,
+        };
+        if let Some(c) = ends {
+            for j in 0..3 {
+                assert!(
+                    (h.rms_percent[j] - c.rms_percent[j]).abs() < 1e-9,
+                    "{name}: joint {j}"
+                );
+            }
+        }
+    }
     let svg = plot_svg(&m, &e);
     let out = if std::env::var_os("KAFO_WRITE_FIGURES").is_some() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/opensim_subject01_moments.svg")
@@ -259,38 +341,70 @@ fn subject01_moments_against_opensim_id() {
 /// Bad input names the file, the line or element and the cause.
 #[test]
 fn subject01_errors_name_file_line_and_cause() {
-    let Some(d) = data_dir("subject01_errors_name_file_line_and_cause") else { return };
+    let Some(d) = data_dir("subject01_errors_name_file_line_and_cause") else {
+        return;
+    };
     let tmp = tempfile::tempdir().unwrap();
     let osim = std::fs::read_to_string(d.join("subject01.osim")).unwrap();
     // An unsupported function in the right knee (its first SimmSpline).
-    let bad = osim.replacen("<SimmSpline>", "<GCVSpline>", 1).replacen("</SimmSpline>", "</GCVSpline>", 1);
+    let bad = osim.replacen("<SimmSpline>", "<GCVSpline>", 1).replacen(
+        "</SimmSpline>",
+        "</GCVSpline>",
+        1,
+    );
     let line = bad.lines().position(|l| l.contains("<GCVSpline>")).unwrap() + 1;
     let p = tmp.path().join("bad.osim");
     std::fs::write(&p, bad).unwrap();
     let mut a = args(&d, false);
     a.model = p.clone();
     let e = import(&a).unwrap_err();
-    assert!(e.starts_with(&format!("{}: line {line}: <GCVSpline>: unsupported function 'GCVSpline'", p.display())), "{e}");
+    assert!(
+        e.starts_with(&format!(
+            "{}: line {line}: <GCVSpline>: unsupported function 'GCVSpline'",
+            p.display()
+        )),
+        "{e}"
+    );
     // An IK column the model does not have.
-    let ik = std::fs::read_to_string(d.join("subject01_walk_IK.mot")).unwrap().replacen("knee_angle_r", "knee_angle_x", 1);
+    let ik = std::fs::read_to_string(d.join("subject01_walk_IK.mot"))
+        .unwrap()
+        .replacen("knee_angle_r", "knee_angle_x", 1);
     let line = ik.lines().position(|l| l.starts_with("time")).unwrap() + 1;
     let p = tmp.path().join("bad.mot");
     std::fs::write(&p, ik).unwrap();
     let mut a = args(&d, false);
     a.ik = p.clone();
     let e = import(&a).unwrap_err();
-    assert!(e.starts_with(&format!("{}: line {line}: column 'knee_angle_x':", p.display())) && e.contains("unknown coordinate 'knee_angle_x'"), "{e}");
+    assert!(
+        e.starts_with(&format!(
+            "{}: line {line}: column 'knee_angle_x':",
+            p.display()
+        )) && e.contains("unknown coordinate 'knee_angle_x'"),
+        "{e}"
+    );
     // A plate prefix the force file does not have.
     let mut a = args(&d, false);
     a.external_loads = None;
     a.right_plate = Some("2_ground_force_".into());
     let e = import(&a).unwrap_err();
-    assert_eq!(e, format!("{}: line 7: missing column '2_ground_force_vx'", d.join("subject01_walk_grf.mot").display()));
+    assert_eq!(
+        e,
+        format!(
+            "{}: line 7: missing column '2_ground_force_vx'",
+            d.join("subject01_walk_grf.mot").display()
+        )
+    );
     // A model without the right knee's coordinate.
     let p = tmp.path().join("noknee.osim");
     std::fs::write(&p, osim.replace("knee_angle_r", "knee_r_angle")).unwrap();
     let mut a = args(&d, false);
     a.model = p.clone();
     let e = import(&a).unwrap_err();
-    assert!(e.starts_with(&format!("{}: unknown coordinate 'knee_angle_r' (the model has: ", p.display())), "{e}");
+    assert!(
+        e.starts_with(&format!(
+            "{}: unknown coordinate 'knee_angle_r' (the model has: ",
+            p.display()
+        )),
+        "{e}"
+    );
 }

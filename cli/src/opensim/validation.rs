@@ -45,6 +45,71 @@ impl Comparison {
 
 /// Compares the trial CSV `trial` (text) with OpenSim's ID file for a body of `mass` kg.
 pub fn compare(trial: &str, id_sto: &Path, mass: f64) -> Result<Comparison, String> {
+    compare_with(trial, id_sto, mass, |gait, body, state| {
+        let tq = joint_torques_for_state(gait, body, state, CopModel::FootRoll);
+        [tq.hip, tq.knee, tq.ankle]
+    })
+}
+
+/// Which parts of the right foot's estimated ground reaction [`hybrid_torques`] replaces
+/// by the trial's measured ones (where the model has the right foot in contact).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measured {
+    pub fx: bool,
+    pub fy: bool,
+    pub cop: bool,
+}
+
+/// Net joint torques with the estimated ground reaction, parts of it replaced by the
+/// measured samples of a trial that has them: which part of the estimate bounds the
+/// estimated mode.
+pub fn hybrid_torques(
+    gait: &GaitTrajectory,
+    body: &BodyParameters,
+    state: &BodyState,
+    swap: Measured,
+) -> [f64; 3] {
+    use kafo_fmu::model::mechanics::ground_reaction::estimate;
+    use kafo_fmu::model::mechanics::inverse_dynamics::{clinical_torques, leg_joint_loads};
+    use kafo_fmu::model::mechanics::kinematics::body_kinematics;
+    let geometry = geometry_of(gait);
+    let kin = body_kinematics(state, &geometry);
+    let grf = estimate(
+        &kin,
+        body,
+        &geometry,
+        state.phase,
+        gait.heel_contact_phase,
+        CopModel::FootRoll,
+    );
+    let mut right = grf.right;
+    if let (Some(m), true) = (&gait.measured_grf, grf.right_share > 0.0) {
+        let m = m.at(state.phase);
+        if swap.fx {
+            right.force.x = m.force[0];
+        }
+        if swap.fy {
+            right.force.y = m.force[1];
+        }
+        if swap.cop {
+            right.cop.x = state.hip_x.q + m.cop_from_hip;
+        }
+    }
+    let ground = (grf.right_share > 0.0).then_some(&right);
+    clinical_torques(&leg_joint_loads(&kin.right, body, &geometry, ground))
+}
+
+fn geometry_of(gait: &GaitTrajectory) -> kafo_fmu::model::mechanics::Geometry {
+    kafo_fmu::model::mechanics::Geometry::new(&gait.segments)
+}
+
+/// [`compare`] with any torque function of the fitted trial's state.
+pub fn compare_with(
+    trial: &str,
+    id_sto: &Path,
+    mass: f64,
+    torques: impl Fn(&GaitTrajectory, &BodyParameters, &BodyState) -> [f64; 3],
+) -> Result<Comparison, String> {
     let fit = load_trial(trial, &GaitTrajectory::winter()).map_err(|e| e.to_string())?;
     let gait = &fit.trajectory;
     let (t0, duration) = (fit.stride_start, fit.stride_duration);
@@ -76,8 +141,7 @@ pub fn compare(trial: &str, id_sto: &Path, mass: f64) -> Result<Comparison, Stri
         }
         let s = s.max(0.0);
         let state = BodyState::from_gait(gait, s * duration, duration);
-        let tq = joint_torques_for_state(gait, &body, &state, CopModel::FootRoll);
-        let k = [tq.hip, tq.knee, tq.ankle];
+        let k = torques(gait, &body, &state);
         c.phase.push(s);
         for j in 0..3 {
             c.kafo[j].push(k[j]);
