@@ -55,6 +55,8 @@ fn subject01(test: &str) -> Option<(PathBuf, Imported)> {
 /// here: the leg is the tibia → talus offset (0.425065 m), the thigh the femur → tibia
 /// translation (its SimmSpline × 1.14724) at the stride's knee angles.
 #[test]
+// The knots are the .osim's printed values, not fractions of π.
+#[allow(clippy::approx_constant)]
 fn subject01_events_body_and_lengths() {
     let Some((d, im)) = subject01("subject01_events_body_and_lengths") else {
         return;

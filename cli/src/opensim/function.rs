@@ -165,6 +165,8 @@ mod tests {
     /// SIMM's end conditions make the spline exact on a cubic; it interpolates every knot
     /// and is C¹ and C² at the interior knots.
     #[test]
+    // The knots are the .osim's printed values, not π/6.
+    #[allow(clippy::approx_constant)]
     fn simm_spline_reproduces_a_cubic_and_is_smooth() {
         let x = vec![-2.0, -1.2, -0.3, 0.1, 0.9, 2.0, 2.4];
         let y: Vec<f64> = x.iter().map(|&v| cubic(v)).collect();

@@ -206,14 +206,12 @@ fn external_loads_columns(
             Event::End(_) => {
                 path.pop();
             }
-            Event::Text(t) => {
-                if path.len() >= 2 && path[path.len() - 2] == "ExternalForce" {
-                    if let Some(f) = forces.last_mut() {
-                        f.2.insert(
-                            path[path.len() - 1].clone(),
-                            t.xml10_content().trim().to_string(),
-                        );
-                    }
+            Event::Text(t) if path.len() >= 2 && path[path.len() - 2] == "ExternalForce" => {
+                if let Some(f) = forces.last_mut() {
+                    f.2.insert(
+                        path[path.len() - 1].clone(),
+                        t.xml10_content().trim().to_string(),
+                    );
                 }
             }
             Event::Eof => break,
@@ -535,8 +533,8 @@ pub fn import(a: &ImportOpensimArgs) -> Result<Imported, String> {
         .iter()
         .filter(|r| r.time >= events.toe_off && r.time < events.next_toe_off)
     {
-        for k in 0..3 {
-            rms[k] += (r.angles[k] - r.opensim[k]).powi(2);
+        for (k, acc) in rms.iter_mut().enumerate() {
+            *acc += (r.angles[k] - r.opensim[k]).powi(2);
         }
     }
     let angle_rms_deg = rms.map(|s| (s / n).sqrt() * DEG);

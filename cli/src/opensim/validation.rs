@@ -194,7 +194,7 @@ pub fn compare_with(
 pub fn plot_svg(measured: &Comparison, estimated: &Comparison) -> String {
     let names = ["hip", "knee", "ankle"];
     let mut panels = Vec::new();
-    for j in 0..3 {
+    for (j, name) in names.iter().enumerate() {
         let pts = |c: &Comparison, v: &[f64]| {
             c.phase
                 .iter()
@@ -203,12 +203,9 @@ pub fn plot_svg(measured: &Comparison, estimated: &Comparison) -> String {
                 .collect::<Vec<_>>()
         };
         let mut p = Plot::new(
-            format!(
-                "OpenSim subject01, right {}: net moment (SPEC signs)",
-                names[j]
-            ),
+            format!("OpenSim subject01, right {}: net moment (SPEC signs)", name),
             "stride from right toe-off [%]",
-            format!("{} moment [N·m]", names[j]),
+            format!("{} moment [N·m]", name),
         );
         p.height = 300.0;
         p.x_range = Some((0.0, 100.0));
