@@ -147,12 +147,17 @@ fn subject01_angles_reproduce_the_joint_centres() {
         return;
     };
     let mut worst = 0.0f64;
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for r in &im.rows {
         let thigh = r.hat + r.angles[0];
         let leg = thigh - r.angles[1];
         let hip = nalgebra::Vector2::new(r.hip_x, r.hip_y);
         let knee = r.knee_centre - nalgebra::Vector2::new(0.0, -0.0075);
         let l_thigh = (hip - knee).norm();
+        if r.time >= im.events.toe_off && r.time < im.events.next_toe_off {
+            lo = lo.min(l_thigh);
+            hi = hi.max(l_thigh);
+        }
         let knee_chain = hip - l_thigh * nalgebra::Vector2::new(thigh.cos(), thigh.sin());
         let ankle_chain = knee_chain - im.leg_length * nalgebra::Vector2::new(leg.cos(), leg.sin());
         let ankle = r.ankle_centre - nalgebra::Vector2::new(0.0, -0.0075);
@@ -174,6 +179,10 @@ fn subject01_angles_reproduce_the_joint_centres() {
         );
     }
     assert!(worst < 1e-9, "chain vs OpenSim joint centres: {worst} m");
+    // The knee's translation: the hip → knee distance over the stride (the model's constant
+    // thigh_length is their mean).
+    eprintln!("hip → knee centre over the stride: {lo:.4} … {hi:.4} m (mean {:.4})", im.thigh_length);
+    assert!(hi - lo > 0.01 && hi - lo < 0.02 && lo <= im.thigh_length && im.thigh_length <= hi, "{lo} {hi}");
     let [h, k, a] = im.angle_rms_deg;
     eprintln!("angles vs OpenSim coordinates (RMS over the stride): hip {h:.3}°, knee {k:.3}°, ankle {a:.6}°");
     assert!(k > 0.1 && k < 1.0, "knee {k}");
