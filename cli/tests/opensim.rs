@@ -181,8 +181,14 @@ fn subject01_angles_reproduce_the_joint_centres() {
     assert!(worst < 1e-9, "chain vs OpenSim joint centres: {worst} m");
     // The knee's translation: the hip → knee distance over the stride (the model's constant
     // thigh_length is their mean).
-    eprintln!("hip → knee centre over the stride: {lo:.4} … {hi:.4} m (mean {:.4})", im.thigh_length);
-    assert!(hi - lo > 0.01 && hi - lo < 0.02 && lo <= im.thigh_length && im.thigh_length <= hi, "{lo} {hi}");
+    eprintln!(
+        "hip → knee centre over the stride: {lo:.4} … {hi:.4} m (mean {:.4})",
+        im.thigh_length
+    );
+    assert!(
+        hi - lo > 0.01 && hi - lo < 0.02 && lo <= im.thigh_length && im.thigh_length <= hi,
+        "{lo} {hi}"
+    );
     let [h, k, a] = im.angle_rms_deg;
     eprintln!("angles vs OpenSim coordinates (RMS over the stride): hip {h:.3}°, knee {k:.3}°, ankle {a:.6}°");
     assert!(k > 0.1 && k < 1.0, "knee {k}");
@@ -297,6 +303,14 @@ fn subject01_moments_against_opensim_id() {
             },
         ),
         (
+            "estimate with the measured Fx and CoP",
+            Measured {
+                fx: true,
+                fy: false,
+                cop: true,
+            },
+        ),
+        (
             "all measured",
             Measured {
                 fx: true,
@@ -310,6 +324,35 @@ fn subject01_moments_against_opensim_id() {
         })
         .expect("hybrid");
         report(name, &h);
+        // What bounds the estimated mode: the CoP and the horizontal force. With both
+        // measured every joint is within the 15 % goal; the measured vertical force alone
+        // leaves hip and knee above it.
+        if swap
+            == (Measured {
+                fx: true,
+                fy: false,
+                cop: true,
+            })
+        {
+            assert!(
+                h.rms_percent.iter().all(|&p| p <= 15.0),
+                "{name}: {:?}",
+                h.rms_percent
+            );
+        }
+        if swap
+            == (Measured {
+                fx: false,
+                fy: true,
+                cop: false,
+            })
+        {
+            assert!(
+                h.rms_percent[0] > 15.0 && h.rms_percent[1] > 15.0,
+                "{name}: {:?}",
+                h.rms_percent
+            );
+        }
         // The decomposition is the project's own path at both ends.
         let ends = match (swap.fx, swap.fy, swap.cop) {
             (false, false, false) => Some(&e),
@@ -332,10 +375,40 @@ fn subject01_moments_against_opensim_id() {
         std::env::temp_dir().join("opensim_subject01_moments.svg")
     };
     std::fs::write(&out, &svg).expect("write the figure");
+    // A PNG copy to look at (the temp dir; docs/ keeps the SVG only).
     if kafo::study::report::png::AVAILABLE {
-        kafo::study::report::png::svg_to_png(&svg, &out.with_extension("png")).expect("PNG");
+        let png = std::env::temp_dir().join("opensim_subject01_moments.png");
+        kafo::study::report::png::svg_to_png(&svg, &png).expect("PNG");
     }
     eprintln!("figure: {}", out.display());
+    // The goals (issue 20, SPEC §4) with the measured GRF and the subject's geometry: every
+    // joint within 5 % of its range, both peaks within 10 %.
+    for (j, p) in m.rms_percent.iter().enumerate() {
+        assert!(*p <= 5.0, "measured GRF, joint {j}: {p:.2} % of range");
+    }
+    for p in [m.knee_extensor_peak, m.plantarflexor_peak] {
+        assert!(
+            Comparison::peak_error_percent(p).abs() <= 10.0,
+            "measured GRF peak {p:?}"
+        );
+    }
+    // With the estimated GRF: the ankle meets the 15 % goal; hip and knee do not (bounded by
+    // the foot-roll CoP and the estimated horizontal force, above): their figures, tight.
+    assert!(
+        e.rms_percent[2] <= 15.0,
+        "estimated GRF ankle {:.2}",
+        e.rms_percent[2]
+    );
+    assert!(
+        (e.rms_percent[0] - 21.6).abs() < 0.5,
+        "estimated GRF hip {:.2}",
+        e.rms_percent[0]
+    );
+    assert!(
+        (e.rms_percent[1] - 22.2).abs() < 0.5,
+        "estimated GRF knee {:.2}",
+        e.rms_percent[1]
+    );
     // OpenSim's landmarks (SOURCES.md): knee extensor +32.7 N·m (−32.7 here), ankle −130.3.
     assert!(
         (m.knee_extensor_peak.1 + 32.7).abs() < 0.5,

@@ -571,6 +571,8 @@ pub fn import(a: &ImportOpensimArgs) -> Result<Imported, String> {
     ] {
         let _ = writeln!(csv, "# {k} = {v:.6}");
     }
+    // The angles are joint-centre angles: the leg-angle line is the ankle → knee line.
+    let _ = writeln!(csv, "# leg_line_offset = 0");
     csv.push_str("time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg]");
     csv.push_str(if a.no_grf {
         "\n"

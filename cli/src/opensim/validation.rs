@@ -100,7 +100,7 @@ pub fn hybrid_torques(
 }
 
 fn geometry_of(gait: &GaitTrajectory) -> kafo_fmu::model::mechanics::Geometry {
-    kafo_fmu::model::mechanics::Geometry::new(&gait.segments)
+    kafo_fmu::model::mechanics::Geometry::of(gait)
 }
 
 /// [`compare`] with any torque function of the fitted trial's state.
@@ -209,7 +209,7 @@ pub fn plot_svg(measured: &Comparison, estimated: &Comparison) -> String {
         );
         p.height = 300.0;
         p.x_range = Some((0.0, 100.0));
-        p.legend_left = j == 1;
+        p.legend_left = j < 2;
         p.add(Series::line(
             "OpenSim ID (published)",
             pts(measured, &measured.opensim[j]),
