@@ -492,3 +492,64 @@ fn subject01_errors_name_file_line_and_cause() {
         "{e}"
     );
 }
+
+/// The command a user runs: `kafo import-opensim` writes the trial and prints the events;
+/// `kafo inverse-dynamics --trial` takes it (the trial's body: 72.6 kg, its lengths).
+#[test]
+fn subject01_through_the_cli() {
+    let Some(d) = data_dir("subject01_through_the_cli") else {
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let trial = tmp.path().join("subject01.csv");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_kafo"))
+        .arg("import-opensim")
+        .args(["--model", d.join("subject01.osim").to_str().unwrap()])
+        .args(["--ik", d.join("subject01_walk_IK.mot").to_str().unwrap()])
+        .args(["--grf", d.join("subject01_walk_grf.mot").to_str().unwrap()])
+        .args([
+            "--external-loads",
+            d.join("subject01_walk_grf.xml").to_str().unwrap(),
+        ])
+        .args(["--height", "1.803", "--out", trial.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.starts_with(
+            "right stride: toe-off 0.16481 s, heel contact 0.61818 s, toe-off 1.40865 s"
+        ),
+        "{stdout}"
+    );
+    let text = std::fs::read_to_string(&trial).unwrap();
+    assert!(
+        text.contains("\n# leg_line_offset = 0\n") && text.contains("\n# body_mass = 72.600000\n")
+    );
+    let id = tmp.path().join("id.csv");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_kafo"))
+        .args([
+            "inverse-dynamics",
+            "--trial",
+            trial.to_str().unwrap(),
+            "--body-mass",
+            "72.6",
+            "--out",
+            id.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // One row per sample of the stride plus the next toe-off: the rows with
+    // 0.16481 ≤ t < 1.40865 at the plate's 600 Hz.
+    let rows = std::fs::read_to_string(&id).unwrap().lines().count() - 1;
+    assert_eq!(rows, 748, "{}", String::from_utf8_lossy(&out.stdout));
+}
