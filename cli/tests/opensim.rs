@@ -5,6 +5,9 @@
 //! The data are not in the repository: without them the tests fail under `CI=true` and
 //! otherwise pass with a loud "SKIPPED" message on stderr (as tests/gait.rs does).
 
+#[path = "../../tests/common/mod.rs"]
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use kafo::opensim::function::{CubicSpline, SplineEnds};
@@ -552,4 +555,64 @@ fn subject01_through_the_cli() {
     // 0.16481 ≤ t < 1.40865 at the plate's 600 Hz.
     let rows = std::fs::read_to_string(&id).unwrap().lines().count() - 1;
     assert_eq!(rows, 748, "{}", String::from_utf8_lossy(&out.stdout));
+}
+
+/// The converted trial through KafoOrthosis.fmu (the Rust master): the FMU takes the
+/// trial's body (its effective thigh and leg are the trial's), walks the trial's knee, and
+/// its net ankle torque reaches OpenSim's plantarflexor peak (−130.3 N·m) within 10 %.
+#[test]
+fn subject01_through_the_fmu() {
+    let Some(d) = data_dir("subject01_through_the_fmu") else {
+        return;
+    };
+    let im = import(&args(&d, false)).expect("import");
+    let trial = Path::new(env!("CARGO_TARGET_TMPDIR")).join("opensim_subject01_fmu.csv");
+    std::fs::write(&trial, &im.csv).unwrap();
+    let duration = im.events.next_toe_off - im.events.toe_off;
+    let fmu = kafo_master::Fmu::open(common::kafo_fmu()).expect("open KafoOrthosis.fmu");
+    let mut i = fmu
+        .instantiate("subject01", false, true)
+        .expect("instantiate");
+    i.setup_experiment(None, 0.0, Some(duration))
+        .expect("setup");
+    i.enter_initialization_mode().expect("enter init");
+    i.set_string_by_name("gait.trial_file", trial.to_str().unwrap())
+        .expect("trial");
+    let set = |i: &mut kafo_master::Instance, n: &str, v: f64| {
+        let vr = i.value_reference(n).expect(n);
+        i.set_real(&[vr], &[v]).expect(n);
+    };
+    set(&mut i, "gait.duration", duration);
+    set(&mut i, "patient.body_mass", 72.6);
+    i.exit_initialization_mode().expect("exit init");
+    let get = |i: &mut kafo_master::Instance, n: &str| {
+        let vr = i.value_reference(n).expect(n);
+        let mut v = [0.0];
+        i.get_real(&[vr], &mut v).expect(n);
+        v[0]
+    };
+    assert!((get(&mut i, "patient.effective_thigh_length") - im.thigh_length).abs() < 1e-6);
+    assert!((get(&mut i, "patient.effective_leg_length") - im.leg_length).abs() < 1e-6);
+    let step = 1e-3;
+    let n = (duration / step).floor() as usize;
+    let (mut min_ankle, mut ref_err) = (f64::INFINITY, 0.0f64);
+    for k in 0..n {
+        let t = k as f64 * step;
+        i.do_step(t, step, true).expect("step");
+        min_ankle = min_ankle.min(get(&mut i, "joint.torque[3]"));
+        // The knee reference against the trial's knee at the same time (linear between rows).
+        let tt = im.events.toe_off + t + step;
+        let r = im.rows.partition_point(|r| r.time <= tt);
+        let (a, b) = (&im.rows[r - 1], &im.rows[r]);
+        let w = (tt - a.time) / (b.time - a.time);
+        let knee = a.angles[1] + w * (b.angles[1] - a.angles[1]);
+        ref_err = ref_err.max((get(&mut i, "knee.angle_ref") - knee).abs());
+    }
+    i.free();
+    eprintln!(
+        "FMU: ankle torque minimum {min_ankle:.1} N·m; knee reference vs trial max {:.2}°",
+        ref_err * DEG
+    );
+    assert!(ref_err * DEG < 2.0, "knee reference {:.2}°", ref_err * DEG);
+    assert!((min_ankle + 130.3).abs() < 13.0, "{min_ankle}");
 }
