@@ -1,6 +1,7 @@
-//! `kafo import-opensim` on OpenSim's subject01 walking trial (`../shared/data/
-//! opensim-subject01`, SOURCES.md there), and the converted trial's net joint moments
-//! against OpenSim's published inverse dynamics (docs/validation.md, "OpenSim subject01").
+//! `kafo import-opensim` on OpenSim's subject01 walking trial
+//! (`../shared/data/opensim-subject01` or `$KAFO_DATA_DIR/opensim-subject01`; SOURCES.md
+//! there), and the converted trial's net joint moments against OpenSim's published inverse
+//! dynamics (docs/validation.md, "OpenSim subject01").
 //!
 //! The data are not in the repository: without them the tests fail under `CI=true` and
 //! otherwise pass with a loud "SKIPPED" message on stderr (as tests/gait.rs does).
@@ -17,12 +18,12 @@ use kafo::opensim::{import, ImportOpensimArgs, Imported};
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
 fn data_dir(test: &str) -> Option<PathBuf> {
-    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/opensim-subject01");
-    let d = if d.is_dir() {
-        d
-    } else {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/opensim-subject01")
-    };
+    // $KAFO_DATA_DIR/opensim-subject01, else the workspace's ../shared/data.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
+    let d = std::env::var_os("KAFO_DATA_DIR")
+        .map(PathBuf::from)
+        .unwrap_or(root)
+        .join("opensim-subject01");
     if d.join("subject01.osim").is_file() {
         return Some(d);
     }

@@ -671,3 +671,95 @@ impl Model {
         self.joints.iter().position(|j| j.child == body)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ground → a (CustomJoint: rotation about z by q, then 0.5 m along the parent's y)
+    /// → b (PinJoint about the z of a frame 1 m along a's x, turned 90° about a's x, so the
+    /// pin axis is a's −y in 3-D).
+    const OSIM: &str = r#"<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40000"><Model name="t">
+<gravity>0 -9.80665 0</gravity>
+<BodySet><objects>
+<Body name="a"><mass>2</mass><mass_center>0.5 0 0</mass_center></Body>
+<Body name="b"><mass>1.5</mass><mass_center>0 0 0</mass_center></Body>
+</objects></BodySet>
+<JointSet><objects>
+<CustomJoint name="j1">
+  <socket_parent_frame>/ground</socket_parent_frame>
+  <socket_child_frame>a_offset</socket_child_frame>
+  <coordinates><Coordinate name="q1"></Coordinate></coordinates>
+  <frames><PhysicalOffsetFrame name="a_offset"><socket_parent>/bodyset/a</socket_parent>
+    <translation>0 0 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame></frames>
+  <SpatialTransform>
+    <TransformAxis name="rotation1"><coordinates>q1</coordinates><axis>0 0 1</axis>
+      <LinearFunction name="function"><coefficients> 1 0</coefficients></LinearFunction></TransformAxis>
+    <TransformAxis name="rotation2"><coordinates></coordinates><axis>1 0 0</axis>
+      <Constant name="function"><value>0</value></Constant></TransformAxis>
+    <TransformAxis name="translation2"><coordinates></coordinates><axis>0 1 0</axis>
+      <MultiplierFunction name="function"><function><Constant><value>0.25</value></Constant></function><scale>2</scale></MultiplierFunction></TransformAxis>
+  </SpatialTransform>
+</CustomJoint>
+<PinJoint name="j2">
+  <socket_parent_frame>a_pin</socket_parent_frame>
+  <socket_child_frame>/bodyset/b</socket_child_frame>
+  <coordinates><Coordinate name="q2"></Coordinate></coordinates>
+  <frames><PhysicalOffsetFrame name="a_pin"><socket_parent>/bodyset/a</socket_parent>
+    <translation>1 0 0</translation><orientation>1.5707963267948966 0 0</orientation></PhysicalOffsetFrame></frames>
+</PinJoint>
+</objects></JointSet>
+<MarkerSet><objects><Marker name="m"><socket_parent_frame>/bodyset/b</socket_parent_frame><location>0.2 0 0</location></Marker></objects></MarkerSet>
+</Model></OpenSimDocument>"#;
+
+    #[test]
+    fn custom_and_pin_joints_place_the_bodies() {
+        let m = Model::parse(OSIM, Path::new("t.osim")).unwrap();
+        assert_eq!(m.total_mass(), 3.5);
+        assert_eq!(m.gravity, Vector3::new(0.0, -9.80665, 0.0));
+        let (q1, q2) = (m.coordinate("q1").unwrap(), m.coordinate("q2").unwrap());
+        let mut q = vec![0.0; 2];
+        q[q1] = std::f64::consts::FRAC_PI_2;
+        q[q2] = std::f64::consts::FRAC_PI_2;
+        let poses = m.body_poses(&q);
+        // a: origin 0.5 m up, its x axis along ground y.
+        assert!((poses[0].p - Vector3::new(0.0, 0.5, 0.0)).norm() < 1e-12);
+        // b's origin: 1 m along a's x = ground (0, 1.5, 0).
+        let j2 = m.joints.iter().position(|j| j.name == "j2").unwrap();
+        assert!((m.joint_centre(&poses, j2) - Vector3::new(0.0, 1.5, 0.0)).norm() < 1e-12);
+        // The pin axis is a's −y = ground +x; b's x (= the pin frame's x = a's x = ground y)
+        // turned 90° about ground +x → ground +z. The marker 0.2 m along it:
+        let mk = &m.markers[0];
+        let p = poses[mk.body].apply(&mk.location);
+        assert!((p - Vector3::new(0.0, 1.5, 0.2)).norm() < 1e-12, "{p}");
+    }
+
+    #[test]
+    fn bad_models_name_the_line_and_cause() {
+        let e = Model::parse(
+            &OSIM.replace("<axis>0 0 1</axis>", "<axis>0 0</axis>"),
+            Path::new("t.osim"),
+        )
+        .unwrap_err();
+        assert_eq!(e, "t.osim: line 16: <axis> needs 3 numbers, got 2");
+        let e =
+            Model::parse(&OSIM.replace("PinJoint", "BallJoint"), Path::new("t.osim")).unwrap_err();
+        assert!(e.contains("unsupported joint type 'BallJoint'"), "{e}");
+        let e = Model::parse(
+            &OSIM.replace(
+                "<coordinates>q1</coordinates>",
+                "<coordinates>q9</coordinates>",
+            ),
+            Path::new("t.osim"),
+        )
+        .unwrap_err();
+        assert!(e.starts_with("t.osim: line 16: <CustomJoint name=\"j1\">: TransformAxis 'rotation1': unknown coordinate 'q9'"), "{e}");
+        let e = Model::parse(
+            &OSIM.replace("/bodyset/b</socket_child", "/bodyset/c</socket_child"),
+            Path::new("t.osim"),
+        )
+        .unwrap_err();
+        assert!(e.contains("unknown body or frame 'c'"), "{e}");
+    }
+}
