@@ -178,12 +178,13 @@ struct InverseDynamicsArgs {
     /// A gait trial CSV (docs/gait-trials.md) instead of Winter's stride.
     #[arg(long, value_name = "FILE.csv")]
     trial: Option<PathBuf>,
-    /// With --trial: body height [m], replacing the trial's height setting.
-    #[arg(long, value_name = "M", value_parser = finite, requires = "trial")]
+    /// Body height [m], replacing the trial's height setting (without --trial: Winter's
+    /// stride on a body of this height, lengths scaled by height / 1.4876 m).
+    #[arg(long, value_name = "M", value_parser = finite)]
     height: Option<f64>,
-    /// With --trial: a segment length [m], replacing the trial's setting (NAME: thigh, leg,
-    /// hat, heel, toe, ankle_height); repeatable.
-    #[arg(long = "segment", value_name = "NAME=M", action = clap::ArgAction::Append, value_parser = segment, requires = "trial")]
+    /// A segment length [m], replacing the trial's setting (NAME: thigh, leg, hat, heel,
+    /// toe, ankle_height); repeatable.
+    #[arg(long = "segment", value_name = "NAME=M", action = clap::ArgAction::Append, value_parser = segment)]
     segments: Vec<(usize, f64)>,
     /// The CSV written.
     #[arg(long, value_name = "FILE.csv")]
@@ -787,7 +788,27 @@ fn inverse_dynamics(a: &InverseDynamicsArgs) -> Result<(), String> {
         None => {
             let mass = a.body_mass.unwrap_or(mechanics::DEFAULT_BODY_MASS);
             mechanics::BodyParameters::new(mass).validate()?;
-            (mechanics::inverse_dynamics_csv(mass), 70, mass)
+            if a.height.is_none() && a.segments.is_empty() {
+                (mechanics::inverse_dynamics_csv(mass), 70, mass)
+            } else {
+                // Winter's stride on the body the options give (as the FMU parameters
+                // patient.height and patient.*_length would), at the 70 trial frames.
+                let [thigh, leg, hat, heel, toe, ankle] =
+                    segment_slots(&a.segments).map(|v| v.unwrap_or(0.0));
+                let body = mechanics::body_dimensions::BodyDimensions {
+                    height: a.height.unwrap_or(0.0),
+                    thigh_length: thigh,
+                    leg_length: leg,
+                    hat_length: hat,
+                    heel_length: heel,
+                    toe_length: toe,
+                    ankle_height: ankle,
+                };
+                body.validate()?;
+                let gait = body.apply(&gait::GaitTrajectory::winter());
+                let csv = mechanics::inverse_dynamics::inverse_dynamics_csv_for(&gait, mass, 70);
+                (csv, 70, mass)
+            }
         }
     };
     std::fs::write(&a.out, csv).map_err(|e| format!("cannot write {}: {e}", a.out.display()))?;

@@ -176,7 +176,7 @@ fn version_prints_the_package_version() {
 
 #[test]
 fn usage_errors_exit_non_zero_and_name_the_problem() {
-    let cases: [(&[&str], &str); 11] = [
+    let cases: [(&[&str], &str); 10] = [
         (&["tune", "--no-such-option"], "'--no-such-option'"),
         (&["build", "--bogus", "x"], "'--bogus'"),
         (&["inverse-dynamics", "--out"], "--out"),
@@ -224,10 +224,6 @@ fn usage_errors_exit_non_zero_and_name_the_problem() {
         (
             &["tune", "--beta", "0.5", "--duration", "nan"],
             "--duration",
-        ),
-        (
-            &["inverse-dynamics", "--height", "1.8", "--out", "x.csv"],
-            "--trial",
         ),
     ];
     for (args, needle) in cases {
@@ -415,4 +411,29 @@ fn unit_mistakes_name_the_unit_to_write() {
             && e.contains("the values look like degrees: write 'knee [deg]'"),
         "{e}"
     );
+}
+
+/// `inverse-dynamics` without a trial takes the body options on Winter's stride: Winter's own
+/// thigh length given explicitly is the default output byte for byte, and a taller body
+/// changes the torques (the same rule as the FMUs' patient.* parameters).
+#[test]
+fn inverse_dynamics_takes_the_body_without_a_trial() {
+    let dir = scratch("id-body");
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec!["inverse-dynamics", "--out", out.to_str().expect("utf-8")];
+        args.extend_from_slice(extra);
+        let o = kafo(&args);
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        std::fs::read_to_string(out).expect("written")
+    };
+    let default = run("default.csv", &[]);
+    let winter_thigh = format!(
+        "thigh={}",
+        kafo_fmu::model::gait::GaitTrajectory::winter()
+            .segments
+            .thigh
+    );
+    assert_eq!(run("thigh.csv", &["--segment", &winter_thigh]), default);
+    assert_ne!(run("tall.csv", &["--height", "1.8"]), default);
 }
