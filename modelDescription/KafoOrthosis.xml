@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="KafoOrthosis" guid="{86e4ae9a-df5b-600c-ddc9-c239156eb0dc}" description="Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="KafoOrthosis" guid="{564fefe2-b08f-8ee2-9e1f-9f39e3d2315b}" description="Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="KafoOrthosis" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -108,39 +108,39 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="patient.body_mass" valueReference="10" description="Body mass of the patient, &gt; 0 (human model)" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.body_mass" valueReference="10" description="Body mass of the patient, &gt; 0" causality="parameter" variability="fixed">
       <Real unit="kg" min="0.0" start="57.75"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="patient.weakness[1]" valueReference="11" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[1]" valueReference="11" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="patient.weakness[2]" valueReference="12" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[2]" valueReference="12" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="patient.weakness[3]" valueReference="13" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[3]" valueReference="13" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="patient.weakness[4]" valueReference="14" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[4]" valueReference="14" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="patient.weakness[5]" valueReference="15" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[5]" valueReference="15" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="patient.weakness[6]" valueReference="16" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[6]" valueReference="16" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="patient.weakness[7]" valueReference="17" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[7]" valueReference="17" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="patient.weakness[8]" valueReference="18" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[8]" valueReference="18" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 20 -->
@@ -164,31 +164,31 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="orthosis.max_torque[1]" valueReference="24" description="Maximal orthosis torque T*_o at hip, knee, ankle" causality="parameter" variability="fixed">
+    <ScalarVariable name="orthosis.max_torque[1]" valueReference="24" description="Maximal orthosis torque T*_o per joint (1 hip, 2 knee, 3 ankle), &gt;= 0; 0 = no actuator at that joint" causality="parameter" variability="fixed">
       <Real unit="N.m" min="0.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="orthosis.max_torque[2]" valueReference="25" description="Maximal orthosis torque T*_o at hip, knee, ankle" causality="parameter" variability="fixed">
+    <ScalarVariable name="orthosis.max_torque[2]" valueReference="25" description="Maximal orthosis torque T*_o per joint (1 hip, 2 knee, 3 ankle), &gt;= 0; 0 = no actuator at that joint" causality="parameter" variability="fixed">
       <Real unit="N.m" min="0.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="orthosis.max_torque[3]" valueReference="26" description="Maximal orthosis torque T*_o at hip, knee, ankle" causality="parameter" variability="fixed">
+    <ScalarVariable name="orthosis.max_torque[3]" valueReference="26" description="Maximal orthosis torque T*_o per joint (1 hip, 2 knee, 3 ankle), &gt;= 0; 0 = no actuator at that joint" causality="parameter" variability="fixed">
       <Real unit="N.m" min="0.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="passive.scale" valueReference="27" description="Factor on the passive joint moments (SCI patients: &gt; 1)" causality="parameter" variability="fixed">
+    <ScalarVariable name="passive.scale" valueReference="27" description="Factor on the passive joint moments (elastic and damping), &gt;= 0 (SCI patients: &gt; 1)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="sharing.weight_muscle" valueReference="28" description="Weight omega_mt of muscle power in the load-sharing cost, &gt; 0" causality="parameter" variability="fixed">
+    <ScalarVariable name="sharing.weight_muscle" valueReference="28" description="Weight w_mt of the muscle power term of the sharing cost, &gt;= 0" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="sharing.weight_orthosis" valueReference="29" description="Weight omega_o of orthosis power in the load-sharing cost, &gt; 0" causality="parameter" variability="fixed">
+    <ScalarVariable name="sharing.weight_orthosis" valueReference="29" description="Weight w_o of the orthosis power term of the sharing cost, &gt;= 0 (not both weights 0)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="sharing.solver" valueReference="30" description="Load-sharing solver: 1 = structured exact solver with clarabel fallback, 2 = clarabel" causality="parameter" variability="fixed">
+    <ScalarVariable name="sharing.solver" valueReference="30" description="Load-sharing solver: 1 = structured exact solver, KKT-certified, clarabel fallback (default); 2 = clarabel only (reference)" causality="parameter" variability="fixed">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 32 -->
@@ -204,7 +204,7 @@
       <Real unit="rad" displayUnit="deg" start="0.0"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="motor.voltage_disturbance" valueReference="34" description="Voltage added to the controller output before the limit" causality="input" variability="continuous">
+    <ScalarVariable name="motor.voltage_disturbance" valueReference="34" description="Voltage added to the PI command before the limit" causality="input" variability="continuous">
       <Real unit="V" start="0.0"/>
     </ScalarVariable>
     <!-- index 36 -->
@@ -288,47 +288,47 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="orthosis.torque[1]" valueReference="55" description="Orthosis torque (hip, knee, ankle) from the load sharing" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.torque[1]" valueReference="55" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle) from the load sharing" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="orthosis.torque[2]" valueReference="56" description="Orthosis torque (hip, knee, ankle) from the load sharing" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.torque[2]" valueReference="56" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle) from the load sharing" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="orthosis.torque[3]" valueReference="57" description="Orthosis torque (hip, knee, ankle) from the load sharing" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.torque[3]" valueReference="57" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle) from the load sharing" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="muscle.activation[1]" valueReference="58" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[1]" valueReference="58" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="muscle.activation[2]" valueReference="59" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[2]" valueReference="59" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="muscle.activation[3]" valueReference="60" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[3]" valueReference="60" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="muscle.activation[4]" valueReference="61" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[4]" valueReference="61" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="muscle.activation[5]" valueReference="62" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[5]" valueReference="62" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="muscle.activation[6]" valueReference="63" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[6]" valueReference="63" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="muscle.activation[7]" valueReference="64" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[7]" valueReference="64" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="muscle.activation[8]" valueReference="65" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[8]" valueReference="65" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 67 -->
@@ -364,19 +364,19 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="muscle.power" valueReference="74" description="Muscle power P_m = sum of -F_j v_ce,j (positive = concentric)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.power" valueReference="74" description="Muscle power P_m = sum_j -F_j v_ce,j (positive = concentric)" causality="output" variability="continuous">
       <Real unit="W"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="orthosis.power" valueReference="75" description="Orthosis power = sum of orthosis torque times joint velocity" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.power" valueReference="75" description="Orthosis power P_o = sum_k T_o,k theta&apos;_k (positive = motor)" causality="output" variability="continuous">
       <Real unit="W"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="sharing.residual" valueReference="76" description="Norm of the reserve torques the muscles and orthosis cannot supply (0 when feasible)" causality="output" variability="continuous">
+    <ScalarVariable name="sharing.residual" valueReference="76" description="Residual |r|, the Euclidean norm of the reserve torques the muscles and orthosis cannot supply (0 when feasible; above 1e-6 N.m the demand is not met)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="muscle.b_r" valueReference="90" description="Hill constant B_r of the muscles&apos; force-velocity relation, &gt; 0 (default 5.2, van Soest &amp; Bobbert; the paper prints 0.52)" causality="parameter" variability="fixed">
+    <ScalarVariable name="muscle.b_r" valueReference="90" description="Hill constant B_r of the force-velocity relation, &gt; 0; 5.2 (van Soest &amp; Bobbert 1993, default); the paper prints 0.52" causality="parameter" variability="fixed">
       <Real unit="1/s" min="0.0" start="5.2"/>
     </ScalarVariable>
     <!-- index 79 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="KneeController" guid="{2bb98e5f-32e0-7820-b903-48ff217c241f}" description="PI controller of the orthosis knee with optional voltage limit and clamping anti-windup: knee reference and knee angle in, motor voltage out" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="KneeController" guid="{4e1fb67b-42e0-05d3-440f-a2063a7b17bc}" description="PI controller of the orthosis knee with optional voltage limit and clamping anti-windup: knee reference and knee angle in, motor voltage out" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="KneeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -30,11 +30,11 @@
   <DefaultExperiment startTime="0.0" stopTime="0.987" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
-    <ScalarVariable name="controller.kp" valueReference="0" description="Proportional gain k_p" causality="parameter" variability="fixed">
+    <ScalarVariable name="controller.kp" valueReference="0" description="Proportional gain k_p of the PI controller" causality="parameter" variability="fixed">
       <Real unit="V/rad" min="0.0" start="15.0"/>
     </ScalarVariable>
     <!-- index 2 -->
-    <ScalarVariable name="controller.ki" valueReference="1" description="Integral gain k_i" causality="parameter" variability="fixed">
+    <ScalarVariable name="controller.ki" valueReference="1" description="Integral gain k_i of the PI controller" causality="parameter" variability="fixed">
       <Real unit="V/(rad.s)" min="0.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 3 -->

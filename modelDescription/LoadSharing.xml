@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LoadSharing" guid="{f555f029-118b-3168-9c89-e370f9388656}" description="Muscle/orthosis load sharing by physiological static optimization: joint kinematics and net torques in, Hill-muscle activations and forces and orthosis torques out (Alonso et al. 2012; HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="LoadSharing" guid="{ba01d49a-57ed-e531-3588-bc330f40719b}" description="Muscle/orthosis load sharing by physiological static optimization: joint kinematics and net torques in, Hill-muscle activations and forces and orthosis torques out (Alonso et al. 2012; HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="LoadSharing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -86,7 +86,7 @@
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="sharing.solver" valueReference="10" description="QP solver: 1 = structured exact solver, KKT-certified, clarabel fallback (default); 2 = clarabel only (reference)" causality="parameter" variability="fixed">
+    <ScalarVariable name="sharing.solver" valueReference="10" description="Load-sharing solver: 1 = structured exact solver, KKT-certified, clarabel fallback (default); 2 = clarabel only (reference)" causality="parameter" variability="fixed">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 12 -->
@@ -106,7 +106,7 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="passive.scale" valueReference="15" description="passive_scale: factor on the passive moments (elastic and damping), &gt;= 0 (SCI patients: &gt; 1)" causality="parameter" variability="fixed">
+    <ScalarVariable name="passive.scale" valueReference="15" description="Factor on the passive joint moments (elastic and damping), &gt;= 0 (SCI patients: &gt; 1)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 17 -->
@@ -422,35 +422,35 @@
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="muscle.activation[1]" valueReference="94" description="Activation a_j in [0, 1], relative to f*_j (F_j = a_j f*_j)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[1]" valueReference="94" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="muscle.activation[2]" valueReference="95" description="Activation a_j in [0, 1], relative to f*_j (F_j = a_j f*_j)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[2]" valueReference="95" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="muscle.activation[3]" valueReference="96" description="Activation a_j in [0, 1], relative to f*_j (F_j = a_j f*_j)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[3]" valueReference="96" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="muscle.activation[4]" valueReference="97" description="Activation a_j in [0, 1], relative to f*_j (F_j = a_j f*_j)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[4]" valueReference="97" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="muscle.activation[5]" valueReference="98" description="Activation a_j in [0, 1], relative to f*_j (F_j = a_j f*_j)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[5]" valueReference="98" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="muscle.activation[6]" valueReference="99" description="Activation a_j in [0, 1], relative to f*_j (F_j = a_j f*_j)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[6]" valueReference="99" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="muscle.activation[7]" valueReference="100" description="Activation a_j in [0, 1], relative to f*_j (F_j = a_j f*_j)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[7]" valueReference="100" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="muscle.activation[8]" valueReference="101" description="Activation a_j in [0, 1], relative to f*_j (F_j = a_j f*_j)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[8]" valueReference="101" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 103 -->
@@ -550,15 +550,15 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="orthosis.torque[1]" valueReference="126" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle)" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.torque[1]" valueReference="126" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle) from the load sharing" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="orthosis.torque[2]" valueReference="127" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle)" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.torque[2]" valueReference="127" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle) from the load sharing" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 129 -->
-    <ScalarVariable name="orthosis.torque[3]" valueReference="128" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle)" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.torque[3]" valueReference="128" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle) from the load sharing" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 130 -->
@@ -582,7 +582,7 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 135 -->
-    <ScalarVariable name="sharing.residual" valueReference="134" description="Residual |r| (Euclidean norm of the reserve torques); above 1e-6 N.m the demand is not met" causality="output" variability="continuous">
+    <ScalarVariable name="sharing.residual" valueReference="134" description="Residual |r|, the Euclidean norm of the reserve torques the muscles and orthosis cannot supply (0 when feasible; above 1e-6 N.m the demand is not met)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 136 -->

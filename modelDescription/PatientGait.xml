@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PatientGait" guid="{f3ce8380-78ea-8ebc-0077-822e8f626d61}" description="Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PatientGait" guid="{a4cbc5b5-1b4f-a9b4-dc06-0a35f337c9f4}" description="Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PatientGait" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -67,63 +67,63 @@
       <Real unit="kg" min="0.0" start="57.75"/>
     </ScalarVariable>
     <!-- index 6 -->
-    <ScalarVariable name="patient.weakness[1]" valueReference="5" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[1]" valueReference="5" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="patient.weakness[2]" valueReference="6" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[2]" valueReference="6" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="patient.weakness[3]" valueReference="7" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[3]" valueReference="7" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="patient.weakness[4]" valueReference="8" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[4]" valueReference="8" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="patient.weakness[5]" valueReference="9" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[5]" valueReference="9" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="patient.weakness[6]" valueReference="10" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[6]" valueReference="10" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="patient.weakness[7]" valueReference="11" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[7]" valueReference="11" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="patient.weakness[8]" valueReference="12" description="Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus" causality="parameter" variability="fixed">
+    <ScalarVariable name="patient.weakness[8]" valueReference="12" description="Weakness factor p_j (1 innervated, 0 denervated), the activation of the f* contraction dynamics; muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus (default: AIS C patient)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="orthosis.max_torque[1]" valueReference="13" description="Maximal orthosis torque T*_o at hip, knee, ankle" causality="parameter" variability="fixed">
+    <ScalarVariable name="orthosis.max_torque[1]" valueReference="13" description="Maximal orthosis torque T*_o per joint (1 hip, 2 knee, 3 ankle), &gt;= 0; 0 = no actuator at that joint" causality="parameter" variability="fixed">
       <Real unit="N.m" min="0.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="orthosis.max_torque[2]" valueReference="14" description="Maximal orthosis torque T*_o at hip, knee, ankle" causality="parameter" variability="fixed">
+    <ScalarVariable name="orthosis.max_torque[2]" valueReference="14" description="Maximal orthosis torque T*_o per joint (1 hip, 2 knee, 3 ankle), &gt;= 0; 0 = no actuator at that joint" causality="parameter" variability="fixed">
       <Real unit="N.m" min="0.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="orthosis.max_torque[3]" valueReference="15" description="Maximal orthosis torque T*_o at hip, knee, ankle" causality="parameter" variability="fixed">
+    <ScalarVariable name="orthosis.max_torque[3]" valueReference="15" description="Maximal orthosis torque T*_o per joint (1 hip, 2 knee, 3 ankle), &gt;= 0; 0 = no actuator at that joint" causality="parameter" variability="fixed">
       <Real unit="N.m" min="0.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="passive.scale" valueReference="16" description="Factor on the passive joint moments (SCI patients: &gt; 1)" causality="parameter" variability="fixed">
+    <ScalarVariable name="passive.scale" valueReference="16" description="Factor on the passive joint moments (elastic and damping), &gt;= 0 (SCI patients: &gt; 1)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="sharing.weight_muscle" valueReference="17" description="Weight omega_mt of muscle power in the load-sharing cost, &gt; 0" causality="parameter" variability="fixed">
+    <ScalarVariable name="sharing.weight_muscle" valueReference="17" description="Weight w_mt of the muscle power term of the sharing cost, &gt;= 0" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="sharing.weight_orthosis" valueReference="18" description="Weight omega_o of orthosis power in the load-sharing cost, &gt; 0" causality="parameter" variability="fixed">
+    <ScalarVariable name="sharing.weight_orthosis" valueReference="18" description="Weight w_o of the orthosis power term of the sharing cost, &gt;= 0 (not both weights 0)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="sharing.solver" valueReference="19" description="Load-sharing solver: 1 = structured exact solver with clarabel fallback, 2 = clarabel" causality="parameter" variability="fixed">
+    <ScalarVariable name="sharing.solver" valueReference="19" description="Load-sharing solver: 1 = structured exact solver, KKT-certified, clarabel fallback (default); 2 = clarabel only (reference)" causality="parameter" variability="fixed">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 21 -->
@@ -195,47 +195,47 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="orthosis.torque[1]" valueReference="37" description="Orthosis torque (hip, knee, ankle) from the load sharing" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.torque[1]" valueReference="37" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle) from the load sharing" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="orthosis.torque[2]" valueReference="38" description="Orthosis torque (hip, knee, ankle) from the load sharing" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.torque[2]" valueReference="38" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle) from the load sharing" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="orthosis.torque[3]" valueReference="39" description="Orthosis torque (hip, knee, ankle) from the load sharing" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.torque[3]" valueReference="39" description="Orthosis torque T_o,k = o_k T*_o,k per joint (1 hip, 2 knee, 3 ankle) from the load sharing" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="muscle.activation[1]" valueReference="40" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[1]" valueReference="40" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="muscle.activation[2]" valueReference="41" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[2]" valueReference="41" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="muscle.activation[3]" valueReference="42" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[3]" valueReference="42" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="muscle.activation[4]" valueReference="43" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[4]" valueReference="43" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="muscle.activation[5]" valueReference="44" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[5]" valueReference="44" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="muscle.activation[6]" valueReference="45" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[6]" valueReference="45" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="muscle.activation[7]" valueReference="46" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[7]" valueReference="46" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="muscle.activation[8]" valueReference="47" description="Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.activation[8]" valueReference="47" description="Muscle activation a_j in [0, 1] relative to the maximum force f*_j (F_j = a_j f*_j; order of patient.weakness)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 49 -->
@@ -271,31 +271,31 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="muscle.power" valueReference="56" description="Muscle power P_m = sum of -F_j v_ce,j (positive = concentric)" causality="output" variability="continuous">
+    <ScalarVariable name="muscle.power" valueReference="56" description="Muscle power P_m = sum_j -F_j v_ce,j (positive = concentric)" causality="output" variability="continuous">
       <Real unit="W"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="orthosis.power" valueReference="57" description="Orthosis power = sum of orthosis torque times joint velocity" causality="output" variability="continuous">
+    <ScalarVariable name="orthosis.power" valueReference="57" description="Orthosis power P_o = sum_k T_o,k theta&apos;_k (positive = motor)" causality="output" variability="continuous">
       <Real unit="W"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="sharing.residual" valueReference="58" description="Norm of the reserve torques the muscles and orthosis cannot supply (0 when feasible)" causality="output" variability="continuous">
+    <ScalarVariable name="sharing.residual" valueReference="58" description="Residual |r|, the Euclidean norm of the reserve torques the muscles and orthosis cannot supply (0 when feasible; above 1e-6 N.m the demand is not met)" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="sharing.reserve_torque[1]" valueReference="59" description="Reserve torque (hip, knee, ankle) neither muscles nor orthosis can supply" causality="output" variability="continuous">
+    <ScalarVariable name="sharing.reserve_torque[1]" valueReference="59" description="Reserve torque r_k per joint: the part of the demand neither muscles nor orthosis can give" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="sharing.reserve_torque[2]" valueReference="60" description="Reserve torque (hip, knee, ankle) neither muscles nor orthosis can supply" causality="output" variability="continuous">
+    <ScalarVariable name="sharing.reserve_torque[2]" valueReference="60" description="Reserve torque r_k per joint: the part of the demand neither muscles nor orthosis can give" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="sharing.reserve_torque[3]" valueReference="61" description="Reserve torque (hip, knee, ankle) neither muscles nor orthosis can supply" causality="output" variability="continuous">
+    <ScalarVariable name="sharing.reserve_torque[3]" valueReference="61" description="Reserve torque r_k per joint: the part of the demand neither muscles nor orthosis can give" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="metrics.mise" valueReference="62" description="Running MISE = (1/t_f) integral of e^2 dt since the start" causality="output" variability="continuous">
+    <ScalarVariable name="metrics.mise" valueReference="62" description="Running MISE (1/t_f) * integral of e^2 from the start time; equals MISE at t = t_f" causality="output" variability="continuous">
       <Real unit="rad2"/>
     </ScalarVariable>
     <!-- index 64 -->

@@ -22,7 +22,7 @@ fn output_names() -> Vec<String> {
     KafoOrthosis::table()
         .variables
         .iter()
-        .filter(|v| v.causality == Causality::Output && matches!(v.access, Access::Real { .. }))
+        .filter(|v| v.causality == Causality::Output && matches!(v.access, Access::Float64 { .. }))
         .map(|v| v.name.clone())
         .collect()
 }

@@ -36,8 +36,8 @@ fn every_variable_and_block_is_documented<M: FmuModel>(id: &str) {
     let doc = documentation(id);
     for v in &M::table().variables {
         let (ty, unit) = match &v.access {
-            Access::Real { unit, .. } => ("Real", unit.unwrap_or("")),
-            Access::Integer { .. } => ("Integer", ""),
+            Access::Float64 { unit, .. } => ("Real", unit.unwrap_or("")),
+            Access::Int32 { .. } => ("Integer", ""),
             Access::Boolean { .. } => ("Boolean", ""),
             Access::String { .. } => ("String", ""),
         };

@@ -54,7 +54,7 @@ fn real_names<M: FmuModel>() -> Vec<String> {
     M::table()
         .variables
         .iter()
-        .filter(|v| matches!(v.access, Access::Real { .. }))
+        .filter(|v| matches!(v.access, Access::Float64 { .. }))
         .map(|v| v.name.clone())
         .collect()
 }

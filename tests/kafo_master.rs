@@ -345,7 +345,7 @@ fn a_discarded_step_is_undone_exactly() {
         .variables
         .iter()
         .filter(|v| v.causality == kafo_fmu::fmu::variables::Causality::Output)
-        .filter(|v| matches!(v.access, kafo_fmu::fmu::variables::Access::Real { .. }))
+        .filter(|v| matches!(v.access, kafo_fmu::fmu::variables::Access::Float64 { .. }))
         .map(|v| v.name.as_str())
         .collect();
     let before: Vec<u64> = names

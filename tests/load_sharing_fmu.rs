@@ -72,7 +72,7 @@ fn real_outputs() -> Vec<String> {
     LoadSharing::table()
         .variables
         .iter()
-        .filter(|v| v.causality == Causality::Output && matches!(v.access, Access::Real { .. }))
+        .filter(|v| v.causality == Causality::Output && matches!(v.access, Access::Float64 { .. }))
         .map(|v| v.name.clone())
         .collect()
 }

@@ -83,7 +83,7 @@ fn variable(name: &str, vr: u32) -> Variable<()> {
         causality: Causality::Output,
         variability: Variability::Continuous,
         index: 0,
-        access: Access::Real {
+        access: Access::Float64 {
             get: |_, _| 0.0,
             set: None,
             unit: None,

@@ -51,7 +51,7 @@ fn connectors<M>(table: &VariableTable<M>) -> Vec<Connector> {
                 Causality::Output => ConnectorKind::Output,
                 _ => return None,
             };
-            let Access::Real { unit, .. } = &v.access else {
+            let Access::Float64 { unit, .. } = &v.access else {
                 return None;
             };
             Some(Connector {
@@ -65,7 +65,7 @@ fn connectors<M>(table: &VariableTable<M>) -> Vec<Connector> {
 
 fn unit_of<M>(table: &VariableTable<M>, name: &str) -> Option<String> {
     match &table.by_name(name)?.1.access {
-        Access::Real { unit, .. } => unit.map(str::to_string),
+        Access::Float64 { unit, .. } => unit.map(str::to_string),
         _ => None,
     }
 }

@@ -34,25 +34,23 @@ pub fn render<M>(
     let mut rows = String::new();
     for v in &table.variables {
         let vr = v.value_reference;
-        let (ty, unit, start) = match &v.access {
-            Access::Real { get, unit, .. } => (
-                "Real",
+        let ty = v.access.base_type().fmi2_name();
+        let (unit, start) = match &v.access {
+            Access::Float64 { get, unit, .. } => (
                 unit.unwrap_or(""),
                 v.has_start()
                     .then(|| format!("{:?}", get(defaults, v.index))),
             ),
-            Access::Integer { get, .. } => (
-                "Integer",
+            Access::Int32 { get, .. } => (
                 "",
                 v.has_start().then(|| get(defaults, v.index).to_string()),
             ),
             Access::Boolean { get, .. } => (
-                "Boolean",
                 "",
                 v.has_start().then(|| get(defaults, v.index).to_string()),
             ),
             Access::String { get, .. } => {
-                ("String", "", v.has_start().then(|| get(defaults, v.index)))
+                ("", v.has_start().then(|| get(defaults, v.index)))
             }
         };
         rows.push_str(&format!(
@@ -114,8 +112,8 @@ gait cycle is right toe-off.</p>
         id = escape(info.model_identifier),
         guid = escape(guid),
         version = env!("CARGO_PKG_VERSION"),
-        summary = text.summary,
+        summary = text.summary.trim_end(),
         equations = equations,
-        notes = text.notes,
+        notes = text.notes.trim_end(),
     )
 }

@@ -3,16 +3,14 @@
 //! [`crate::model::controller::PiController`]; the inputs are held over a step and the
 //! integrator follows them exactly ([`PiController::advance_integral`]).
 
-use std::sync::OnceLock;
-
 use serde::{Deserialize, Serialize};
 
 use super::documentation::ModelText;
-use super::model_description::{self, DefaultExperiment, FmuInfo};
+use super::groups::MOTOR_VOLTAGE_DISTURBANCE;
+use super::model_description::FmuInfo;
 use super::slave::{FmuModel, StepOutcome};
-use super::variables::{
-    Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
-};
+use super::variables::{float, input, output, param, Decl, SetContext};
+use crate::{controller_group, ro, rw, table};
 use crate::model::controller::PiController;
 use crate::model::kafo::{periodic_start, KafoParameters};
 
@@ -50,200 +48,35 @@ impl KneeController {
     }
 }
 
-pub const INFO: FmuInfo = FmuInfo {
-    model_name: "KneeController",
-    model_identifier: "KneeController",
-    description: "PI controller of the orthosis knee with optional voltage limit and clamping anti-windup: knee reference and knee angle in, motor voltage out",
-    default_experiment: DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 0.987,
-        step_size: 1e-3,
-        tolerance: 1e-6,
-    },
-    can_get_and_set_fmu_state: true,
-    can_serialize_fmu_state: true,
-};
+pub const INFO: FmuInfo = FmuInfo::new("KneeController", "PI controller of the orthosis knee with optional voltage limit and clamping anti-windup: knee reference and knee angle in, motor voltage out");
 
 pub const TEXT: ModelText = ModelText {
-    summary: r#"<p>The PI controller of the KafoOrthosis loop as a separate block, so that a
-master can couple it with its own motor, or replace it by its own controller. Connector
-names and units are those of KneeMotor and PatientGait. The default integrator start is the
-fair patient's periodic orbit at t = 0 (the state KafoOrthosis starts from by default).</p>"#,
-    equations: &[(
-        "PI controller (SPEC §7)",
-        crate::model::controller::EQUATIONS,
-    )],
+    summary: include_str!("text/KneeController.summary.html"),
+    equations: &[("PI controller (SPEC §7)", crate::model::controller::EQUATIONS)],
     notes: "",
 };
 
 type M = KneeController;
 
-fn real(
-    vr: u32,
-    name: &'static str,
-    description: &'static str,
-    unit: &'static str,
-    get: fn(&M, usize) -> f64,
-    set: Option<fn(&mut M, usize, f64)>,
-) -> RealSpec<M> {
-    RealSpec {
-        vr,
-        name,
-        description,
-        unit: Some(unit),
-        min: None,
-        max: None,
-        get,
-        set,
-    }
-}
-
-fn positive(mut spec: RealSpec<M>) -> RealSpec<M> {
-    spec.min = Some(0.0);
-    spec
-}
-
-fn build_table() -> VariableTable<M> {
-    let mut t = TableBuilder::<M>::default();
-    let par = |t: &mut TableBuilder<M>, spec: RealSpec<M>| {
-        t.real(C::Parameter, V::Fixed, spec, 0, None);
-    };
-    par(
-        &mut t,
-        positive(real(
-            0,
-            "controller.kp",
-            "Proportional gain k_p",
-            "V/rad",
-            |m, _| m.kp,
-            Some(|m, _, v| m.kp = v),
-        )),
-    );
-    par(
-        &mut t,
-        positive(real(
-            1,
-            "controller.ki",
-            "Integral gain k_i",
-            "V/(rad.s)",
-            |m, _| m.ki,
-            Some(|m, _, v| m.ki = v),
-        )),
-    );
-    t.boolean(
-        2,
-        "motor.use_voltage_limit",
-        "Limit the motor voltage to +-motor.voltage_max (with clamping anti-windup)",
-        C::Parameter,
-        V::Fixed,
-        |m, _| m.use_voltage_limit,
-        Some(|m, _, v| m.use_voltage_limit = v),
-    );
-    par(
-        &mut t,
-        positive(real(
-            3,
-            "motor.voltage_max",
-            "Voltage limit when motor.use_voltage_limit, > 0",
-            "V",
-            |m, _| m.voltage_max,
-            Some(|m, _, v| m.voltage_max = v),
-        )),
-    );
-    par(
-        &mut t,
-        real(
-            4,
-            "controller.integral_start",
-            "Integrator state z = integral of e at the start time (default: the fair patient's periodic orbit at t = 0)",
-            "rad.s",
-            |m, _| m.integral_start,
-            Some(|m, _, v| m.integral_start = v),
-        ),
-    );
-    let input = |t: &mut TableBuilder<M>, spec: RealSpec<M>| {
-        t.real(C::Input, V::Continuous, spec, 0, None);
-    };
-    input(
-        &mut t,
-        real(
-            5,
-            "knee.angle_ref",
-            "Knee angle reference, held over a communication step",
-            "rad",
-            |m, _| m.angle_ref,
-            Some(|m, _, v| m.angle_ref = v),
-        ),
-    );
-    input(
-        &mut t,
-        real(
-            6,
-            "knee.angle",
-            "Measured knee angle, held over a communication step",
-            "rad",
-            |m, _| m.angle,
-            Some(|m, _, v| m.angle = v),
-        ),
-    );
-    input(
-        &mut t,
-        real(
-            7,
-            "motor.voltage_disturbance",
-            "Voltage added to the PI command before the limit",
-            "V",
-            |m, _| m.disturbance,
-            Some(|m, _, v| m.disturbance = v),
-        ),
-    );
-    t.real(
-        C::Output,
-        V::Continuous,
-        real(
-            8,
-            "motor.voltage",
-            "Motor voltage V = k_p e + k_i z + d (clipped with the limit)",
-            "V",
-            |m, _| m.voltage(),
-            None,
-        ),
-        0,
-        Some(vec![
-            "knee.angle_ref",
-            "knee.angle",
-            "motor.voltage_disturbance",
-        ]),
-    );
-    t.real(
-        C::Output,
-        V::Continuous,
-        real(
-            9,
-            "controller.integral",
-            "Integrator state z",
-            "rad.s",
-            |m, _| m.integral,
-            None,
-        ),
-        0,
-        Some(vec![]),
-    );
-    t.build()
-}
-
 impl FmuModel for KneeController {
-    fn info() -> &'static FmuInfo {
-        &INFO
-    }
+    const INFO: &'static FmuInfo = &INFO;
+    const TEXT: &'static ModelText = &TEXT;
 
-    fn text() -> &'static ModelText {
-        &TEXT
-    }
-
-    fn table() -> &'static VariableTable<Self> {
-        static TABLE: OnceLock<VariableTable<KneeController>> = OnceLock::new();
-        TABLE.get_or_init(build_table)
+    #[rustfmt::skip]
+    fn variables() -> Vec<(u32, Decl<M>)> {
+        let mut g = controller_group!(|m| m);
+        table! {
+            0 => g.take("controller.kp"),
+            1 => g.take("controller.ki"),
+            2 => g.take("motor.use_voltage_limit"),
+            3 => g.take("motor.voltage_max"),
+            4 => param("controller.integral_start", float("rad.s"), "Integrator state z = integral of e at the start time (default: the fair patient's periodic orbit at t = 0)").with(rw!(|m| m.integral_start)),
+            5 => input("knee.angle_ref", float("rad"), "Knee angle reference, held over a communication step").with(rw!(|m| m.angle_ref)),
+            6 => input("knee.angle", float("rad"), "Measured knee angle, held over a communication step").with(rw!(|m| m.angle)),
+            7 => MOTOR_VOLTAGE_DISTURBANCE.with(rw!(|m| m.disturbance)),
+            8 => output("motor.voltage", float("V"), "Motor voltage V = k_p e + k_i z + d (clipped with the limit)").deps(&["knee.angle_ref", "knee.angle", "motor.voltage_disturbance"]).with(ro!(|m| m.voltage())),
+            9 => output("controller.integral", float("rad.s"), "Integrator state z").with(ro!(|m| m.integral)),
+        }
     }
 
     fn defaults() -> Self {
@@ -263,13 +96,6 @@ impl FmuModel for KneeController {
             start_time: 0.0,
             initialized: false,
         }
-    }
-
-    fn model_description() -> &'static (String, String) {
-        static MD: OnceLock<(String, String)> = OnceLock::new();
-        MD.get_or_init(|| {
-            model_description::model_description(&INFO, Self::table(), &Self::defaults())
-        })
     }
 
     fn setup_experiment(&mut self, start_time: f64, _stop_time: Option<f64>) {

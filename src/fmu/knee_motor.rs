@@ -3,16 +3,13 @@
 //! [`crate::model::motor::Motor`]; the voltage is held over a step, which the motor
 //! integrates exactly (closed form, [`Motor::step_exact`]).
 
-use std::sync::OnceLock;
-
 use serde::{Deserialize, Serialize};
 
 use super::documentation::ModelText;
-use super::model_description::{self, DefaultExperiment, FmuInfo};
+use super::model_description::FmuInfo;
 use super::slave::{FmuModel, StepOutcome};
-use super::variables::{
-    Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
-};
+use super::variables::{float, input, output, param, Decl, SetContext};
+use crate::{motor_group, ro, rw, table};
 use crate::model::kafo::{periodic_start, KafoParameters};
 use crate::model::motor::Motor;
 
@@ -30,175 +27,33 @@ pub struct KneeMotor {
     initialized: bool,
 }
 
-pub const INFO: FmuInfo = FmuInfo {
-    model_name: "KneeMotor",
-    model_identifier: "KneeMotor",
-    description: "Orthosis knee motor P(s)=K/(s(tau s+1)): motor voltage in, knee angle, velocity and acceleration out (exact integration with the voltage held)",
-    default_experiment: DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 0.987,
-        step_size: 1e-3,
-        tolerance: 1e-6,
-    },
-    can_get_and_set_fmu_state: true,
-    can_serialize_fmu_state: true,
-};
+pub const INFO: FmuInfo = FmuInfo::new("KneeMotor", "Orthosis knee motor P(s)=K/(s(tau s+1)): motor voltage in, knee angle, velocity and acceleration out (exact integration with the voltage held)");
 
 pub const TEXT: ModelText = ModelText {
-    summary: r#"<p>The knee motor of the KafoOrthosis loop as a separate block, so that a master
-can couple it with its own controller (or replace it by its own actuator). Connector names
-and units are those of KneeController and PatientGait. The default start values are the
-fair patient's periodic orbit at t = 0 (k_p = 15, k_i = 20), the state KafoOrthosis starts
-from by default.</p>"#,
+    summary: include_str!("text/KneeMotor.summary.html"),
     equations: &[("Knee motor (SPEC §7)", crate::model::motor::EQUATIONS)],
-    notes: r#"<p>The solution is exact for a held voltage (1 - E by expm1), so results do not depend on
-the communication step size beyond the hold of the input.</p>"#,
+    notes: include_str!("text/KneeMotor.notes.html"),
 };
 
 type M = KneeMotor;
 
-fn real(
-    vr: u32,
-    name: &'static str,
-    description: &'static str,
-    unit: &'static str,
-    get: fn(&M, usize) -> f64,
-    set: Option<fn(&mut M, usize, f64)>,
-) -> RealSpec<M> {
-    RealSpec {
-        vr,
-        name,
-        description,
-        unit: Some(unit),
-        min: None,
-        max: None,
-        get,
-        set,
-    }
-}
-
-fn positive(mut spec: RealSpec<M>) -> RealSpec<M> {
-    spec.min = Some(0.0);
-    spec
-}
-
-fn build_table() -> VariableTable<M> {
-    let mut t = TableBuilder::<M>::default();
-    let par = |t: &mut TableBuilder<M>, spec: RealSpec<M>| {
-        t.real(C::Parameter, V::Fixed, spec, 0, None);
-    };
-    par(
-        &mut t,
-        positive(real(
-            0,
-            "motor.gain",
-            "Motor gain K of P(s) = K/(s(tau s + 1)), > 0",
-            "rad/(V.s)",
-            |m, _| m.motor.gain,
-            Some(|m, _, v| m.motor.gain = v),
-        )),
-    );
-    par(
-        &mut t,
-        positive(real(
-            1,
-            "motor.time_constant",
-            "Motor time constant tau of P(s), > 0",
-            "s",
-            |m, _| m.motor.time_constant,
-            Some(|m, _, v| m.motor.time_constant = v),
-        )),
-    );
-    par(
-        &mut t,
-        real(
-            2,
-            "knee.angle_start",
-            "Knee angle at the start time (default: the fair patient's periodic orbit at t = 0)",
-            "rad",
-            |m, _| m.angle_start,
-            Some(|m, _, v| m.angle_start = v),
-        ),
-    );
-    par(
-        &mut t,
-        real(
-            3,
-            "knee.velocity_start",
-            "Knee angular velocity at the start time (default: the fair patient's periodic orbit at t = 0)",
-            "rad/s",
-            |m, _| m.velocity_start,
-            Some(|m, _, v| m.velocity_start = v),
-        ),
-    );
-    t.real(
-        C::Input,
-        V::Continuous,
-        real(
-            4,
-            "motor.voltage",
-            "Motor voltage V, held over a communication step",
-            "V",
-            |m, _| m.voltage,
-            Some(|m, _, v| m.voltage = v),
-        ),
-        0,
-        None,
-    );
-    let out = |t: &mut TableBuilder<M>, spec: RealSpec<M>, deps: Vec<&'static str>| {
-        t.real(C::Output, V::Continuous, spec, 0, Some(deps));
-    };
-    out(
-        &mut t,
-        real(
-            5,
-            "knee.angle",
-            "Knee angle theta (orthosis = knee)",
-            "rad",
-            |m, _| m.angle,
-            None,
-        ),
-        vec![],
-    );
-    out(
-        &mut t,
-        real(
-            6,
-            "knee.velocity",
-            "Knee angular velocity omega",
-            "rad/s",
-            |m, _| m.velocity,
-            None,
-        ),
-        vec![],
-    );
-    out(
-        &mut t,
-        real(
-            7,
-            "knee.acceleration",
-            "Knee angular acceleration (K V - omega)/tau at the current voltage",
-            "rad/s2",
-            |m, _| m.motor.acceleration(m.velocity, m.voltage),
-            None,
-        ),
-        vec!["motor.voltage"],
-    );
-    t.build()
-}
-
 impl FmuModel for KneeMotor {
-    fn info() -> &'static FmuInfo {
-        &INFO
-    }
+    const INFO: &'static FmuInfo = &INFO;
+    const TEXT: &'static ModelText = &TEXT;
 
-    fn text() -> &'static ModelText {
-        &TEXT
-    }
-
-    fn table() -> &'static VariableTable<Self> {
-        static TABLE: OnceLock<VariableTable<KneeMotor>> = OnceLock::new();
-        TABLE.get_or_init(build_table)
+    #[rustfmt::skip]
+    fn variables() -> Vec<(u32, Decl<M>)> {
+        let mut g = motor_group!(|m| m.motor);
+        table! {
+            0 => g.take("motor.gain"),
+            1 => g.take("motor.time_constant"),
+            2 => param("knee.angle_start", float("rad"), "Knee angle at the start time (default: the fair patient's periodic orbit at t = 0)").with(rw!(|m| m.angle_start)),
+            3 => param("knee.velocity_start", float("rad/s"), "Knee angular velocity at the start time (default: the fair patient's periodic orbit at t = 0)").with(rw!(|m| m.velocity_start)),
+            4 => input("motor.voltage", float("V"), "Motor voltage V, held over a communication step").with(rw!(|m| m.voltage)),
+            5 => output("knee.angle", float("rad"), "Knee angle theta (orthosis = knee)").with(ro!(|m| m.angle)),
+            6 => output("knee.velocity", float("rad/s"), "Knee angular velocity omega").with(ro!(|m| m.velocity)),
+            7 => output("knee.acceleration", float("rad/s2"), "Knee angular acceleration (K V - omega)/tau at the current voltage").deps(&["motor.voltage"]).with(ro!(|m| m.motor.acceleration(m.velocity, m.voltage))),
+        }
     }
 
     fn defaults() -> Self {
@@ -215,13 +70,6 @@ impl FmuModel for KneeMotor {
             start_time: 0.0,
             initialized: false,
         }
-    }
-
-    fn model_description() -> &'static (String, String) {
-        static MD: OnceLock<(String, String)> = OnceLock::new();
-        MD.get_or_init(|| {
-            model_description::model_description(&INFO, Self::table(), &Self::defaults())
-        })
     }
 
     fn setup_experiment(&mut self, start_time: f64, _stop_time: Option<f64>) {

@@ -1,6 +1,7 @@
 //! FMU definitions without C types: variable tables, modelDescription.xml, packaging.
 pub mod documentation;
 pub mod gait_trial;
+pub mod groups;
 pub mod kafo_orthosis;
 pub mod knee_controller;
 pub mod knee_motor;

@@ -9,7 +9,7 @@ use quick_xml::Writer;
 use sha2::{Digest, Sha256};
 
 use super::units;
-use super::variables::{Access, BaseType, Causality, Variability, VariableTable};
+use super::variables::{Access, Causality, Variability, VariableTable};
 
 /// Log categories every FMU of this crate declares (name, description).
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
@@ -41,6 +41,26 @@ pub struct FmuInfo {
     pub default_experiment: DefaultExperiment,
     pub can_get_and_set_fmu_state: bool,
     pub can_serialize_fmu_state: bool,
+}
+
+impl FmuInfo {
+    /// An FMU of this crate: model name = identifier, one gait cycle at 1 ms by default,
+    /// FMU states supported and serializable.
+    pub const fn new(model_identifier: &'static str, description: &'static str) -> Self {
+        FmuInfo {
+            model_name: model_identifier,
+            model_identifier,
+            description,
+            default_experiment: DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 0.987,
+                step_size: 1e-3,
+                tolerance: 1e-6,
+            },
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+        }
+    }
 }
 
 struct Xml {
@@ -112,7 +132,7 @@ pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &
         .map(|v| {
             let start = v.has_start();
             let (kind, start) = match &v.access {
-                Access::Real {
+                Access::Float64 {
                     get,
                     unit,
                     min,
@@ -126,7 +146,7 @@ pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &
                     },
                     start.then(|| real_text(get(defaults, v.index))),
                 ),
-                Access::Integer { get, min, max, .. } => (
+                Access::Int32 { get, min, max, .. } => (
                     Kind::Integer {
                         min: *min,
                         max: *max,
@@ -147,7 +167,7 @@ pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &
                 variability: v.variability,
                 kind,
                 start,
-                depends_on: v.depends_on.as_deref(),
+                depends_on: v.depends_on,
             }
         })
         .collect();
@@ -373,14 +393,4 @@ pub fn model_description<M>(
 ) -> (String, String) {
     let guid = content_guid(info, table, defaults);
     (render(info, table, defaults, &guid), guid)
-}
-
-/// Base type name for documentation.
-pub fn type_name(t: BaseType) -> &'static str {
-    match t {
-        BaseType::Real => "Real",
-        BaseType::Integer => "Integer",
-        BaseType::Boolean => "Boolean",
-        BaseType::String => "String",
-    }
 }

@@ -4,20 +4,19 @@
 //! [`crate::model::patient_gait::PatientGaitModel`], which runs KafoOrthosis's human code.
 
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
 use super::documentation::ModelText;
 use super::gait_trial::{self, AppliedTrial};
-use super::model_description::{self, DefaultExperiment, FmuInfo};
+use super::groups::{FMI_WARNING_STATUS, GAIT_TRIAL_FILE};
+use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, FmuModel, StepOutcome};
-use super::variables::{
-    Causality as C, RealSpec, SetContext, TableBuilder, Variability as V, VariableTable,
-};
-use crate::model::kafo::{KafoParameters, MAX_CYCLE_DURATION};
+use super::variables::{float, input, output, Decl, SetContext};
+use crate::{frame_group, kafo_params_group, metrics_group, ro, rw, table};
+use crate::model::kafo::KafoParameters;
 use crate::model::patient_gait::{KneeInputs, PatientGaitModel, PatientState};
-use crate::model::sharing::SolverChoice;
 
 #[derive(Clone, Debug)]
 pub struct PatientGait {
@@ -36,28 +35,10 @@ pub struct PatientGait {
     resources: Option<PathBuf>,
 }
 
-pub const INFO: FmuInfo = FmuInfo {
-    model_name: "PatientGait",
-    model_identifier: "PatientGait",
-    description: "Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J",
-    default_experiment: DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 0.987,
-        step_size: 1e-3,
-        tolerance: 1e-6,
-    },
-    can_get_and_set_fmu_state: true,
-    can_serialize_fmu_state: true,
-};
+pub const INFO: FmuInfo = FmuInfo::new("PatientGait", "Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J");
 
 pub const TEXT: ModelText = ModelText {
-    summary: r#"<p>The human part of KafoOrthosis as a separate block: it outputs the knee
-reference (Winter's stride, <code>gait.duration</code>) and receives the knee kinematics
-of the orthosis (from KneeMotor or the user's own actuator); hip and ankle follow the
-reference. The net joint torques are computed by inverse dynamics at that kinematics,
-the passive moments are subtracted and the rest is shared between the (weakened) muscles
-and the orthosis, exactly as in KafoOrthosis (same code, same parameters). MISE and J
-are integrated with the received knee. Default inputs: the reference knee at t = 0.</p>"#,
+    summary: include_str!("text/PatientGait.summary.html"),
     equations: &[
         (
             "Knee input and frames",
@@ -82,494 +63,54 @@ are integrated with the received knee. Default inputs: the reference knee at t =
 };
 
 type M = PatientGait;
-
-fn real(
-    vr: u32,
-    name: &'static str,
-    description: &'static str,
-    unit: &'static str,
-    get: fn(&M, usize) -> f64,
-    set: Option<fn(&mut M, usize, f64)>,
-) -> RealSpec<M> {
-    RealSpec {
-        vr,
-        name,
-        description,
-        unit: Some(unit),
-        min: None,
-        max: None,
-        get,
-        set,
-    }
-}
-
-fn bounded(mut spec: RealSpec<M>, min: f64, max: Option<f64>) -> RealSpec<M> {
-    spec.min = Some(min);
-    spec.max = max;
-    spec
-}
-
-fn p(m: &mut M) -> &mut KafoParameters {
-    &mut m.model.params
-}
-
-const ANGLE: &str = "knee.angle";
-const VELOCITY: &str = "knee.velocity";
-const ACCELERATION: &str = "knee.acceleration";
-
-fn build_table() -> VariableTable<M> {
-    let mut t = TableBuilder::<M>::default();
-    let par = |t: &mut TableBuilder<M>, spec: RealSpec<M>, count: usize| {
-        t.real(C::Parameter, V::Fixed, spec, count, None);
-    };
-    par(
-        &mut t,
-        bounded(
-            real(
-                0,
-                "cost.beta",
-                "Weight beta of muscle power against tracking error in J",
-                "1",
-                |m, _| m.model.params.beta,
-                Some(|m, _, v| p(m).beta = v),
-            ),
-            0.0,
-            Some(1.0),
-        ),
-        0,
-    );
-    par(&mut t, bounded(real(1, "cost.e_ref", "Normalizer e_ref of the tracking term of J; 0 = RMS of the reference knee angle about its mean", "rad", |m, _| m.model.params.e_ref, Some(|m, _, v| p(m).e_ref = v)), 0.0, None), 0);
-    par(&mut t, bounded(real(2, "cost.p_ref", "Normalizer P_ref of the muscle-power term of J; 0 = RMS muscle power of one cycle following the reference exactly", "W", |m, _| m.model.params.p_ref, Some(|m, _, v| p(m).p_ref = v)), 0.0, None), 0);
-    par(
-        &mut t,
-        bounded(
-            real(
-                3,
-                "gait.duration",
-                "Duration t_f of one gait cycle (Winter's stride: 0.987 s), in (0, 100] s",
-                "s",
-                |m, _| m.model.params.cycle_duration,
-                Some(|m, _, v| p(m).cycle_duration = v),
-            ),
-            0.0,
-            Some(MAX_CYCLE_DURATION),
-        ),
-        0,
-    );
-    par(
-        &mut t,
-        bounded(
-            real(
-                4,
-                "patient.body_mass",
-                "Body mass of the patient, > 0",
-                "kg",
-                |m, _| m.model.params.body_mass,
-                Some(|m, _, v| p(m).body_mass = v),
-            ),
-            0.0,
-            None,
-        ),
-        0,
-    );
-    par(&mut t, bounded(real(5, "patient.weakness", "Weakness factor p_j (1 innervated, 0 denervated); muscles 1 iliopsoas, 2 rectus femoris, 3 glutei, 4 hamstrings, 5 vasti, 6 gastrocnemius, 7 tibialis anterior, 8 soleus", "1", |m, i| m.model.params.weakness[i], Some(|m, i, v| p(m).weakness[i] = v)), 0.0, Some(1.0)), 8);
-    par(
-        &mut t,
-        bounded(
-            real(
-                13,
-                "orthosis.max_torque",
-                "Maximal orthosis torque T*_o at hip, knee, ankle",
-                "N.m",
-                |m, i| m.model.params.orthosis_max_torque[i],
-                Some(|m, i, v| p(m).orthosis_max_torque[i] = v),
-            ),
-            0.0,
-            None,
-        ),
-        3,
-    );
-    par(
-        &mut t,
-        bounded(
-            real(
-                16,
-                "passive.scale",
-                "Factor on the passive joint moments (SCI patients: > 1)",
-                "1",
-                |m, _| m.model.params.passive_scale,
-                Some(|m, _, v| p(m).passive_scale = v),
-            ),
-            0.0,
-            None,
-        ),
-        0,
-    );
-    par(
-        &mut t,
-        bounded(
-            real(
-                17,
-                "sharing.weight_muscle",
-                "Weight omega_mt of muscle power in the load-sharing cost, > 0",
-                "1",
-                |m, _| m.model.params.sharing_weights.muscle,
-                Some(|m, _, v| p(m).sharing_weights.muscle = v),
-            ),
-            0.0,
-            None,
-        ),
-        0,
-    );
-    par(
-        &mut t,
-        bounded(
-            real(
-                18,
-                "sharing.weight_orthosis",
-                "Weight omega_o of orthosis power in the load-sharing cost, > 0",
-                "1",
-                |m, _| m.model.params.sharing_weights.orthosis,
-                Some(|m, _, v| p(m).sharing_weights.orthosis = v),
-            ),
-            0.0,
-            None,
-        ),
-        0,
-    );
-    t.integer(
-        19,
-        "sharing.solver",
-        "Load-sharing solver: 1 = structured exact solver with clarabel fallback, 2 = clarabel",
-        C::Parameter,
-        V::Fixed,
-        (Some(1), Some(2)),
-        |m, _| match m.model.params.solver {
-            SolverChoice::Structured => 1,
-            SolverChoice::Clarabel => 2,
-        },
-        Some(|m, _, v| {
-            p(m).solver = if v == 2 {
-                SolverChoice::Clarabel
-            } else {
-                SolverChoice::Structured
-            }
-        }),
-    );
-    t.boolean(
-        20,
-        "fmi.warning_status",
-        "Return fmi2Warning from the fmi2DoStep that starts an infeasible load-sharing episode (default false: such a step returns fmi2OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on fmi2Warning)",
-        C::Parameter,
-        V::Fixed,
-        |m, _| m.warning_status,
-        Some(|m, _, v| m.warning_status = v),
-    );
-    t.real(
-        C::CalculatedParameter,
-        V::Fixed,
-        real(
-            21,
-            "cost.p_ref_used",
-            "P_ref actually used in J",
-            "W",
-            |m, _| m.model.outputs().p_ref,
-            None,
-        ),
-        0,
-        None,
-    );
-    t.real(
-        C::CalculatedParameter,
-        V::Fixed,
-        real(
-            22,
-            "cost.e_ref_used",
-            "e_ref actually used in J",
-            "rad",
-            |m, _| m.model.outputs().e_ref,
-            None,
-        ),
-        0,
-        None,
-    );
-    let input = |t: &mut TableBuilder<M>, spec: RealSpec<M>| {
-        t.real(C::Input, V::Continuous, spec, 0, None);
-    };
-    input(
-        &mut t,
-        real(
-            23,
-            ANGLE,
-            "Knee angle of the orthosis at the communication point",
-            "rad",
-            |m, _| m.model.inputs.angle,
-            Some(|m, _, v| m.model.inputs.angle = v),
-        ),
-    );
-    input(
-        &mut t,
-        real(
-            24,
-            VELOCITY,
-            "Knee angular velocity at the communication point",
-            "rad/s",
-            |m, _| m.model.inputs.velocity,
-            Some(|m, _, v| m.model.inputs.velocity = v),
-        ),
-    );
-    input(&mut t, real(25, ACCELERATION, "Knee angular acceleration at the communication point (extrapolation inside a step: theta + omega tau + alpha tau^2/2)", "rad/s2", |m, _| m.model.inputs.acceleration, Some(|m, _, v| m.model.inputs.acceleration = v)));
-    let out =
-        |t: &mut TableBuilder<M>, spec: RealSpec<M>, count: usize, deps: Vec<&'static str>| {
-            t.real(C::Output, V::Continuous, spec, count, Some(deps));
-        };
-    let all = || vec![ANGLE, VELOCITY, ACCELERATION];
-    out(
-        &mut t,
-        real(
-            26,
-            "knee.angle_ref",
-            "Knee angle reference theta_ref from the gait",
-            "rad",
-            |m, _| m.model.outputs().knee_angle_ref,
-            None,
-        ),
-        0,
-        vec![],
-    );
-    out(
-        &mut t,
-        real(
-            27,
-            "knee.velocity_ref",
-            "Knee angular velocity of the reference",
-            "rad/s",
-            |m, _| m.model.outputs().knee_velocity_ref,
-            None,
-        ),
-        0,
-        vec![],
-    );
-    out(
-        &mut t,
-        real(
-            28,
-            "hip.angle",
-            "Hip angle (on the gait reference)",
-            "rad",
-            |m, _| m.model.outputs().hip_angle,
-            None,
-        ),
-        0,
-        vec![],
-    );
-    out(
-        &mut t,
-        real(
-            29,
-            "ankle.angle",
-            "Ankle angle (on the gait reference)",
-            "rad",
-            |m, _| m.model.outputs().ankle_angle,
-            None,
-        ),
-        0,
-        vec![],
-    );
-    out(
-        &mut t,
-        real(
-            30,
-            "knee.error",
-            "Tracking error e = theta_ref - theta",
-            "rad",
-            |m, _| m.model.outputs().knee_error,
-            None,
-        ),
-        0,
-        vec![ANGLE],
-    );
-    out(&mut t, real(31, "joint.torque", "Net joint torque (hip, knee, ankle) by inverse dynamics at the received knee kinematics", "N.m", |m, i| m.model.outputs().human.net_torque[i], None), 3, all());
-    out(
-        &mut t,
-        real(
-            34,
-            "passive.torque",
-            "Passive joint moment (hip, knee, ankle)",
-            "N.m",
-            |m, i| m.model.outputs().human.passive_torque[i],
-            None,
-        ),
-        3,
-        vec![ANGLE, VELOCITY],
-    );
-    out(
-        &mut t,
-        real(
-            37,
-            "orthosis.torque",
-            "Orthosis torque (hip, knee, ankle) from the load sharing",
-            "N.m",
-            |m, i| m.model.outputs().human.orthosis_torque[i],
-            None,
-        ),
-        3,
-        all(),
-    );
-    out(
-        &mut t,
-        real(
-            40,
-            "muscle.activation",
-            "Muscle activation a_j relative to the maximum force f*_j (order of patient.weakness)",
-            "1",
-            |m, i| m.model.outputs().human.activation[i],
-            None,
-        ),
-        8,
-        all(),
-    );
-    out(
-        &mut t,
-        real(
-            48,
-            "muscle.force",
-            "Muscle force F_j = a_j f*_j",
-            "N",
-            |m, i| m.model.outputs().human.muscle_force[i],
-            None,
-        ),
-        8,
-        all(),
-    );
-    out(
-        &mut t,
-        real(
-            56,
-            "muscle.power",
-            "Muscle power P_m = sum of -F_j v_ce,j (positive = concentric)",
-            "W",
-            |m, _| m.model.outputs().human.muscle_power,
-            None,
-        ),
-        0,
-        all(),
-    );
-    out(
-        &mut t,
-        real(
-            57,
-            "orthosis.power",
-            "Orthosis power = sum of orthosis torque times joint velocity",
-            "W",
-            |m, _| m.model.outputs().human.orthosis_power,
-            None,
-        ),
-        0,
-        all(),
-    );
-    out(
-        &mut t,
-        real(
-            58,
-            "sharing.residual",
-            "Norm of the reserve torques the muscles and orthosis cannot supply (0 when feasible)",
-            "N.m",
-            |m, _| m.model.outputs().human.residual,
-            None,
-        ),
-        0,
-        all(),
-    );
-    out(
-        &mut t,
-        real(
-            59,
-            "sharing.reserve_torque",
-            "Reserve torque (hip, knee, ankle) neither muscles nor orthosis can supply",
-            "N.m",
-            |m, i| m.model.outputs().human.reserve_torque[i],
-            None,
-        ),
-        3,
-        all(),
-    );
-    out(
-        &mut t,
-        real(
-            62,
-            "metrics.mise",
-            "Running MISE = (1/t_f) integral of e^2 dt since the start",
-            "rad2",
-            |m, _| m.model.outputs().mise,
-            None,
-        ),
-        0,
-        vec![],
-    );
-    out(
-        &mut t,
-        real(
-            63,
-            "metrics.cost",
-            "Running cost J = metrics.cost_muscle + metrics.cost_tracking",
-            "s",
-            |m, _| m.model.outputs().cost,
-            None,
-        ),
-        0,
-        vec![],
-    );
-    out(
-        &mut t,
-        real(
-            64,
-            "metrics.cost_muscle",
-            "Muscle term of J: beta * integral of (P_m/P_ref)^2",
-            "s",
-            |m, _| m.model.outputs().cost_muscle,
-            None,
-        ),
-        0,
-        vec![],
-    );
-    out(
-        &mut t,
-        real(
-            65,
-            "metrics.cost_tracking",
-            "Tracking term of J: (1-beta) * integral of (e/e_ref)^2",
-            "s",
-            |m, _| m.model.outputs().cost_tracking,
-            None,
-        ),
-        0,
-        vec![],
-    );
-    t.string(
-        66,
-        "gait.trial_file",
-        gait_trial::DESCRIPTION,
-        C::Parameter,
-        V::Fixed,
-        |m, _| m.trial_file.clone(),
-        Some(|m, _, v| m.trial_file = v.to_string()),
-    );
-    t.build()
-}
+const ALL: &[&str] = &["knee.angle", "knee.velocity", "knee.acceleration"];
 
 impl FmuModel for PatientGait {
-    fn info() -> &'static FmuInfo {
-        &INFO
-    }
+    const INFO: &'static FmuInfo = &INFO;
+    const TEXT: &'static ModelText = &TEXT;
 
-    fn text() -> &'static ModelText {
-        &TEXT
-    }
-
-    fn table() -> &'static VariableTable<Self> {
-        static TABLE: OnceLock<VariableTable<PatientGait>> = OnceLock::new();
-        TABLE.get_or_init(build_table)
+    #[rustfmt::skip]
+    fn variables() -> Vec<(u32, Decl<M>)> {
+        let (mut p, mut k) = (kafo_params_group!(|m| m.model.params), metrics_group!(|m| m.model.outputs()));
+        let mut f = frame_group!(|m| m.model.outputs().human);
+        table! {
+            0 => p.take("cost.beta"),
+            1 => p.take("cost.e_ref"),
+            2 => p.take("cost.p_ref"),
+            3 => p.take("gait.duration"),
+            4 => p.take("patient.body_mass"),
+            5 => p.take("patient.weakness"),
+            13 => p.take("orthosis.max_torque"),
+            16 => p.take("passive.scale"),
+            17 => p.take("sharing.weight_muscle"),
+            18 => p.take("sharing.weight_orthosis"),
+            19 => p.take("sharing.solver"),
+            20 => FMI_WARNING_STATUS.with(rw!(|m| m.warning_status)),
+            21 => k.take("cost.p_ref_used"),
+            22 => k.take("cost.e_ref_used"),
+            23 => input("knee.angle", float("rad"), "Knee angle of the orthosis at the communication point").with(rw!(|m| m.model.inputs.angle)),
+            24 => input("knee.velocity", float("rad/s"), "Knee angular velocity at the communication point").with(rw!(|m| m.model.inputs.velocity)),
+            25 => input("knee.acceleration", float("rad/s2"), "Knee angular acceleration at the communication point (extrapolation inside a step: theta + omega tau + alpha tau^2/2)").with(rw!(|m| m.model.inputs.acceleration)),
+            26 => output("knee.angle_ref", float("rad"), "Knee angle reference theta_ref from the gait").with(ro!(|m| m.model.outputs().knee_angle_ref)),
+            27 => output("knee.velocity_ref", float("rad/s"), "Knee angular velocity of the reference").with(ro!(|m| m.model.outputs().knee_velocity_ref)),
+            28 => output("hip.angle", float("rad"), "Hip angle (on the gait reference)").with(ro!(|m| m.model.outputs().hip_angle)),
+            29 => output("ankle.angle", float("rad"), "Ankle angle (on the gait reference)").with(ro!(|m| m.model.outputs().ankle_angle)),
+            30 => output("knee.error", float("rad"), "Tracking error e = theta_ref - theta").deps(&["knee.angle"]).with(ro!(|m| m.model.outputs().knee_error)),
+            31 => output("joint.torque", float("N.m"), "Net joint torque (hip, knee, ankle) by inverse dynamics at the received knee kinematics").array(3).deps(ALL).with(ro!(|m, i| m.model.outputs().human.net_torque[i])),
+            34 => f.take("passive.torque").deps(&["knee.angle", "knee.velocity"]),
+            37 => f.take("orthosis.torque").deps(ALL),
+            40 => f.take("muscle.activation").deps(ALL),
+            48 => f.take("muscle.force").deps(ALL),
+            56 => f.take("muscle.power").deps(ALL),
+            57 => f.take("orthosis.power").deps(ALL),
+            58 => f.take("sharing.residual").deps(ALL),
+            59 => f.take("sharing.reserve_torque").deps(ALL),
+            62 => k.take("metrics.mise"),
+            63 => k.take("metrics.cost"),
+            64 => k.take("metrics.cost_muscle"),
+            65 => k.take("metrics.cost_tracking"),
+            66 => GAIT_TRIAL_FILE.with(rw!(|m| m.trial_file)),
+        }
     }
 
     fn defaults() -> Self {
@@ -590,13 +131,6 @@ impl FmuModel for PatientGait {
             resources: resources.map(Path::to_path_buf),
             trial_file: gait_trial::start_value(resources),
             ..Self::defaults()
-        })
-    }
-
-    fn model_description() -> &'static (String, String) {
-        static MD: OnceLock<(String, String)> = OnceLock::new();
-        MD.get_or_init(|| {
-            model_description::model_description(&INFO, Self::table(), &Self::defaults())
         })
     }
 

@@ -1,7 +1,9 @@
 //! The model side of an FMU instance, as the FMI layer sees it: typed get/set by value
 //! reference, the life-cycle hooks and a step. No C types; errors are messages to log.
 
-use std::any::Any;
+use std::any::{Any, TypeId};
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
 use std::path::Path;
 
 use super::documentation::ModelText;
@@ -9,8 +11,26 @@ use super::model_description::FmuInfo;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
+use super::model_description;
 use super::state_codec::{decode_model, encode_value};
-use super::variables::{Access, Causality, SetContext, VariableError, VariableTable};
+use super::variables::{Access, Causality, Decl, SetContext, VariableError, VariableTable};
+
+/// One value of type `T` per model type `K`, made by `init` on first use and kept for the
+/// process (a generic function cannot own a static per type parameter, so this is the
+/// per-model `OnceLock` of the table, modelDescription.xml and GUID).
+fn cached<K: 'static, T: Send + Sync + 'static>(init: impl FnOnce() -> T) -> &'static T {
+    type Map = HashMap<(TypeId, TypeId), &'static (dyn Any + Send + Sync)>;
+    static CACHE: OnceLock<Mutex<Map>> = OnceLock::new();
+    let key = (TypeId::of::<K>(), TypeId::of::<T>());
+    let map = || CACHE.get_or_init(Default::default).lock().unwrap_or_else(|e| e.into_inner());
+    let found = map().get(&key).copied();
+    // `init` runs unlocked: it may itself use the cache (the XML needs the table).
+    let value = found.unwrap_or_else(|| {
+        let new: &'static T = Box::leak(Box::new(init()));
+        *map().entry(key).or_insert(new)
+    });
+    value.downcast_ref().expect("the cache is keyed by type")
+}
 
 /// Result of a model step, mapped by the FMI layer to fmi2OK/Warning/Discard/Error.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,16 +47,31 @@ pub enum StepOutcome {
     Error(String),
 }
 
-/// A model that can be exported as an FMU: its table plus life-cycle hooks.
+/// A model that can be exported as an FMU: its variables plus life-cycle hooks. The table,
+/// modelDescription.xml and GUID are derived once per process from [`FmuModel::variables`].
 pub trait FmuModel: Clone + Send + 'static {
-    fn info() -> &'static FmuInfo;
+    const INFO: &'static FmuInfo;
     /// What the model is and its equations, for documentation/index.html.
-    fn text() -> &'static ModelText;
-    fn table() -> &'static VariableTable<Self>;
+    const TEXT: &'static ModelText;
+    /// Every variable, in modelDescription order (see [`crate::table!`]).
+    fn variables() -> Vec<(u32, Decl<Self>)>;
     /// Default parameter values; the start values of modelDescription.xml.
     fn defaults() -> Self;
+    fn info() -> &'static FmuInfo {
+        Self::INFO
+    }
+    fn text() -> &'static ModelText {
+        Self::TEXT
+    }
+    fn table() -> &'static VariableTable<Self> {
+        cached::<Self, _>(|| VariableTable::declare(Self::variables()))
+    }
     /// modelDescription.xml and its GUID (computed once per process; immutable after).
-    fn model_description() -> &'static (String, String);
+    fn model_description() -> &'static (String, String) {
+        cached::<Self, _>(|| {
+            model_description::model_description(Self::INFO, Self::table(), &Self::defaults())
+        })
+    }
     /// A fresh instance; `resources` is the decoded resource directory if the master gave one.
     fn instantiate(_resources: Option<&Path>) -> Result<Self, String> {
         Ok(Self::defaults())
@@ -141,6 +176,7 @@ const FOREIGN: &str = "the FMU state belongs to another model";
 pub struct ModelSlave<M: FmuModel> {
     model: M,
     fresh: M,
+    table: &'static VariableTable<M>,
 }
 
 impl<M: FmuModel> ModelSlave<M> {
@@ -149,6 +185,7 @@ impl<M: FmuModel> ModelSlave<M> {
         Ok(ModelSlave {
             fresh: model.clone(),
             model,
+            table: M::table(),
         })
     }
 
@@ -165,16 +202,16 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
         &M::model_description().1
     }
     fn get_real(&self, vr: u32) -> Result<f64, VariableError> {
-        M::table().get_real(&self.model, vr)
+        self.table.get_real(&self.model, vr)
     }
     fn get_integer(&self, vr: u32) -> Result<i32, VariableError> {
-        M::table().get_integer(&self.model, vr)
+        self.table.get_integer(&self.model, vr)
     }
     fn get_boolean(&self, vr: u32) -> Result<bool, VariableError> {
-        M::table().get_boolean(&self.model, vr)
+        self.table.get_boolean(&self.model, vr)
     }
     fn get_string(&self, vr: u32) -> Result<String, VariableError> {
-        M::table().get_string(&self.model, vr)
+        self.table.get_string(&self.model, vr)
     }
     fn set_reals(
         &mut self,
@@ -182,7 +219,7 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
         values: &[f64],
         ctx: SetContext,
     ) -> Result<(), VariableError> {
-        let t = M::table();
+        let t = self.table;
         for (&vr, &v) in vrs.iter().zip(values) {
             t.check_real(vr, v, ctx)?;
         }
@@ -198,7 +235,7 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
         values: &[i32],
         ctx: SetContext,
     ) -> Result<(), VariableError> {
-        let t = M::table();
+        let t = self.table;
         for (&vr, &v) in vrs.iter().zip(values) {
             t.check_integer(vr, v, ctx)?;
         }
@@ -214,7 +251,7 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
         values: &[bool],
         ctx: SetContext,
     ) -> Result<(), VariableError> {
-        let t = M::table();
+        let t = self.table;
         for &vr in vrs {
             t.check_boolean(vr, ctx)?;
         }
@@ -230,7 +267,7 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
         values: &[&str],
         ctx: SetContext,
     ) -> Result<(), VariableError> {
-        let t = M::table();
+        let t = self.table;
         for &vr in vrs {
             t.check_string(vr, ctx)?;
         }
@@ -267,12 +304,12 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
         Ok(())
     }
     fn non_finite_output(&self) -> Option<(&'static str, f64)> {
-        let t = M::table();
+        let t = self.table;
         t.variables
             .iter()
             .filter(|v| v.causality == Causality::Output)
             .find_map(|v| match &v.access {
-                Access::Real { get, .. } => {
+                Access::Float64 { get, .. } => {
                     let x = get(&self.model, v.index);
                     (!x.is_finite()).then_some((v.name.as_str(), x))
                 }

@@ -19,36 +19,44 @@ pub enum SetContext {
     StepComplete,
 }
 
-/// FMI base type of a variable.
+/// Base type of a variable, interface-neutral (FMI 3.0 names; the FMI 2.0 writer calls
+/// Float64 "Real" and Int32 "Integer", see [`BaseType::fmi2_name`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BaseType {
-    Real,
-    Integer,
+    Float64,
+    Int32,
     Boolean,
     String,
 }
 
-impl fmt::Display for BaseType {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            BaseType::Real => "Real",
-            BaseType::Integer => "Integer",
+impl BaseType {
+    /// The element name of this type in an FMI 2.0 modelDescription.xml.
+    pub fn fmi2_name(self) -> &'static str {
+        match self {
+            BaseType::Float64 => "Real",
+            BaseType::Int32 => "Integer",
             BaseType::Boolean => "Boolean",
             BaseType::String => "String",
-        })
+        }
+    }
+}
+
+impl fmt::Display for BaseType {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(self, f)
     }
 }
 
 /// Typed accessors; `index` is the variable's array index (0 for scalars).
 pub enum Access<M> {
-    Real {
+    Float64 {
         get: fn(&M, usize) -> f64,
         set: Option<fn(&mut M, usize, f64)>,
         unit: Option<&'static str>,
         min: Option<f64>,
         max: Option<f64>,
     },
-    Integer {
+    Int32 {
         get: fn(&M, usize) -> i32,
         set: Option<fn(&mut M, usize, i32)>,
         min: Option<i32>,
@@ -60,15 +68,15 @@ pub enum Access<M> {
     },
     String {
         get: fn(&M, usize) -> String,
-        set: Option<fn(&mut M, usize, &str)>,
+        set: Option<fn(&mut M, usize, String)>,
     },
 }
 
 impl<M> Access<M> {
     pub fn base_type(&self) -> BaseType {
         match self {
-            Access::Real { .. } => BaseType::Real,
-            Access::Integer { .. } => BaseType::Integer,
+            Access::Float64 { .. } => BaseType::Float64,
+            Access::Int32 { .. } => BaseType::Int32,
             Access::Boolean { .. } => BaseType::Boolean,
             Access::String { .. } => BaseType::String,
         }
@@ -85,7 +93,7 @@ pub struct Variable<M> {
     pub index: usize,
     pub access: Access<M>,
     /// For outputs: the inputs this output depends on directly (names). `None` = all.
-    pub depends_on: Option<Vec<&'static str>>,
+    pub depends_on: Option<&'static [&'static str]>,
 }
 
 impl<M> Variable<M> {
@@ -200,17 +208,17 @@ impl<M> VariableTable<M> {
     }
 
     pub fn get_real(&self, m: &M, vr: u32) -> Result<f64, VariableError> {
-        let v = self.lookup(vr, BaseType::Real)?;
+        let v = self.lookup(vr, BaseType::Float64)?;
         match &v.access {
-            Access::Real { get, .. } => Ok(get(m, v.index)),
+            Access::Float64 { get, .. } => Ok(get(m, v.index)),
             _ => unreachable!("lookup checked the type"),
         }
     }
 
     pub fn get_integer(&self, m: &M, vr: u32) -> Result<i32, VariableError> {
-        let v = self.lookup(vr, BaseType::Integer)?;
+        let v = self.lookup(vr, BaseType::Int32)?;
         match &v.access {
-            Access::Integer { get, .. } => Ok(get(m, v.index)),
+            Access::Int32 { get, .. } => Ok(get(m, v.index)),
             _ => unreachable!("lookup checked the type"),
         }
     }
@@ -233,9 +241,9 @@ impl<M> VariableTable<M> {
 
     /// Checks a Real assignment without applying it (so a batch can be all-or-nothing).
     pub fn check_real(&self, vr: u32, value: f64, ctx: SetContext) -> Result<(), VariableError> {
-        let v = self.lookup(vr, BaseType::Real)?;
+        let v = self.lookup(vr, BaseType::Float64)?;
         self.check_settable(v, vr, ctx)?;
-        if let Access::Real { min, max, .. } = &v.access {
+        if let Access::Float64 { min, max, .. } = &v.access {
             if !value.is_finite() {
                 return Err(VariableError(format!(
                     "'{}' must be finite, got {value}",
@@ -256,16 +264,16 @@ impl<M> VariableTable<M> {
 
     pub fn set_real(&self, m: &mut M, vr: u32, value: f64) {
         if let Some(v) = self.by_reference(vr) {
-            if let Access::Real { set: Some(set), .. } = &v.access {
+            if let Access::Float64 { set: Some(set), .. } = &v.access {
                 set(m, v.index, value);
             }
         }
     }
 
     pub fn check_integer(&self, vr: u32, value: i32, ctx: SetContext) -> Result<(), VariableError> {
-        let v = self.lookup(vr, BaseType::Integer)?;
+        let v = self.lookup(vr, BaseType::Int32)?;
         self.check_settable(v, vr, ctx)?;
-        if let Access::Integer { min, max, .. } = &v.access {
+        if let Access::Int32 { min, max, .. } = &v.access {
             if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
                 return Err(VariableError(format!(
                     "'{}' = {value} is out of range",
@@ -278,7 +286,7 @@ impl<M> VariableTable<M> {
 
     pub fn set_integer(&self, m: &mut M, vr: u32, value: i32) {
         if let Some(v) = self.by_reference(vr) {
-            if let Access::Integer { set: Some(set), .. } = &v.access {
+            if let Access::Int32 { set: Some(set), .. } = &v.access {
                 set(m, v.index, value);
             }
         }
@@ -305,182 +313,307 @@ impl<M> VariableTable<M> {
     pub fn set_string(&self, m: &mut M, vr: u32, value: &str) {
         if let Some(v) = self.by_reference(vr) {
             if let Access::String { set: Some(set), .. } = &v.access {
-                set(m, v.index, value);
+                set(m, v.index, value.to_string());
             }
         }
     }
 }
 
-/// Builder that keeps table definitions short and readable.
-pub struct TableBuilder<M> {
-    variables: Vec<Variable<M>>,
+
+// ---- Declarations -------------------------------------------------------------------
+//
+// An FMU declares its variables once, one line each (see `kafo_orthosis.rs`):
+//
+//     6 => param("cost.beta", float("1").range(0.0, 1.0), "Weight beta ...").with(rw!(|m| m.p.beta)),
+//
+// A [`Def`] is everything but the value reference and the accessor, so that several FMUs
+// can share it (`groups.rs`); nothing in it is specific to FMI 2.0.
+
+/// A variable's type with its type-specific attributes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Type {
+    Float64 {
+        unit: Option<&'static str>,
+        min: Option<f64>,
+        max: Option<f64>,
+    },
+    Int32 {
+        min: Option<i32>,
+        max: Option<i32>,
+    },
+    Boolean,
+    String,
 }
 
-impl<M> Default for TableBuilder<M> {
-    fn default() -> Self {
-        TableBuilder {
-            variables: Vec::new(),
-        }
+/// A Float64 in `unit`.
+pub const fn float(unit: &'static str) -> Type {
+    Type::Float64 {
+        unit: Some(unit),
+        min: None,
+        max: None,
     }
 }
 
-/// A Real variable under construction.
-pub struct RealSpec<M> {
-    /// The value reference (of the first element, for an array).
-    pub vr: u32,
+/// An Int32 in `[min, max]`.
+pub const fn int(min: i32, max: i32) -> Type {
+    Type::Int32 {
+        min: Some(min),
+        max: Some(max),
+    }
+}
+
+pub const BOOLEAN: Type = Type::Boolean;
+pub const STRING: Type = Type::String;
+/// An unbounded Int32.
+pub const INT: Type = Type::Int32 {
+    min: None,
+    max: None,
+};
+
+impl Type {
+    /// With the lower bound `lo` (Float64).
+    pub const fn min(mut self, lo: f64) -> Self {
+        if let Type::Float64 { min, .. } = &mut self {
+            *min = Some(lo);
+        }
+        self
+    }
+    /// With the bounds `[lo, hi]` (Float64).
+    pub const fn range(mut self, lo: f64, hi: f64) -> Self {
+        if let Type::Float64 { min, max, .. } = &mut self {
+            *min = Some(lo);
+            *max = Some(hi);
+        }
+        self
+    }
+}
+
+/// A variable without value reference and accessor.
+#[derive(Clone, Copy, Debug)]
+pub struct Def {
     pub name: &'static str,
+    pub ty: Type,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// 0: a scalar; n: the array `name[1]..name[n]` on consecutive value references.
+    pub count: usize,
+    /// For outputs: the inputs it depends on directly (names); `None` = all.
+    pub depends_on: Option<&'static [&'static str]>,
     pub description: &'static str,
-    pub unit: Option<&'static str>,
-    pub min: Option<f64>,
-    pub max: Option<f64>,
-    pub get: fn(&M, usize) -> f64,
-    pub set: Option<fn(&mut M, usize, f64)>,
 }
 
-#[allow(clippy::too_many_arguments)] // each argument is one column of the table
-impl<M> TableBuilder<M> {
-    fn push(
-        &mut self,
-        value_reference: u32,
-        name: String,
-        description: &str,
-        causality: Causality,
-        variability: Variability,
-        index: usize,
-        access: Access<M>,
-        depends_on: Option<Vec<&'static str>>,
-    ) {
-        self.variables.push(Variable {
-            name,
-            value_reference,
-            description: description.to_string(),
-            causality,
-            variability,
-            index,
-            access,
-            depends_on,
-        });
+const fn def(
+    name: &'static str,
+    ty: Type,
+    causality: Causality,
+    variability: Variability,
+    depends_on: Option<&'static [&'static str]>,
+    description: &'static str,
+) -> Def {
+    Def {
+        name,
+        ty,
+        causality,
+        variability,
+        count: 0,
+        depends_on,
+        description,
     }
+}
 
-    /// A Real parameter, or `count` of them named `name[1]..name[count]` when count > 0.
-    pub fn real(
-        &mut self,
-        causality: Causality,
-        variability: Variability,
-        spec: RealSpec<M>,
-        count: usize,
-        depends_on: Option<Vec<&'static str>>,
-    ) -> &mut Self {
-        // Element i of an array gets the reference spec.vr + i.
-        let names: Vec<(String, usize)> = if count == 0 {
-            vec![(spec.name.to_string(), 0)]
-        } else {
-            (0..count)
-                .map(|i| (format!("{}[{}]", spec.name, i + 1), i))
-                .collect()
-        };
-        for (name, index) in names {
-            let access = Access::Real {
-                get: spec.get,
-                set: spec.set,
-                unit: spec.unit,
-                min: spec.min,
-                max: spec.max,
-            };
-            self.push(
-                spec.vr + index as u32,
-                name,
-                spec.description,
-                causality,
-                variability,
-                index,
-                access,
-                depends_on.clone(),
-            );
+/// A fixed parameter.
+pub const fn param(name: &'static str, ty: Type, description: &'static str) -> Def {
+    def(name, ty, Causality::Parameter, Variability::Fixed, None, description)
+}
+
+/// A fixed calculated parameter.
+pub const fn calculated(name: &'static str, ty: Type, description: &'static str) -> Def {
+    let c = Causality::CalculatedParameter;
+    def(name, ty, c, Variability::Fixed, None, description)
+}
+
+/// A continuous input.
+pub const fn input(name: &'static str, ty: Type, description: &'static str) -> Def {
+    def(name, ty, Causality::Input, Variability::Continuous, None, description)
+}
+
+/// A continuous output that depends on no input (see [`Def::deps`]).
+pub const fn output(name: &'static str, ty: Type, description: &'static str) -> Def {
+    let c = Causality::Output;
+    def(name, ty, c, Variability::Continuous, Some(&[]), description)
+}
+
+impl Def {
+    /// The array `name[1]..name[n]`.
+    pub const fn array(mut self, n: usize) -> Self {
+        self.count = n;
+        self
+    }
+    /// An output depending directly on these inputs.
+    pub const fn deps(mut self, inputs: &'static [&'static str]) -> Self {
+        self.depends_on = Some(inputs);
+        self
+    }
+    /// An output depending on every input.
+    pub const fn deps_all(mut self) -> Self {
+        self.depends_on = None;
+        self
+    }
+    pub const fn discrete(mut self) -> Self {
+        self.variability = Variability::Discrete;
+        self
+    }
+    /// The declaration with its accessor.
+    pub fn with<M>(self, acc: Acc<M>) -> Decl<M> {
+        Decl { def: self, acc }
+    }
+}
+
+/// Typed get/set functions; `usize` is the array index (0 for scalars).
+pub enum Acc<M> {
+    Float64(fn(&M, usize) -> f64, Option<fn(&mut M, usize, f64)>),
+    Int32(fn(&M, usize) -> i32, Option<fn(&mut M, usize, i32)>),
+    Boolean(fn(&M, usize) -> bool, Option<fn(&mut M, usize, bool)>),
+    String(fn(&M, usize) -> String, Option<fn(&mut M, usize, String)>),
+}
+
+/// A value type a variable can have; lets [`rw!`]/[`ro!`] pick the [`Acc`] variant.
+pub trait Value: Sized {
+    fn read(&self) -> Self;
+    fn acc<M>(get: fn(&M, usize) -> Self, set: Option<fn(&mut M, usize, Self)>) -> Acc<M>;
+}
+
+macro_rules! value {
+    ($t:ty, $variant:ident, $read:expr) => {
+        impl Value for $t {
+            fn read(&self) -> Self {
+                $read(self)
+            }
+            fn acc<M>(get: fn(&M, usize) -> Self, set: Option<fn(&mut M, usize, Self)>) -> Acc<M> {
+                Acc::$variant(get, set)
+            }
         }
+    };
+}
+value!(f64, Float64, |v: &f64| *v);
+value!(i32, Int32, |v: &i32| *v);
+value!(bool, Boolean, |v: &bool| *v);
+value!(String, String, |v: &String| v.clone());
+
+/// Read-write accessor of a place: `rw!(|m| m.params.kp)`, `rw!(|m, i| m.params.w[i])`.
+/// The model type is `M` where it is used.
+#[macro_export]
+macro_rules! rw {
+    (|$m:ident| $e:expr) => {
+        $crate::fmu::variables::Value::acc(
+            |$m: &M, _: usize| $crate::fmu::variables::Value::read(&$e),
+            Some(|$m: &mut M, _: usize, v| $e = v),
+        )
+    };
+    (|$m:ident, $i:ident| $e:expr) => {
+        $crate::fmu::variables::Value::acc(
+            |$m: &M, $i: usize| $crate::fmu::variables::Value::read(&$e),
+            Some(|$m: &mut M, $i: usize, v| $e = v),
+        )
+    };
+}
+
+/// Read-only accessor: `ro!(|m| m.outputs().phase)`, `ro!(|m, i| m.frame.force[i])`.
+#[macro_export]
+macro_rules! ro {
+    (|$m:ident| $e:expr) => {
+        $crate::fmu::variables::Value::acc(|$m: &M, _: usize| $e, None)
+    };
+    (|$m:ident, $i:ident| $e:expr) => {
+        $crate::fmu::variables::Value::acc(|$m: &M, $i: usize| $e, None)
+    };
+}
+
+/// A model's variables in modelDescription order, each `value_reference => declaration`.
+#[macro_export]
+macro_rules! table {
+    ($($vr:literal => $decl:expr),* $(,)?) => {
+        vec![$(($vr, $decl)),*]
+    };
+}
+
+/// A declared variable: its [`Def`] and accessor.
+pub struct Decl<M> {
+    pub def: Def,
+    pub acc: Acc<M>,
+}
+
+impl<M> Decl<M> {
+    pub fn deps(mut self, inputs: &'static [&'static str]) -> Self {
+        self.def.depends_on = Some(inputs);
         self
     }
-
-    pub fn boolean(
-        &mut self,
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        causality: Causality,
-        variability: Variability,
-        get: fn(&M, usize) -> bool,
-        set: Option<fn(&mut M, usize, bool)>,
-    ) -> &mut Self {
-        self.push(
-            vr,
-            name.to_string(),
-            description,
-            causality,
-            variability,
-            0,
-            Access::Boolean { get, set },
-            None,
-        );
+    pub fn deps_all(mut self) -> Self {
+        self.def.depends_on = None;
         self
     }
+}
 
-    pub fn integer(
-        &mut self,
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        causality: Causality,
-        variability: Variability,
-        range: (Option<i32>, Option<i32>),
-        get: fn(&M, usize) -> i32,
-        set: Option<fn(&mut M, usize, i32)>,
-    ) -> &mut Self {
-        let access = Access::Integer {
-            get,
-            set,
-            min: range.0,
-            max: range.1,
-        };
-        self.push(
-            vr,
-            name.to_string(),
-            description,
-            causality,
-            variability,
-            0,
-            access,
-            None,
-        );
-        self
+/// Declarations shared by several FMUs, taken out by name where each FMU lists them.
+pub struct Group<M>(pub Vec<Decl<M>>);
+
+impl<M> Group<M> {
+    /// The declaration named `name`; panics if the group has none (a programming error
+    /// every FMU test catches at the first use of the table).
+    pub fn take(&mut self, name: &str) -> Decl<M> {
+        match self.0.iter().position(|d| d.def.name == name) {
+            Some(i) => self.0.remove(i),
+            None => panic!("no variable '{name}' in the group"),
+        }
     }
+}
 
-    pub fn string(
-        &mut self,
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        causality: Causality,
-        variability: Variability,
-        get: fn(&M, usize) -> String,
-        set: Option<fn(&mut M, usize, &str)>,
-    ) -> &mut Self {
-        self.push(
-            vr,
-            name.to_string(),
-            description,
-            causality,
-            variability,
-            0,
-            Access::String { get, set },
-            None,
-        );
-        self
-    }
-
-    /// The table; panics on a duplicate value reference (a programming error that
+impl<M> VariableTable<M> {
+    /// The table of `decls` (arrays expanded); panics on a duplicate value reference or an
+    /// accessor of another type than declared (programming errors that
     /// tests/value_references.rs catches for every FMU).
-    pub fn build(self) -> VariableTable<M> {
-        match VariableTable::new(self.variables) {
+    pub fn declare(decls: Vec<(u32, Decl<M>)>) -> Self {
+        let mut variables = Vec::new();
+        for (vr, Decl { def, acc }) in decls {
+            let names: Vec<(String, usize)> = if def.count == 0 {
+                vec![(def.name.to_string(), 0)]
+            } else {
+                (0..def.count)
+                    .map(|i| (format!("{}[{}]", def.name, i + 1), i))
+                    .collect()
+            };
+            for (name, index) in names {
+                let access = match (def.ty, &acc) {
+                    (Type::Float64 { unit, min, max }, &Acc::Float64(get, set)) => Access::Float64 {
+                        get,
+                        set,
+                        unit,
+                        min,
+                        max,
+                    },
+                    (Type::Int32 { min, max }, &Acc::Int32(get, set)) => Access::Int32 {
+                        get,
+                        set,
+                        min,
+                        max,
+                    },
+                    (Type::Boolean, &Acc::Boolean(get, set)) => Access::Boolean { get, set },
+                    (Type::String, &Acc::String(get, set)) => Access::String { get, set },
+                    (ty, _) => panic!("'{}': the accessor is not of type {ty:?}", def.name),
+                };
+                variables.push(Variable {
+                    name,
+                    value_reference: vr + index as u32,
+                    description: def.description.to_string(),
+                    causality: def.causality,
+                    variability: def.variability,
+                    index,
+                    access,
+                    depends_on: def.depends_on,
+                });
+            }
+        }
+        match VariableTable::new(variables) {
             Ok(t) => t,
             Err(e) => panic!("variable table: {e}"),
         }
