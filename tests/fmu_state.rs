@@ -384,6 +384,7 @@ fn bad_bytes_are_refused(model: Model) {
         b[k] ^= 0x01;
         b
     };
+    let next_version = format!("format version {} is not supported", FORMAT_VERSION + 1);
     let cases: Vec<(&str, Vec<u8>, &str)> = vec![
         ("empty", Vec::new(), "too few"),
         ("header only", good[..40].to_vec(), "too few"),
@@ -407,7 +408,12 @@ fn bad_bytes_are_refused(model: Model) {
         (
             "next version",
             with_version(&good, &guid, FORMAT_VERSION + 1),
-            "format version 4 is not supported",
+            &next_version,
+        ),
+        (
+            "version 3 (start/stop time and clock in each model)",
+            with_version(&good, &guid, 3),
+            "format version 3 is not supported",
         ),
         (
             "version 1 (the hand-written codec before serde)",
@@ -443,9 +449,8 @@ fn bad_bytes_are_refused(model: Model) {
         ),
         (
             "bad boolean",
-            // Postcard: the state's variant (1 byte), start time (8), stop time's Some tag
-            // and value (1 + 8), then the terminate flag.
-            reseal(&good, &guid, |p| p[1 + 8 + 1 + 8] = 7),
+            // Postcard: the state's variant (1 byte), then the terminate flag.
+            reseal(&good, &guid, |p| p[1] = 7),
             "0 or 1",
         ),
     ];

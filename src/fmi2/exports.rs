@@ -12,6 +12,8 @@ use super::state_machine::{self as state, State};
 use super::types::*;
 use super::uri::file_uri_to_path;
 use crate::fmu;
+use crate::fmu::slave::Slave;
+use crate::fmu::variables::SetContext;
 
 fn panic_text(payload: Box<dyn std::any::Any + Send>) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
@@ -411,6 +413,28 @@ pub unsafe extern "C" fn fmi2GetString(
     })
 }
 
+/// The body of every fmi2Set*: `set` converts the C values and hands them to the slave,
+/// all or none; an error names the cause and that nothing was set.
+unsafe fn set_values<T>(
+    c: fmi2Component,
+    function: &str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    set: impl FnOnce(&mut dyn Slave, &[u32], &[T], SetContext) -> Result<(), String>,
+) -> fmi2Status {
+    checked(c, function, state::SET, |inst| {
+        let (Some(vrs), Some(vals)) = (array(vr, nvr), array(value, nvr)) else {
+            return inst.error(function, "vr or value is NULL but nvr > 0");
+        };
+        let ctx = inst.set_context();
+        match set(inst.slave.as_mut(), vrs, vals, ctx) {
+            Ok(()) => fmi2OK,
+            Err(e) => inst.error(function, &format!("{e}; nothing was set")),
+        }
+    })
+}
+
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetReal(
     c: fmi2Component,
@@ -418,16 +442,8 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetReal";
-    checked(c, F, state::SET, |inst| {
-        let (Some(vrs), Some(vals)) = (array(vr, nvr), array(value, nvr)) else {
-            return inst.error(F, "vr or value is NULL but nvr > 0");
-        };
-        let ctx = inst.set_context();
-        match inst.slave.set_reals(vrs, vals, ctx) {
-            Ok(()) => fmi2OK,
-            Err(e) => inst.error(F, &format!("{e}; nothing was set")),
-        }
+    set_values(c, "fmi2SetReal", vr, nvr, value, |s, vrs, vals, ctx| {
+        s.set_reals(vrs, vals, ctx).map_err(|e| e.0)
     })
 }
 
@@ -438,16 +454,8 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetInteger";
-    checked(c, F, state::SET, |inst| {
-        let (Some(vrs), Some(vals)) = (array(vr, nvr), array(value, nvr)) else {
-            return inst.error(F, "vr or value is NULL but nvr > 0");
-        };
-        let ctx = inst.set_context();
-        match inst.slave.set_integers(vrs, vals, ctx) {
-            Ok(()) => fmi2OK,
-            Err(e) => inst.error(F, &format!("{e}; nothing was set")),
-        }
+    set_values(c, "fmi2SetInteger", vr, nvr, value, |s, vrs, vals, ctx| {
+        s.set_integers(vrs, vals, ctx).map_err(|e| e.0)
     })
 }
 
@@ -458,17 +466,9 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetBoolean";
-    checked(c, F, state::SET, |inst| {
-        let (Some(vrs), Some(vals)) = (array(vr, nvr), array(value, nvr)) else {
-            return inst.error(F, "vr or value is NULL but nvr > 0");
-        };
+    set_values(c, "fmi2SetBoolean", vr, nvr, value, |s, vrs, vals, ctx| {
         let bools: Vec<bool> = vals.iter().map(|&b| b != fmi2False).collect();
-        let ctx = inst.set_context();
-        match inst.slave.set_booleans(vrs, &bools, ctx) {
-            Ok(()) => fmi2OK,
-            Err(e) => inst.error(F, &format!("{e}; nothing was set")),
-        }
+        s.set_booleans(vrs, &bools, ctx).map_err(|e| e.0)
     })
 }
 
@@ -479,23 +479,13 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetString";
-    checked(c, F, state::SET, |inst| {
-        let (Some(vrs), Some(vals)) = (array(vr, nvr), array(value, nvr)) else {
-            return inst.error(F, "vr or value is NULL but nvr > 0");
-        };
-        let mut strings = Vec::with_capacity(nvr);
-        for &p in vals {
-            match c_str(p).map(|s| s.to_str()) {
-                Some(Ok(s)) => strings.push(s),
-                _ => return inst.error(F, "a value is NULL or not UTF-8; nothing was set"),
-            }
-        }
-        let ctx = inst.set_context();
-        match inst.slave.set_strings(vrs, &strings, ctx) {
-            Ok(()) => fmi2OK,
-            Err(e) => inst.error(F, &format!("{e}; nothing was set")),
-        }
+    set_values(c, "fmi2SetString", vr, nvr, value, |s, vrs, vals, ctx| {
+        let strings: Option<Vec<&str>> = vals
+            .iter()
+            .map(|&p| c_str(p).and_then(|s| s.to_str().ok()))
+            .collect();
+        let strings = strings.ok_or("a value is NULL or not UTF-8")?;
+        s.set_strings(vrs, &strings, ctx).map_err(|e| e.0)
     })
 }
 

@@ -26,8 +26,6 @@ pub struct Instance {
     pub state: State,
     pub slave: Box<dyn Slave>,
     pub resource_dir: Option<PathBuf>,
-    pub(super) start_time: f64,
-    pub(super) stop_time: Option<f64>,
     /// Set when a step was refused because the simulation must end (past the stop time).
     pub(super) terminate_requested: bool,
     /// The FMU states this instance handed out (fmi2GetFMUstate, fmi2DeSerializeFMUstate),
@@ -62,8 +60,6 @@ impl Instance {
             state: State::Instantiated,
             slave,
             resource_dir,
-            start_time: 0.0,
-            stop_time: None,
             terminate_requested: false,
             fmu_states: Vec::new(),
             strings: Vec::new(),
@@ -194,8 +190,6 @@ impl Instance {
             }
             // The knee loop is integrated to ~1e-10 rad regardless; nothing to tighten.
         }
-        self.start_time = start_time;
-        self.stop_time = stop_time;
         self.slave.setup_experiment(start_time, stop_time);
         fmi2OK
     }
@@ -240,7 +234,7 @@ impl Instance {
                 &format!("currentCommunicationPoint {t} does not match the instance time {now} (tolerance {TIME_TOLERANCE} relative)"),
             );
         }
-        if let Some(stop) = self.stop_time {
+        if let Some(stop) = self.slave.experiment().stop_time {
             if t + h > stop + TIME_TOLERANCE * stop.abs().max(1.0) {
                 self.terminate_requested = true;
                 self.state = State::StepFailed;
@@ -304,8 +298,6 @@ impl Instance {
     pub fn reset(&mut self) {
         self.slave.reset();
         self.state = State::Instantiated;
-        self.start_time = 0.0;
-        self.stop_time = None;
         self.terminate_requested = false;
         self.strings.clear();
     }

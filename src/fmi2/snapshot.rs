@@ -1,6 +1,6 @@
 //! fmi2GetFMUstate and friends at the instance level: an FMU state is a boxed snapshot of
-//! the model (a clone, see [`crate::fmu::slave::Slave::save_state`]) plus the FMI layer's
-//! own state (state machine, start/stop time, terminate flag). The byte format of a
+//! the model and its experiment (see [`crate::fmu::slave::Slave::save_state`]) plus the
+//! FMI layer's own state (state machine, terminate flag). The byte format of a
 //! serialized state is [`crate::fmu::state_codec`]'s; no physics here.
 //!
 //! Every state an instance hands out stays in the instance's list until
@@ -26,8 +26,6 @@ pub const SNAPSHOT_MAGIC: u64 = 0x4b41_464f_534e_4150;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FmiLevel {
     pub state: State,
-    pub start_time: f64,
-    pub stop_time: Option<f64>,
     pub terminate_requested: bool,
 }
 
@@ -73,8 +71,6 @@ impl Instance {
     fn fmi_level(&self) -> FmiLevel {
         FmiLevel {
             state: self.state,
-            start_time: self.start_time,
-            stop_time: self.stop_time,
             terminate_requested: self.terminate_requested,
         }
     }
@@ -112,8 +108,6 @@ impl Instance {
         self.slave.restore_state(&s.model)?;
         let fmi = s.fmi;
         self.state = fmi.state;
-        self.start_time = fmi.start_time;
-        self.stop_time = fmi.stop_time;
         self.terminate_requested = fmi.terminate_requested;
         Ok(())
     }

@@ -19,10 +19,22 @@ pub struct ModelText {
     /// What the FMU is (an HTML fragment).
     pub summary: &'static str,
     /// (heading, plain-text equations) blocks from src/model.
-    pub equations: &'static [(&'static str, &'static str)],
+    pub equations: &'static [Equations],
     /// FMU-level notes: time stepping, statuses, choices (an HTML fragment).
     pub notes: &'static str,
 }
+
+/// The equation blocks the FMUs' documentation shows: (heading, `EQUATIONS` of src/model).
+pub type Equations = (&'static str, &'static str);
+pub const KNEE_LOOP: Equations = ("Gait reference, PI controller and knee motor (SPEC §3, §7)", crate::model::knee_loop::EQUATIONS);
+pub const KNEE_INPUT: Equations = ("Knee input and frames", crate::model::patient_gait::EQUATIONS);
+pub const INVERSE_DYNAMICS: Equations = ("Inverse dynamics (SPEC §4)", crate::model::mechanics::EQUATIONS);
+pub const PASSIVE: Equations = ("Passive moments (SPEC §5)", crate::model::passive::EQUATIONS);
+pub const MUSCLES: Equations = ("Muscles (SPEC §5)", crate::model::muscle::EQUATIONS);
+pub const SHARING: Equations = ("Load sharing (SPEC §6)", crate::model::sharing::EQUATIONS);
+pub const METRICS: Equations = ("MISE and cost J (SPEC §8)", crate::model::metrics::EQUATIONS);
+pub const MOTOR: Equations = ("Knee motor (SPEC §7)", crate::model::motor::EQUATIONS);
+pub const CONTROLLER: Equations = ("PI controller (SPEC §7)", crate::model::controller::EQUATIONS);
 
 pub fn render<M>(
     info: &FmuInfo,

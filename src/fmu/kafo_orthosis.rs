@@ -1,61 +1,31 @@
 //! `KafoOrthosis`: the closed-loop model as an FMU — its variable table and life cycle.
 
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-
-use super::documentation::ModelText;
-use super::gait_trial::{self, AppliedTrial};
+use super::documentation::*;
 use super::groups::{FMI_WARNING_STATUS, GAIT_TRIAL_FILE, MOTOR_VOLTAGE_DISTURBANCE};
 use super::model_description::FmuInfo;
-use super::slave::{condition_outcome, FmuModel, StepOutcome};
+use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
+use super::trial_parameter::{SavedTrial, TrialParameter};
 use super::variables::{float, input, output, param, Decl, SetContext, BOOLEAN};
 use crate::{controller_group, frame_group, kafo_params_group, metrics_group, motor_group};
 use crate::{ro, rw, table};
 use crate::model::kafo::{KafoModel, KafoState};
 
-/// The FMU's model plus what the FMU layer adds: start/stop time, initialization flag.
+/// The FMU's model plus its FMU-level parameters.
 #[derive(Clone, Debug)]
 pub struct KafoOrthosis {
     pub model: KafoModel,
-    start_time: f64,
-    stop_time: Option<f64>,
-    initialized: bool,
     /// `fmi.warning_status`: infeasible episodes as fmi2Warning instead of fmi2OK.
     warning_status: bool,
-    /// `gait.trial_file` as set (applied at fmi2ExitInitializationMode).
-    trial_file: String,
-    /// The trial in use (None: Winter's embedded stride).
-    trial: Option<Arc<AppliedTrial>>,
-    /// The decoded resource directory, for relative trial names.
-    resources: Option<PathBuf>,
+    trial: TrialParameter,
 }
 
 pub const INFO: FmuInfo = FmuInfo::new("KafoOrthosis", "Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)");
 
 pub const TEXT: ModelText = ModelText {
     summary: include_str!("text/KafoOrthosis.summary.html"),
-    equations: &[
-        (
-            "Gait reference, PI controller and knee motor (SPEC §3, §7)",
-            crate::model::knee_loop::EQUATIONS,
-        ),
-        (
-            "Inverse dynamics (SPEC §4)",
-            crate::model::mechanics::EQUATIONS,
-        ),
-        (
-            "Passive moments (SPEC §5)",
-            crate::model::passive::EQUATIONS,
-        ),
-        ("Muscles (SPEC §5)", crate::model::muscle::EQUATIONS),
-        ("Load sharing (SPEC §6)", crate::model::sharing::EQUATIONS),
-        (
-            "MISE and cost J (SPEC §8)",
-            crate::model::metrics::EQUATIONS,
-        ),
-    ],
+    equations: &[KNEE_LOOP, INVERSE_DYNAMICS, PASSIVE, MUSCLES, SHARING, METRICS],
     notes: include_str!("text/KafoOrthosis.notes.html"),
 };
 
@@ -125,61 +95,44 @@ impl FmuModel for KafoOrthosis {
             92 => output("metrics.squared_power_integral", float("W2.s"), "Running integral of P_m^2 (the muscle term without beta and P_ref; 0 with the human model off)").with(ro!(|m| m.model.outputs().squared_power_integral)),
             93 => output("metrics.squared_power_sum_integral", float("W2.s"), "Running integral of sum_j (F_j v_ce,j)^2, the muscle power squared per muscle (0 with the human model off)").with(ro!(|m| m.model.outputs().squared_power_sum_integral)),
             77 => FMI_WARNING_STATUS.with(rw!(|m| m.warning_status)),
-            78 => GAIT_TRIAL_FILE.with(rw!(|m| m.trial_file)),
+            78 => GAIT_TRIAL_FILE.with(rw!(|m| m.trial.file)),
         }
     }
 
     fn defaults() -> Self {
-        KafoOrthosis {
-            model: KafoModel::default(),
-            start_time: 0.0,
-            stop_time: None,
-            initialized: false,
-            warning_status: false,
-            trial_file: String::new(),
-            trial: None,
-            resources: None,
-        }
+        let (warning_status, trial) = (false, TrialParameter::default());
+        KafoOrthosis { model: KafoModel::default(), warning_status, trial }
     }
 
     fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
-        Ok(KafoOrthosis {
-            resources: resources.map(Path::to_path_buf),
-            trial_file: gait_trial::start_value(resources),
-            ..Self::defaults()
-        })
+        Ok(KafoOrthosis { trial: TrialParameter::new(resources), ..Self::defaults() })
     }
 
-    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) {
-        self.start_time = start_time;
-        self.stop_time = stop_time;
-        self.model.restart(start_time);
+    fn setup_experiment(&mut self, x: &Experiment) {
+        self.model.restart(x.start_time);
     }
 
-    fn after_set(&mut self, ctx: SetContext) {
-        if ctx == SetContext::StepComplete || self.initialized {
+    fn after_set(&mut self, ctx: SetContext, x: &Experiment) {
+        if ctx == SetContext::StepComplete || x.initialized {
             // Inputs only: the state stays, feed-through outputs follow.
             self.model.refresh_outputs();
         } else {
             // Parameters may have changed the initial state.
-            self.model.restart(self.start_time);
+            self.model.restart(x.start_time);
         }
     }
 
-    fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
+    fn exit_initialization(&mut self, x: &Experiment) -> Result<Vec<String>, String> {
         // On a copy: a refused trial or a failed start leaves the instance as it was.
         let mut next = self.clone();
-        let applied = gait_trial::load(&next.trial_file, next.resources.as_deref())?;
-        next.model.set_gait(gait_trial::gait_of(applied.as_ref()));
-        next.trial = applied.map(Arc::new);
-        next.model.initialize(next.start_time)?;
-        next.initialized = true;
+        next.model.set_gait(next.trial.apply()?);
+        next.model.initialize(x.start_time)?;
         *self = next;
         Ok(Vec::new())
     }
 
     fn init_notes(&self) -> Vec<String> {
-        self.trial.iter().map(|t| t.report.clone()).collect()
+        self.trial.notes()
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
@@ -199,60 +152,19 @@ impl FmuModel for KafoOrthosis {
         checkpoint.model.copy_step_state_into(&mut self.model);
     }
 
-    fn time(&self) -> f64 {
-        self.model.time()
+    /// The FMU-level parameters and the model's state.
+    type Saved = (bool, SavedTrial, KafoState);
+
+    fn save(&self) -> Self::Saved {
+        (self.warning_status, self.trial.save(), self.model.save())
     }
 
-    type Saved = SavedKafoOrthosis;
-
-    fn save(&self) -> SavedKafoOrthosis {
-        let KafoOrthosis {
-            model,
-            start_time,
-            stop_time,
-            initialized,
-            warning_status,
-            trial_file,
-            trial,
-            resources: _,
-        } = self;
-        SavedKafoOrthosis {
-            start_time: *start_time,
-            stop_time: *stop_time,
-            initialized: *initialized,
-            warning_status: *warning_status,
-            trial_file: trial_file.clone(),
-            trial: trial.as_deref().cloned(),
-            model: model.save(),
-        }
-    }
-
-    fn restore(&mut self, saved: SavedKafoOrthosis) -> Result<(), String> {
-        self.start_time = saved.start_time;
-        self.stop_time = saved.stop_time;
-        self.initialized = saved.initialized;
-        self.warning_status = saved.warning_status;
-        self.trial_file = saved.trial_file;
-        self.trial = saved.trial.map(Arc::new);
-        // The saved gait (the trial's, or the embedded one), not the instance's.
-        self.model
-            .set_gait(gait_trial::gait_of(self.trial.as_deref()));
-        self.model.restore(saved.model);
+    fn restore(&mut self, (warning_status, trial, model): Self::Saved) -> Result<(), String> {
+        self.warning_status = warning_status;
+        self.model.set_gait(self.trial.restore(trial));
+        self.model.restore(model);
         Ok(())
     }
-}
-
-/// A serialized KafoOrthosis state: the FMU-level fields and the model's.
-#[derive(Serialize, Deserialize)]
-pub struct SavedKafoOrthosis {
-    start_time: f64,
-    stop_time: Option<f64>,
-    initialized: bool,
-    warning_status: bool,
-    trial_file: String,
-    /// The applied trial, fitted gait included (a decoding instance need not read the file).
-    trial: Option<AppliedTrial>,
-    model: KafoState,
 }
 
 #[cfg(test)]

@@ -5,10 +5,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::documentation::ModelText;
+use super::documentation::*;
 use super::groups::MOTOR_VOLTAGE_DISTURBANCE;
 use super::model_description::FmuInfo;
-use super::slave::{FmuModel, StepOutcome};
+use super::slave::{Experiment, FmuModel, StepOutcome};
 use super::variables::{float, input, output, param, Decl, SetContext};
 use crate::{controller_group, ro, rw, table};
 use crate::model::controller::PiController;
@@ -27,9 +27,6 @@ pub struct KneeController {
     pub disturbance: f64,
     /// z = ∫e dt [rad·s].
     pub integral: f64,
-    time: f64,
-    start_time: f64,
-    initialized: bool,
 }
 
 impl KneeController {
@@ -52,7 +49,7 @@ pub const INFO: FmuInfo = FmuInfo::new("KneeController", "PI controller of the o
 
 pub const TEXT: ModelText = ModelText {
     summary: include_str!("text/KneeController.summary.html"),
-    equations: &[("PI controller (SPEC §7)", crate::model::controller::EQUATIONS)],
+    equations: &[CONTROLLER],
     notes: "",
 };
 
@@ -92,24 +89,16 @@ impl FmuModel for KneeController {
             angle: 0.0,
             disturbance: 0.0,
             integral: z0,
-            time: 0.0,
-            start_time: 0.0,
-            initialized: false,
         }
     }
 
-    fn setup_experiment(&mut self, start_time: f64, _stop_time: Option<f64>) {
-        self.start_time = start_time;
-        self.time = start_time;
-    }
-
-    fn after_set(&mut self, _ctx: SetContext) {
-        if !self.initialized {
+    fn after_set(&mut self, _ctx: SetContext, x: &Experiment) {
+        if !x.initialized {
             self.integral = self.integral_start;
         }
     }
 
-    fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
+    fn exit_initialization(&mut self, _x: &Experiment) -> Result<Vec<String>, String> {
         self.controller().validate()?;
         if !self.integral_start.is_finite() {
             return Err(format!(
@@ -118,24 +107,17 @@ impl FmuModel for KneeController {
             ));
         }
         self.integral = self.integral_start;
-        self.time = self.start_time;
-        self.initialized = true;
         Ok(Vec::new())
     }
 
-    fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
+    fn do_step(&mut self, _t: f64, h: f64) -> StepOutcome {
         self.integral = self.controller().advance_integral(
             self.integral,
             self.angle_ref - self.angle,
             self.disturbance,
             h,
         );
-        self.time = t + h;
         StepOutcome::Ok
-    }
-
-    fn time(&self) -> f64 {
-        self.time
     }
 
     type Saved = KneeController;

@@ -5,9 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::documentation::ModelText;
+use super::documentation::*;
 use super::model_description::FmuInfo;
-use super::slave::{FmuModel, StepOutcome};
+use super::slave::{Experiment, FmuModel, StepOutcome};
 use super::variables::{float, input, output, param, Decl, SetContext};
 use crate::{motor_group, ro, rw, table};
 use crate::model::kafo::{periodic_start, KafoParameters};
@@ -22,16 +22,13 @@ pub struct KneeMotor {
     pub voltage: f64,
     pub angle: f64,
     pub velocity: f64,
-    time: f64,
-    start_time: f64,
-    initialized: bool,
 }
 
 pub const INFO: FmuInfo = FmuInfo::new("KneeMotor", "Orthosis knee motor P(s)=K/(s(tau s+1)): motor voltage in, knee angle, velocity and acceleration out (exact integration with the voltage held)");
 
 pub const TEXT: ModelText = ModelText {
     summary: include_str!("text/KneeMotor.summary.html"),
-    equations: &[("Knee motor (SPEC §7)", crate::model::motor::EQUATIONS)],
+    equations: &[MOTOR],
     notes: include_str!("text/KneeMotor.notes.html"),
 };
 
@@ -66,25 +63,17 @@ impl FmuModel for KneeMotor {
             voltage: 0.0,
             angle: start.angle,
             velocity: start.velocity,
-            time: 0.0,
-            start_time: 0.0,
-            initialized: false,
         }
     }
 
-    fn setup_experiment(&mut self, start_time: f64, _stop_time: Option<f64>) {
-        self.start_time = start_time;
-        self.time = start_time;
-    }
-
-    fn after_set(&mut self, _ctx: SetContext) {
-        if !self.initialized {
+    fn after_set(&mut self, _ctx: SetContext, x: &Experiment) {
+        if !x.initialized {
             self.angle = self.angle_start;
             self.velocity = self.velocity_start;
         }
     }
 
-    fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
+    fn exit_initialization(&mut self, _x: &Experiment) -> Result<Vec<String>, String> {
         self.motor.validate()?;
         for (name, v) in [
             ("knee.angle_start", self.angle_start),
@@ -96,8 +85,6 @@ impl FmuModel for KneeMotor {
         }
         self.angle = self.angle_start;
         self.velocity = self.velocity_start;
-        self.time = self.start_time;
-        self.initialized = true;
         Ok(Vec::new())
     }
 
@@ -113,12 +100,7 @@ impl FmuModel for KneeMotor {
         }
         self.angle = angle;
         self.velocity = velocity;
-        self.time = t + h;
         StepOutcome::Ok
-    }
-
-    fn time(&self) -> f64 {
-        self.time
     }
 
     type Saved = KneeMotor;

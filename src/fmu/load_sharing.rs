@@ -7,10 +7,10 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::documentation::ModelText;
+use super::documentation::*;
 use super::groups::*;
 use super::model_description::FmuInfo;
-use super::slave::{condition_outcome, FmuModel, StepOutcome};
+use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
 use super::variables::{float, input, output, param, Decl, SetContext, BOOLEAN, INT};
 use crate::{frame_group, ro, rw, sharing_group, table};
 use crate::model::human::{
@@ -134,9 +134,6 @@ pub struct LoadSharing {
     /// Built from the parameters at the input angles (muscles in static equilibrium).
     human: Option<HumanModel>,
     frame: HumanFrame,
-    time: f64,
-    start_time: f64,
-    initialized: bool,
     /// Inside a run of steps whose residual exceeds [`RESIDUAL_THRESHOLD`].
     reserve_episode: InfeasibleEpisode,
     /// `fmi.warning_status`: infeasible episodes as fmi2Warning instead of fmi2OK.
@@ -147,14 +144,7 @@ pub const INFO: FmuInfo = FmuInfo::new("LoadSharing", "Muscle/orthosis load shar
 
 pub const TEXT: ModelText = ModelText {
     summary: include_str!("text/LoadSharing.summary.html"),
-    equations: &[
-        (
-            "Passive moments (SPEC §5)",
-            crate::model::passive::EQUATIONS,
-        ),
-        ("Muscles (SPEC §5)", crate::model::muscle::EQUATIONS),
-        ("Load sharing (SPEC §6)", crate::model::sharing::EQUATIONS),
-    ],
+    equations: &[PASSIVE, MUSCLES, SHARING],
     notes: include_str!("text/LoadSharing.notes.html"),
 };
 
@@ -190,11 +180,11 @@ impl LoadSharing {
         Ok(())
     }
 
-    fn reserve_message(&self) -> String {
+    fn reserve_message(&self, time: f64) -> String {
         let r = self.frame.reserve_torque;
         format!(
             "the torque demand cannot be met by the muscles and the orthosis at t = {}: residual |r| = {:.6e} N.m (reserve {} {:.6} N.m, {} {:.6} N.m, {} {:.6} N.m); reported in sharing.residual, no further warning until it falls below {:e} N.m",
-            self.time,
+            time,
             self.frame.residual,
             JOINT_NAMES[0],
             r[0],
@@ -206,11 +196,11 @@ impl LoadSharing {
         )
     }
 
-    /// Updates the episode flag; `Some(message)` when a new episode starts.
-    fn check_reserve(&mut self) -> Option<String> {
+    /// Updates the episode flag; `Some(message)` when a new episode starts at `time`.
+    fn check_reserve(&mut self, time: f64) -> Option<String> {
         self.reserve_episode
             .update(self.frame.residual)
-            .then(|| self.reserve_message())
+            .then(|| self.reserve_message(time))
     }
 }
 
@@ -265,9 +255,6 @@ impl FmuModel for LoadSharing {
             inputs: JointInputs::default(),
             human: None,
             frame: HumanFrame::default(),
-            time: 0.0,
-            start_time: 0.0,
-            initialized: false,
             reserve_episode: InfeasibleEpisode::default(),
             warning_status: false,
         }
@@ -280,13 +267,8 @@ impl FmuModel for LoadSharing {
         Ok(m)
     }
 
-    fn setup_experiment(&mut self, start_time: f64, _stop_time: Option<f64>) {
-        self.start_time = start_time;
-        self.time = start_time;
-    }
-
-    fn after_set(&mut self, ctx: SetContext) {
-        if ctx == SetContext::StepComplete || self.initialized {
+    fn after_set(&mut self, ctx: SetContext, x: &Experiment) {
+        if ctx == SetContext::StepComplete || x.initialized {
             // Inputs at a communication point: the muscles keep their state, the frame is
             // re-shared. A failure keeps the previous outputs; the next step reports it.
             let _ = self.share();
@@ -297,12 +279,10 @@ impl FmuModel for LoadSharing {
         }
     }
 
-    fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
-        self.time = self.start_time;
+    fn exit_initialization(&mut self, x: &Experiment) -> Result<Vec<String>, String> {
         self.reserve_episode = InfeasibleEpisode::default();
         self.build()?;
-        self.initialized = true;
-        Ok(self.check_reserve().into_iter().collect())
+        Ok(self.check_reserve(x.start_time).into_iter().collect())
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
@@ -319,12 +299,7 @@ impl FmuModel for LoadSharing {
         if let Err(e) = self.share() {
             return StepOutcome::Discard(format!("at t = {}: {e}", t + h));
         }
-        self.time = t + h;
-        condition_outcome(self.check_reserve(), self.warning_status)
-    }
-
-    fn time(&self) -> f64 {
-        self.time
+        condition_outcome(self.check_reserve(t + h), self.warning_status)
     }
 
     /// The whole block is plain data but for the human model, which saves what it
@@ -354,16 +329,17 @@ mod tests {
     fn validation_names_the_variable() {
         let mut m = LoadSharing::defaults();
         m.params.human.muscles.muscles[4].f_max = 0.0;
-        let e = m.exit_initialization().unwrap_err();
+        let x = Experiment::default();
+        let e = m.exit_initialization(&x).unwrap_err();
         assert!(e.contains("'muscle.max_force[5]'"), "{e}");
         let mut m = LoadSharing::defaults();
         m.params.human.weights.muscle = 0.0;
         m.params.human.weights.orthosis = 0.0;
-        let e = m.exit_initialization().unwrap_err();
+        let e = m.exit_initialization(&x).unwrap_err();
         assert!(e.contains("sharing.weight_muscle"), "{e}");
         let mut m = LoadSharing::defaults();
         m.params.human.muscles.hill.b_r = 0.0;
-        assert!(m.exit_initialization().unwrap_err().contains("muscle.b_r"));
+        assert!(m.exit_initialization(&x).unwrap_err().contains("muscle.b_r"));
     }
 
     #[test]

@@ -9,7 +9,9 @@ pub mod load_sharing;
 pub mod model_description;
 pub mod patient_gait;
 pub mod slave;
+
 pub mod state_codec;
+pub mod trial_parameter;
 pub mod units;
 pub mod variables;
 

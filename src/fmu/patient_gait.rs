@@ -3,16 +3,13 @@
 //! muscles, load sharing, MISE and J. Its variable table and life cycle; the physics is
 //! [`crate::model::patient_gait::PatientGaitModel`], which runs KafoOrthosis's human code.
 
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-
-use super::documentation::ModelText;
-use super::gait_trial::{self, AppliedTrial};
+use super::documentation::*;
 use super::groups::{FMI_WARNING_STATUS, GAIT_TRIAL_FILE};
 use super::model_description::FmuInfo;
-use super::slave::{condition_outcome, FmuModel, StepOutcome};
+use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
+use super::trial_parameter::{SavedTrial, TrialParameter};
 use super::variables::{float, input, output, Decl, SetContext};
 use crate::{frame_group, kafo_params_group, metrics_group, ro, rw, table};
 use crate::model::kafo::KafoParameters;
@@ -21,44 +18,18 @@ use crate::model::patient_gait::{KneeInputs, PatientGaitModel, PatientState};
 #[derive(Clone, Debug)]
 pub struct PatientGait {
     pub model: PatientGaitModel,
-    start_time: f64,
-    initialized: bool,
     /// `fmi.warning_status`: infeasible episodes as fmi2Warning instead of fmi2OK.
     warning_status: bool,
     /// A failure of the frame shared again after new inputs (reported by the next step).
     pending_error: Option<String>,
-    /// `gait.trial_file` as set (applied at fmi2ExitInitializationMode).
-    trial_file: String,
-    /// The trial in use (None: Winter's embedded stride).
-    trial: Option<Arc<AppliedTrial>>,
-    /// The decoded resource directory, for relative trial names.
-    resources: Option<PathBuf>,
+    trial: TrialParameter,
 }
 
 pub const INFO: FmuInfo = FmuInfo::new("PatientGait", "Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J");
 
 pub const TEXT: ModelText = ModelText {
     summary: include_str!("text/PatientGait.summary.html"),
-    equations: &[
-        (
-            "Knee input and frames",
-            crate::model::patient_gait::EQUATIONS,
-        ),
-        (
-            "Inverse dynamics (SPEC §4)",
-            crate::model::mechanics::EQUATIONS,
-        ),
-        (
-            "Passive moments (SPEC §5)",
-            crate::model::passive::EQUATIONS,
-        ),
-        ("Muscles (SPEC §5)", crate::model::muscle::EQUATIONS),
-        ("Load sharing (SPEC §6)", crate::model::sharing::EQUATIONS),
-        (
-            "MISE and cost J (SPEC §8)",
-            crate::model::metrics::EQUATIONS,
-        ),
-    ],
+    equations: &[KNEE_INPUT, INVERSE_DYNAMICS, PASSIVE, MUSCLES, SHARING, METRICS],
     notes: "",
 };
 
@@ -109,61 +80,45 @@ impl FmuModel for PatientGait {
             63 => k.take("metrics.cost"),
             64 => k.take("metrics.cost_muscle"),
             65 => k.take("metrics.cost_tracking"),
-            66 => GAIT_TRIAL_FILE.with(rw!(|m| m.trial_file)),
+            66 => GAIT_TRIAL_FILE.with(rw!(|m| m.trial.file)),
         }
     }
 
     fn defaults() -> Self {
-        PatientGait {
-            model: PatientGaitModel::default(),
-            start_time: 0.0,
-            initialized: false,
-            warning_status: false,
-            pending_error: None,
-            trial_file: String::new(),
-            trial: None,
-            resources: None,
-        }
+        let (warning_status, pending_error, trial) = (false, None, TrialParameter::default());
+        PatientGait { model: PatientGaitModel::default(), warning_status, pending_error, trial }
     }
 
     fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
-        Ok(PatientGait {
-            resources: resources.map(Path::to_path_buf),
-            trial_file: gait_trial::start_value(resources),
-            ..Self::defaults()
-        })
+        Ok(PatientGait { trial: TrialParameter::new(resources), ..Self::defaults() })
     }
 
-    fn setup_experiment(&mut self, start_time: f64, _stop_time: Option<f64>) {
-        self.start_time = start_time;
-        self.model.restart(start_time);
+    fn setup_experiment(&mut self, x: &Experiment) {
+        self.model.restart(x.start_time);
     }
 
-    fn after_set(&mut self, ctx: SetContext) {
-        if ctx == SetContext::StepComplete || self.initialized {
+    fn after_set(&mut self, ctx: SetContext, x: &Experiment) {
+        if ctx == SetContext::StepComplete || x.initialized {
             let inputs = self.model.inputs;
             if let Err(e) = self.model.set_inputs(inputs) {
                 self.pending_error = Some(e);
             }
         } else {
-            self.model.restart(self.start_time);
+            self.model.restart(x.start_time);
         }
     }
 
-    fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
+    fn exit_initialization(&mut self, x: &Experiment) -> Result<Vec<String>, String> {
         // On a copy: a refused trial or a failed start leaves the instance as it was.
         let mut next = self.clone();
-        let applied = gait_trial::load(&next.trial_file, next.resources.as_deref())?;
-        next.model.set_gait(gait_trial::gait_of(applied.as_ref()));
-        next.trial = applied.map(Arc::new);
-        next.model.initialize(next.start_time)?;
-        next.initialized = true;
+        next.model.set_gait(next.trial.apply()?);
+        next.model.initialize(x.start_time)?;
         *self = next;
         Ok(Vec::new())
     }
 
     fn init_notes(&self) -> Vec<String> {
-        self.trial.iter().map(|t| t.report.clone()).collect()
+        self.trial.notes()
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
@@ -177,63 +132,18 @@ impl FmuModel for PatientGait {
         }
     }
 
-    fn time(&self) -> f64 {
-        self.model.time()
+    /// The FMU-level fields, then the model's parameters, inputs and state.
+    type Saved = (bool, Option<String>, SavedTrial, (KafoParameters, KneeInputs, PatientState));
+
+    fn save(&self) -> Self::Saved {
+        let pending = self.pending_error.clone();
+        (self.warning_status, pending, self.trial.save(), self.model.save())
     }
 
-    type Saved = SavedPatientGait;
-
-    fn save(&self) -> SavedPatientGait {
-        let PatientGait {
-            model,
-            start_time,
-            initialized,
-            warning_status,
-            pending_error,
-            trial_file,
-            trial,
-            resources: _,
-        } = self;
-        let (params, inputs, state) = model.save();
-        SavedPatientGait {
-            start_time: *start_time,
-            initialized: *initialized,
-            warning_status: *warning_status,
-            pending_error: pending_error.clone(),
-            trial_file: trial_file.clone(),
-            trial: trial.as_deref().cloned(),
-            params,
-            inputs,
-            state,
-        }
-    }
-
-    fn restore(&mut self, s: SavedPatientGait) -> Result<(), String> {
-        self.start_time = s.start_time;
-        self.initialized = s.initialized;
-        self.warning_status = s.warning_status;
-        self.pending_error = s.pending_error;
-        self.trial_file = s.trial_file;
-        self.trial = s.trial.map(Arc::new);
-        // The saved gait (the trial's, or the embedded one), not the instance's.
-        self.model
-            .set_gait(gait_trial::gait_of(self.trial.as_deref()));
-        self.model.restore((s.params, s.inputs, s.state));
+    fn restore(&mut self, (warning_status, pending, trial, model): Self::Saved) -> Result<(), String> {
+        (self.warning_status, self.pending_error) = (warning_status, pending);
+        self.model.set_gait(self.trial.restore(trial));
+        self.model.restore(model);
         Ok(())
     }
-}
-
-/// A serialized PatientGait state: the FMU-level fields and the model's.
-#[derive(Serialize, Deserialize)]
-pub struct SavedPatientGait {
-    start_time: f64,
-    initialized: bool,
-    warning_status: bool,
-    pending_error: Option<String>,
-    trial_file: String,
-    /// The applied trial, fitted gait included (a decoding instance need not read the file).
-    trial: Option<AppliedTrial>,
-    params: KafoParameters,
-    inputs: KneeInputs,
-    state: PatientState,
 }

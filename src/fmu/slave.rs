@@ -9,11 +9,12 @@ use std::path::Path;
 use super::documentation::ModelText;
 use super::model_description::FmuInfo;
 use serde::de::DeserializeOwned;
+use serde::Deserialize;
 use serde::Serialize;
 
 use super::model_description;
-use super::state_codec::{decode_model, encode_value};
-use super::variables::{Access, Causality, Decl, SetContext, VariableError, VariableTable};
+use super::state_codec::{decode_model, decode_value, encode_value};
+use super::variables::{Access, Causality, Decl, SetContext, Value, VariableError, VariableTable};
 
 /// One value of type `T` per model type `K`, made by `init` on first use and kept for the
 /// process (a generic function cannot own a static per type parameter, so this is the
@@ -76,10 +77,12 @@ pub trait FmuModel: Clone + Send + 'static {
     fn instantiate(_resources: Option<&Path>) -> Result<Self, String> {
         Ok(Self::defaults())
     }
-    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>);
+    /// After fmi2SetupExperiment (`x` holds the new start and stop time).
+    fn setup_experiment(&mut self, _x: &Experiment) {}
     /// Called after each batch of set calls, to keep outputs consistent with inputs.
-    fn after_set(&mut self, ctx: SetContext);
-    fn exit_initialization(&mut self) -> Result<Vec<String>, String>;
+    fn after_set(&mut self, ctx: SetContext, x: &Experiment);
+    /// Leaves initialization at `x.start_time`; warnings to log, or the reason it failed.
+    fn exit_initialization(&mut self, x: &Experiment) -> Result<Vec<String>, String>;
     /// Informational messages of the last initialization (e.g. a trial's fit error), logged
     /// under logEvents.
     fn init_notes(&self) -> Vec<String> {
@@ -97,7 +100,6 @@ pub trait FmuModel: Clone + Send + 'static {
     fn rollback(&mut self, checkpoint: &Self) {
         self.clone_from(checkpoint);
     }
-    fn time(&self) -> f64;
     /// What a serialized FMU state carries: everything that affects future outputs
     /// (parameters included, so that a state decoded into a fresh instance reproduces the
     /// run); written with serde by [`super::state_codec`].
@@ -108,8 +110,27 @@ pub trait FmuModel: Clone + Send + 'static {
     fn restore(&mut self, saved: Self::Saved) -> Result<(), String>;
 }
 
-/// An opaque snapshot of a model (for fmi2GetFMUstate): a clone of the [`FmuModel`].
+/// The FMI-level facts of an instance besides its model (Reference-FMUs' `ModelInstance`
+/// fields), kept by [`ModelSlave`] for every model: the experiment and the clock.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Experiment {
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// The current communication point: the start time, then the end of the last step.
+    pub time: f64,
+    /// fmi2ExitInitializationMode succeeded.
+    pub initialized: bool,
+}
+
+/// An opaque snapshot of an instance (for fmi2GetFMUstate and step checkpoints): a
+/// [`Saved`] of its [`FmuModel`].
 pub type SavedModel = Box<dyn Any + Send>;
+
+/// A snapshot: the experiment and a clone of the model.
+struct Saved<M> {
+    x: Experiment,
+    model: M,
+}
 
 /// Object-safe view of an instance, so one binary can serve several FMUs.
 pub trait Slave: Send {
@@ -145,6 +166,7 @@ pub trait Slave: Send {
         ctx: SetContext,
     ) -> Result<(), VariableError>;
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>);
+    fn experiment(&self) -> &Experiment;
     fn exit_initialization(&mut self) -> Result<Vec<String>, String>;
     fn init_notes(&self) -> Vec<String>;
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome;
@@ -175,6 +197,7 @@ const FOREIGN: &str = "the FMU state belongs to another model";
 /// The generic [`Slave`] of an [`FmuModel`].
 pub struct ModelSlave<M: FmuModel> {
     model: M,
+    x: Experiment,
     fresh: M,
     table: &'static VariableTable<M>,
 }
@@ -185,6 +208,7 @@ impl<M: FmuModel> ModelSlave<M> {
         Ok(ModelSlave {
             fresh: model.clone(),
             model,
+            x: Experiment::default(),
             table: M::table(),
         })
     }
@@ -192,7 +216,26 @@ impl<M: FmuModel> ModelSlave<M> {
     pub fn model(&self) -> &M {
         &self.model
     }
+
+    /// All-or-nothing: every value checked, then every value set, then `after_set`.
+    fn set_all<T: Value>(
+        &mut self,
+        vrs: &[u32],
+        values: impl Iterator<Item = T> + Clone,
+        ctx: SetContext,
+    ) -> SetResult {
+        for (&vr, v) in vrs.iter().zip(values.clone()) {
+            self.table.check(vr, &v, ctx)?;
+        }
+        for (&vr, v) in vrs.iter().zip(values) {
+            self.table.set(&mut self.model, vr, v);
+        }
+        self.model.after_set(ctx, &self.x);
+        Ok(())
+    }
 }
+
+type SetResult = Result<(), VariableError>;
 
 impl<M: FmuModel> Slave for ModelSlave<M> {
     fn info(&self) -> &'static FmuInfo {
@@ -202,105 +245,72 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
         &M::model_description().1
     }
     fn get_real(&self, vr: u32) -> Result<f64, VariableError> {
-        self.table.get_real(&self.model, vr)
+        self.table.get(&self.model, vr)
     }
     fn get_integer(&self, vr: u32) -> Result<i32, VariableError> {
-        self.table.get_integer(&self.model, vr)
+        self.table.get(&self.model, vr)
     }
     fn get_boolean(&self, vr: u32) -> Result<bool, VariableError> {
-        self.table.get_boolean(&self.model, vr)
+        self.table.get(&self.model, vr)
     }
     fn get_string(&self, vr: u32) -> Result<String, VariableError> {
-        self.table.get_string(&self.model, vr)
+        self.table.get(&self.model, vr)
     }
-    fn set_reals(
-        &mut self,
-        vrs: &[u32],
-        values: &[f64],
-        ctx: SetContext,
-    ) -> Result<(), VariableError> {
-        let t = self.table;
-        for (&vr, &v) in vrs.iter().zip(values) {
-            t.check_real(vr, v, ctx)?;
-        }
-        for (&vr, &v) in vrs.iter().zip(values) {
-            t.set_real(&mut self.model, vr, v);
-        }
-        self.model.after_set(ctx);
-        Ok(())
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64], ctx: SetContext) -> SetResult {
+        self.set_all(vrs, values.iter().copied(), ctx)
     }
-    fn set_integers(
-        &mut self,
-        vrs: &[u32],
-        values: &[i32],
-        ctx: SetContext,
-    ) -> Result<(), VariableError> {
-        let t = self.table;
-        for (&vr, &v) in vrs.iter().zip(values) {
-            t.check_integer(vr, v, ctx)?;
-        }
-        for (&vr, &v) in vrs.iter().zip(values) {
-            t.set_integer(&mut self.model, vr, v);
-        }
-        self.model.after_set(ctx);
-        Ok(())
+    fn set_integers(&mut self, vrs: &[u32], values: &[i32], ctx: SetContext) -> SetResult {
+        self.set_all(vrs, values.iter().copied(), ctx)
     }
-    fn set_booleans(
-        &mut self,
-        vrs: &[u32],
-        values: &[bool],
-        ctx: SetContext,
-    ) -> Result<(), VariableError> {
-        let t = self.table;
-        for &vr in vrs {
-            t.check_boolean(vr, ctx)?;
-        }
-        for (&vr, &v) in vrs.iter().zip(values) {
-            t.set_boolean(&mut self.model, vr, v);
-        }
-        self.model.after_set(ctx);
-        Ok(())
+    fn set_booleans(&mut self, vrs: &[u32], values: &[bool], ctx: SetContext) -> SetResult {
+        self.set_all(vrs, values.iter().copied(), ctx)
     }
-    fn set_strings(
-        &mut self,
-        vrs: &[u32],
-        values: &[&str],
-        ctx: SetContext,
-    ) -> Result<(), VariableError> {
-        let t = self.table;
-        for &vr in vrs {
-            t.check_string(vr, ctx)?;
-        }
-        for (&vr, &v) in vrs.iter().zip(values) {
-            t.set_string(&mut self.model, vr, v);
-        }
-        self.model.after_set(ctx);
-        Ok(())
+    fn set_strings(&mut self, vrs: &[u32], values: &[&str], ctx: SetContext) -> SetResult {
+        self.set_all(vrs, values.iter().map(|s| s.to_string()), ctx)
     }
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) {
-        self.model.setup_experiment(start_time, stop_time);
+        self.x.start_time = start_time;
+        self.x.stop_time = stop_time;
+        self.x.time = start_time;
+        self.model.setup_experiment(&self.x);
+    }
+    fn experiment(&self) -> &Experiment {
+        &self.x
     }
     fn exit_initialization(&mut self) -> Result<Vec<String>, String> {
-        self.model.exit_initialization()
+        let warnings = self.model.exit_initialization(&self.x)?;
+        self.x.time = self.x.start_time;
+        self.x.initialized = true;
+        Ok(warnings)
     }
     fn init_notes(&self) -> Vec<String> {
         self.model.init_notes()
     }
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
-        self.model.do_step(t, h)
+        let outcome = self.model.do_step(t, h);
+        if matches!(
+            outcome,
+            StepOutcome::Ok | StepOutcome::Condition(_) | StepOutcome::Warning(_)
+        ) {
+            self.x.time = t + h;
+        }
+        outcome
     }
     fn checkpoint(&self, into: &mut Option<SavedModel>) -> Result<(), String> {
         match into {
-            Some(saved) => self
-                .model
-                .checkpoint(saved.downcast_mut::<M>().ok_or(FOREIGN)?),
-            None => *into = Some(Box::new(self.model.clone())),
+            Some(saved) => {
+                let saved = saved.downcast_mut::<Saved<M>>().ok_or(FOREIGN)?;
+                saved.x = self.x;
+                self.model.checkpoint(&mut saved.model);
+            }
+            None => *into = Some(self.save_state()),
         }
         Ok(())
     }
     fn rollback(&mut self, checkpoint: &SavedModel) -> Result<(), String> {
-        self.model
-            .rollback(checkpoint.downcast_ref::<M>().ok_or(FOREIGN)?);
+        let saved = checkpoint.downcast_ref::<Saved<M>>().ok_or(FOREIGN)?;
+        self.x = saved.x;
+        self.model.rollback(&saved.model);
         Ok(())
     }
     fn non_finite_output(&self) -> Option<(&'static str, f64)> {
@@ -317,32 +327,41 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
             })
     }
     fn time(&self) -> f64 {
-        self.model.time()
+        self.x.time
     }
     fn reset(&mut self) {
         self.model = self.fresh.clone();
+        self.x = Experiment::default();
     }
     fn save_state(&self) -> SavedModel {
-        Box::new(self.model.clone())
+        Box::new(Saved {
+            x: self.x,
+            model: self.model.clone(),
+        })
     }
     fn save_state_into(&self, saved: &mut SavedModel) -> Result<(), String> {
-        let m = saved.downcast_mut::<M>().ok_or(FOREIGN)?;
-        m.clone_from(&self.model);
+        let s = saved.downcast_mut::<Saved<M>>().ok_or(FOREIGN)?;
+        s.x = self.x;
+        s.model.clone_from(&self.model);
         Ok(())
     }
     fn restore_state(&mut self, saved: &SavedModel) -> Result<(), String> {
-        let m = saved.downcast_ref::<M>().ok_or(FOREIGN)?;
-        self.model.clone_from(m);
+        let s = saved.downcast_ref::<Saved<M>>().ok_or(FOREIGN)?;
+        self.x = s.x;
+        self.model.clone_from(&s.model);
         Ok(())
     }
     fn encode_state(&self, saved: &SavedModel, out: &mut Vec<u8>) -> Result<(), String> {
-        encode_value(&saved.downcast_ref::<M>().ok_or(FOREIGN)?.save(), out)
+        let s = saved.downcast_ref::<Saved<M>>().ok_or(FOREIGN)?;
+        encode_value(&s.x, out)?;
+        encode_value(&s.model.save(), out)
     }
     fn decode_state(&self, bytes: &[u8]) -> Result<SavedModel, String> {
-        let saved = decode_model::<M::Saved>(bytes)?;
-        let mut m = self.fresh.clone();
-        m.restore(saved)?;
-        Ok(Box::new(m))
+        let (x, rest) = decode_value::<Experiment>(bytes, "experiment")?;
+        let saved = decode_model::<M::Saved>(rest)?;
+        let mut model = self.fresh.clone();
+        model.restore(saved)?;
+        Ok(Box::new(Saved { x, model }))
     }
 }
 

@@ -15,8 +15,9 @@
 //! 28+g+p  32    SHA-256 of bytes [0, 28+g+p)
 //! ```
 //!
-//! Payload: the FMI layer's part ([`crate::fmi2::snapshot::FmiLevel`]) followed by the
-//! model's part ([`crate::fmu::slave::FmuModel::Saved`]), each a postcard value. Postcard
+//! Payload: the FMI layer's part ([`crate::fmi2::snapshot::FmiLevel`]), the experiment
+//! ([`crate::fmu::slave::Experiment`]) and the model's part
+//! ([`crate::fmu::slave::FmuModel::Saved`]), each a postcard value. Postcard
 //! (wire format 1.0, frozen and specified) was chosen over bincode because it is
 //! maintained, compact (varint integers, f64 as their 8 IEEE-754 bytes, so values round
 //! trip bit for bit) and strict: it refuses a boolean byte other than 0/1, an unknown enum
@@ -30,8 +31,9 @@ use sha2::{Digest, Sha256};
 pub const MAGIC: [u8; 8] = *b"KAFOSTAT";
 /// Version of the layout above and of both models' payloads; bump on any change.
 /// 1: hand-written field codec; 2: serde/postcard payload; 3: KafoOrthosis and PatientGait
-/// carry the applied gait trial, KafoOrthosis the ∫Σ(f_j v_j)² integral and B_r.
-pub const FORMAT_VERSION: u32 = 3;
+/// carry the applied gait trial, KafoOrthosis the ∫Σ(f_j v_j)² integral and B_r; 4: start,
+/// stop time, clock and initialization flag once, in the experiment, for every model.
+pub const FORMAT_VERSION: u32 = 4;
 const CHECKSUM_LEN: usize = 32;
 const HEADER_LEN: usize = 8 + 4 + 8;
 

@@ -207,118 +207,29 @@ impl<M> VariableTable<M> {
         )))
     }
 
-    pub fn get_real(&self, m: &M, vr: u32) -> Result<f64, VariableError> {
-        let v = self.lookup(vr, BaseType::Float64)?;
-        match &v.access {
-            Access::Float64 { get, .. } => Ok(get(m, v.index)),
-            _ => unreachable!("lookup checked the type"),
-        }
+    /// The value of `vr`, a variable of type `T`.
+    pub fn get<T: Value>(&self, m: &M, vr: u32) -> Result<T, VariableError> {
+        let v = self.lookup(vr, T::TYPE)?;
+        Ok(T::get(&v.access, m, v.index).expect("lookup checked the type"))
     }
 
-    pub fn get_integer(&self, m: &M, vr: u32) -> Result<i32, VariableError> {
-        let v = self.lookup(vr, BaseType::Int32)?;
-        match &v.access {
-            Access::Int32 { get, .. } => Ok(get(m, v.index)),
-            _ => unreachable!("lookup checked the type"),
-        }
-    }
-
-    pub fn get_boolean(&self, m: &M, vr: u32) -> Result<bool, VariableError> {
-        let v = self.lookup(vr, BaseType::Boolean)?;
-        match &v.access {
-            Access::Boolean { get, .. } => Ok(get(m, v.index)),
-            _ => unreachable!("lookup checked the type"),
-        }
-    }
-
-    pub fn get_string(&self, m: &M, vr: u32) -> Result<String, VariableError> {
-        let v = self.lookup(vr, BaseType::String)?;
-        match &v.access {
-            Access::String { get, .. } => Ok(get(m, v.index)),
-            _ => unreachable!("lookup checked the type"),
-        }
-    }
-
-    /// Checks a Real assignment without applying it (so a batch can be all-or-nothing).
-    pub fn check_real(&self, vr: u32, value: f64, ctx: SetContext) -> Result<(), VariableError> {
-        let v = self.lookup(vr, BaseType::Float64)?;
+    /// Checks an assignment without applying it (so a batch can be all-or-nothing).
+    pub fn check<T: Value>(&self, vr: u32, value: &T, ctx: SetContext) -> Result<(), VariableError> {
+        let v = self.lookup(vr, T::TYPE)?;
         self.check_settable(v, vr, ctx)?;
-        if let Access::Float64 { min, max, .. } = &v.access {
-            if !value.is_finite() {
-                return Err(VariableError(format!(
-                    "'{}' must be finite, got {value}",
-                    v.name
-                )));
-            }
-            if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
-                return Err(VariableError(format!(
-                    "'{}' = {value} is outside [{}, {}]",
-                    v.name,
-                    min.map_or("-inf".into(), |x| x.to_string()),
-                    max.map_or("inf".into(), |x| x.to_string())
-                )));
-            }
+        match value.invalid(&v.access) {
+            Some(why) => Err(VariableError(format!("'{}' {why}", v.name))),
+            None => Ok(()),
         }
-        Ok(())
     }
 
-    pub fn set_real(&self, m: &mut M, vr: u32, value: f64) {
+    /// Applies a checked assignment.
+    pub fn set<T: Value>(&self, m: &mut M, vr: u32, value: T) {
         if let Some(v) = self.by_reference(vr) {
-            if let Access::Float64 { set: Some(set), .. } = &v.access {
-                set(m, v.index, value);
-            }
-        }
-    }
-
-    pub fn check_integer(&self, vr: u32, value: i32, ctx: SetContext) -> Result<(), VariableError> {
-        let v = self.lookup(vr, BaseType::Int32)?;
-        self.check_settable(v, vr, ctx)?;
-        if let Access::Int32 { min, max, .. } = &v.access {
-            if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
-                return Err(VariableError(format!(
-                    "'{}' = {value} is out of range",
-                    v.name
-                )));
-            }
-        }
-        Ok(())
-    }
-
-    pub fn set_integer(&self, m: &mut M, vr: u32, value: i32) {
-        if let Some(v) = self.by_reference(vr) {
-            if let Access::Int32 { set: Some(set), .. } = &v.access {
-                set(m, v.index, value);
-            }
-        }
-    }
-
-    pub fn check_boolean(&self, vr: u32, ctx: SetContext) -> Result<(), VariableError> {
-        let v = self.lookup(vr, BaseType::Boolean)?;
-        self.check_settable(v, vr, ctx)
-    }
-
-    pub fn set_boolean(&self, m: &mut M, vr: u32, value: bool) {
-        if let Some(v) = self.by_reference(vr) {
-            if let Access::Boolean { set: Some(set), .. } = &v.access {
-                set(m, v.index, value);
-            }
-        }
-    }
-
-    pub fn check_string(&self, vr: u32, ctx: SetContext) -> Result<(), VariableError> {
-        let v = self.lookup(vr, BaseType::String)?;
-        self.check_settable(v, vr, ctx)
-    }
-
-    pub fn set_string(&self, m: &mut M, vr: u32, value: &str) {
-        if let Some(v) = self.by_reference(vr) {
-            if let Access::String { set: Some(set), .. } = &v.access {
-                set(m, v.index, value.to_string());
-            }
+            T::set(&v.access, m, v.index, value);
         }
     }
 }
-
 
 // ---- Declarations -------------------------------------------------------------------
 //
@@ -477,26 +388,61 @@ pub enum Acc<M> {
     String(fn(&M, usize) -> String, Option<fn(&mut M, usize, String)>),
 }
 
-/// A value type a variable can have; lets [`rw!`]/[`ro!`] pick the [`Acc`] variant.
+/// A value type a variable can have: picks the [`Acc`]/[`Access`] variant for
+/// [`rw!`]/[`ro!`] and the typed get/check/set of [`VariableTable`].
 pub trait Value: Sized {
+    const TYPE: BaseType;
     fn read(&self) -> Self;
     fn acc<M>(get: fn(&M, usize) -> Self, set: Option<fn(&mut M, usize, Self)>) -> Acc<M>;
+    fn get<M>(access: &Access<M>, m: &M, index: usize) -> Option<Self>;
+    fn set<M>(access: &Access<M>, m: &mut M, index: usize, value: Self);
+    /// Why `self` cannot be assigned to a variable with `access`, if it cannot.
+    fn invalid<M>(&self, _access: &Access<M>) -> Option<String> {
+        None
+    }
 }
 
 macro_rules! value {
-    ($t:ty, $variant:ident, $read:expr) => {
+    ($t:ty, $variant:ident, $read:expr $(, $invalid:item)?) => {
         impl Value for $t {
+            const TYPE: BaseType = BaseType::$variant;
             fn read(&self) -> Self {
                 $read(self)
             }
             fn acc<M>(get: fn(&M, usize) -> Self, set: Option<fn(&mut M, usize, Self)>) -> Acc<M> {
                 Acc::$variant(get, set)
             }
+            fn get<M>(access: &Access<M>, m: &M, index: usize) -> Option<Self> {
+                match access {
+                    Access::$variant { get, .. } => Some(get(m, index)),
+                    _ => None,
+                }
+            }
+            fn set<M>(access: &Access<M>, m: &mut M, index: usize, value: Self) {
+                if let Access::$variant { set: Some(set), .. } = access {
+                    set(m, index, value);
+                }
+            }
+            $($invalid)?
         }
     };
 }
-value!(f64, Float64, |v: &f64| *v);
-value!(i32, Int32, |v: &i32| *v);
+value!(f64, Float64, |v: &f64| *v, fn invalid<M>(&self, access: &Access<M>) -> Option<String> {
+    let &Access::Float64 { min, max, .. } = access else { return None };
+    let x = *self;
+    if !x.is_finite() {
+        return Some(format!("must be finite, got {x}"));
+    }
+    let bound = |b: Option<f64>, inf: &str| b.map_or(inf.into(), |b| b.to_string());
+    (min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi))
+        .then(|| format!("= {x} is outside [{}, {}]", bound(min, "-inf"), bound(max, "inf")))
+});
+value!(i32, Int32, |v: &i32| *v, fn invalid<M>(&self, access: &Access<M>) -> Option<String> {
+    let &Access::Int32 { min, max, .. } = access else { return None };
+    let x = *self;
+    (min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi))
+        .then(|| format!("= {x} is out of range"))
+});
 value!(bool, Boolean, |v: &bool| *v);
 value!(String, String, |v: &String| v.clone());
 

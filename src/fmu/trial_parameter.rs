@@ -1,0 +1,71 @@
+//! The `gait.trial_file` parameter as KafoOrthosis and PatientGait hold it: the name as
+//! set, the trial applied at initialization and what a saved state keeps of them
+//! (reading and fitting: [`super::gait_trial`]).
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::gait_trial::{self, AppliedTrial};
+use crate::model::gait::GaitTrajectory;
+
+#[derive(Clone, Debug, Default)]
+pub struct TrialParameter {
+    /// `gait.trial_file` as set (applied at fmi2ExitInitializationMode).
+    pub file: String,
+    /// The trial in use (None: Winter's embedded stride).
+    applied: Option<Arc<AppliedTrial>>,
+    /// The decoded resource directory, for relative trial names.
+    resources: Option<PathBuf>,
+}
+
+/// What a serialized state carries of the parameter: the name and the applied trial,
+/// fitted gait included (a decoding instance need not read the file).
+#[derive(Serialize, Deserialize)]
+pub struct SavedTrial {
+    file: String,
+    applied: Option<AppliedTrial>,
+}
+
+impl TrialParameter {
+    /// The parameter of an instance with these resources (start value: a packed trial).
+    pub fn new(resources: Option<&Path>) -> Self {
+        TrialParameter {
+            file: gait_trial::start_value(resources),
+            applied: None,
+            resources: resources.map(Path::to_path_buf),
+        }
+    }
+
+    /// Reads and fits the file (none: the embedded stride) and keeps it; the gait to use.
+    pub fn apply(&mut self) -> Result<Arc<GaitTrajectory>, String> {
+        let applied = gait_trial::load(&self.file, self.resources.as_deref())?;
+        self.applied = applied.map(Arc::new);
+        Ok(self.gait())
+    }
+
+    /// The gait of the applied trial, or the embedded one.
+    pub fn gait(&self) -> Arc<GaitTrajectory> {
+        gait_trial::gait_of(self.applied.as_deref())
+    }
+
+    /// The fit report of the applied trial, logged at initialization.
+    pub fn notes(&self) -> Vec<String> {
+        self.applied.iter().map(|t| t.report.clone()).collect()
+    }
+
+    pub fn save(&self) -> SavedTrial {
+        SavedTrial {
+            file: self.file.clone(),
+            applied: self.applied.as_deref().cloned(),
+        }
+    }
+
+    /// Back to a saved parameter; the gait to use (the saved one, not the instance's).
+    pub fn restore(&mut self, saved: SavedTrial) -> Arc<GaitTrajectory> {
+        self.file = saved.file;
+        self.applied = saved.applied.map(Arc::new);
+        self.gait()
+    }
+}
