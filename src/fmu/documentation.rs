@@ -26,15 +26,22 @@ pub struct ModelText {
 
 /// The equation blocks the FMUs' documentation shows: (heading, `EQUATIONS` of src/model).
 pub type Equations = (&'static str, &'static str);
-pub const KNEE_LOOP: Equations = ("Gait reference, PI controller and knee motor (SPEC §3, §7)", crate::model::knee_loop::EQUATIONS);
-pub const KNEE_INPUT: Equations = ("Knee input and frames", crate::model::patient_gait::EQUATIONS);
-pub const INVERSE_DYNAMICS: Equations = ("Inverse dynamics (SPEC §4)", crate::model::mechanics::EQUATIONS);
-pub const PASSIVE: Equations = ("Passive moments (SPEC §5)", crate::model::passive::EQUATIONS);
-pub const MUSCLES: Equations = ("Muscles (SPEC §5)", crate::model::muscle::EQUATIONS);
-pub const SHARING: Equations = ("Load sharing (SPEC §6)", crate::model::sharing::EQUATIONS);
-pub const METRICS: Equations = ("MISE and cost J (SPEC §8)", crate::model::metrics::EQUATIONS);
-pub const MOTOR: Equations = ("Knee motor (SPEC §7)", crate::model::motor::EQUATIONS);
-pub const CONTROLLER: Equations = ("PI controller (SPEC §7)", crate::model::controller::EQUATIONS);
+pub use equations::*;
+
+#[rustfmt::skip]
+mod equations {
+    use super::Equations;
+    use crate::model::*;
+    pub const KNEE_LOOP: Equations = ("Gait reference, PI controller and knee motor (SPEC §3, §7)", knee_loop::EQUATIONS);
+    pub const KNEE_INPUT: Equations = ("Knee input and frames", patient_gait::EQUATIONS);
+    pub const INVERSE_DYNAMICS: Equations = ("Inverse dynamics (SPEC §4)", mechanics::EQUATIONS);
+    pub const PASSIVE: Equations = ("Passive moments (SPEC §5)", passive::EQUATIONS);
+    pub const MUSCLES: Equations = ("Muscles (SPEC §5)", muscle::EQUATIONS);
+    pub const SHARING: Equations = ("Load sharing (SPEC §6)", sharing::EQUATIONS);
+    pub const METRICS: Equations = ("MISE and cost J (SPEC §8)", metrics::EQUATIONS);
+    pub const MOTOR: Equations = ("Knee motor (SPEC §7)", motor::EQUATIONS);
+    pub const CONTROLLER: Equations = ("PI controller (SPEC §7)", controller::EQUATIONS);
+}
 
 pub fn render<M>(
     info: &FmuInfo,
@@ -61,9 +68,7 @@ pub fn render<M>(
                 "",
                 v.has_start().then(|| get(defaults, v.index).to_string()),
             ),
-            Access::String { get, .. } => {
-                ("", v.has_start().then(|| get(defaults, v.index)))
-            }
+            Access::String { get, .. } => ("", v.has_start().then(|| get(defaults, v.index))),
         };
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{vr}</td><td>{ty}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",

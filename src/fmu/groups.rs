@@ -4,8 +4,8 @@
 //! `controller_group!(|m| m)` in KneeController. An FMU lists each variable where it
 //! belongs with its value reference: `0 => c.take("controller.kp")`.
 
-pub use defs::*;
 use crate::model::sharing::SolverChoice;
+pub use defs::*;
 
 #[rustfmt::skip] // one line per variable
 mod defs {

@@ -8,9 +8,9 @@ use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
 use super::trial_parameter::{SavedTrial, TrialParameter};
 use super::variables::{float, input, output, param, Decl, SetContext, BOOLEAN};
+use crate::model::kafo::{KafoModel, KafoState};
 use crate::{controller_group, frame_group, kafo_params_group, metrics_group, motor_group};
 use crate::{ro, rw, table};
-use crate::model::kafo::{KafoModel, KafoState};
 
 /// The FMU's model plus its FMU-level parameters.
 #[derive(Clone, Debug)]
@@ -25,7 +25,14 @@ pub const INFO: FmuInfo = FmuInfo::new("KafoOrthosis", "Stance-control knee-ankl
 
 pub const TEXT: ModelText = ModelText {
     summary: include_str!("text/KafoOrthosis.summary.html"),
-    equations: &[KNEE_LOOP, INVERSE_DYNAMICS, PASSIVE, MUSCLES, SHARING, METRICS],
+    equations: &[
+        KNEE_LOOP,
+        INVERSE_DYNAMICS,
+        PASSIVE,
+        MUSCLES,
+        SHARING,
+        METRICS,
+    ],
     notes: include_str!("text/KafoOrthosis.notes.html"),
 };
 
@@ -101,11 +108,18 @@ impl FmuModel for KafoOrthosis {
 
     fn defaults() -> Self {
         let (warning_status, trial) = (false, TrialParameter::default());
-        KafoOrthosis { model: KafoModel::default(), warning_status, trial }
+        KafoOrthosis {
+            model: KafoModel::default(),
+            warning_status,
+            trial,
+        }
     }
 
     fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
-        Ok(KafoOrthosis { trial: TrialParameter::new(resources), ..Self::defaults() })
+        Ok(KafoOrthosis {
+            trial: TrialParameter::new(resources),
+            ..Self::defaults()
+        })
     }
 
     fn setup_experiment(&mut self, x: &Experiment) {

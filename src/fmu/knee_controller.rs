@@ -10,9 +10,9 @@ use super::groups::MOTOR_VOLTAGE_DISTURBANCE;
 use super::model_description::FmuInfo;
 use super::slave::{Experiment, FmuModel, StepOutcome};
 use super::variables::{float, input, output, param, Decl, SetContext};
-use crate::{controller_group, ro, rw, table};
 use crate::model::controller::PiController;
 use crate::model::kafo::{periodic_start, KafoParameters};
+use crate::{controller_group, ro, rw, table};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct KneeController {

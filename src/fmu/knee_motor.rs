@@ -9,9 +9,9 @@ use super::documentation::*;
 use super::model_description::FmuInfo;
 use super::slave::{Experiment, FmuModel, StepOutcome};
 use super::variables::{float, input, output, param, Decl, SetContext};
-use crate::{motor_group, ro, rw, table};
 use crate::model::kafo::{periodic_start, KafoParameters};
 use crate::model::motor::Motor;
+use crate::{motor_group, ro, rw, table};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct KneeMotor {

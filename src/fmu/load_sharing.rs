@@ -12,11 +12,11 @@ use super::groups::*;
 use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
 use super::variables::{float, input, output, param, Decl, SetContext, BOOLEAN, INT};
-use crate::{frame_group, ro, rw, sharing_group, table};
 use crate::model::human::{
     HumanFrame, HumanModel, HumanParameters, InfeasibleEpisode, RESIDUAL_THRESHOLD,
 };
 use crate::model::sharing::SolverKind;
+use crate::{frame_group, ro, rw, sharing_group, table};
 
 /// `sharing.solver` values.
 pub const SOLVER_STRUCTURED: i32 = 1;
@@ -149,6 +149,7 @@ pub const TEXT: ModelText = ModelText {
 };
 
 type M = LoadSharing;
+#[rustfmt::skip]
 const ANGLES_AND_VELOCITIES: &[&str] = &["joint.angle[1]", "joint.angle[2]", "joint.angle[3]", "joint.velocity[1]", "joint.velocity[2]", "joint.velocity[3]"];
 
 impl LoadSharing {
@@ -339,7 +340,10 @@ mod tests {
         assert!(e.contains("sharing.weight_muscle"), "{e}");
         let mut m = LoadSharing::defaults();
         m.params.human.muscles.hill.b_r = 0.0;
-        assert!(m.exit_initialization(&x).unwrap_err().contains("muscle.b_r"));
+        assert!(m
+            .exit_initialization(&x)
+            .unwrap_err()
+            .contains("muscle.b_r"));
     }
 
     #[test]

@@ -11,9 +11,9 @@ use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
 use super::trial_parameter::{SavedTrial, TrialParameter};
 use super::variables::{float, input, output, Decl, SetContext};
-use crate::{frame_group, kafo_params_group, metrics_group, ro, rw, table};
 use crate::model::kafo::KafoParameters;
 use crate::model::patient_gait::{KneeInputs, PatientGaitModel, PatientState};
+use crate::{frame_group, kafo_params_group, metrics_group, ro, rw, table};
 
 #[derive(Clone, Debug)]
 pub struct PatientGait {
@@ -29,7 +29,14 @@ pub const INFO: FmuInfo = FmuInfo::new("PatientGait", "Patient side of the KAFO 
 
 pub const TEXT: ModelText = ModelText {
     summary: include_str!("text/PatientGait.summary.html"),
-    equations: &[KNEE_INPUT, INVERSE_DYNAMICS, PASSIVE, MUSCLES, SHARING, METRICS],
+    equations: &[
+        KNEE_INPUT,
+        INVERSE_DYNAMICS,
+        PASSIVE,
+        MUSCLES,
+        SHARING,
+        METRICS,
+    ],
     notes: "",
 };
 
@@ -86,11 +93,19 @@ impl FmuModel for PatientGait {
 
     fn defaults() -> Self {
         let (warning_status, pending_error, trial) = (false, None, TrialParameter::default());
-        PatientGait { model: PatientGaitModel::default(), warning_status, pending_error, trial }
+        PatientGait {
+            model: PatientGaitModel::default(),
+            warning_status,
+            pending_error,
+            trial,
+        }
     }
 
     fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
-        Ok(PatientGait { trial: TrialParameter::new(resources), ..Self::defaults() })
+        Ok(PatientGait {
+            trial: TrialParameter::new(resources),
+            ..Self::defaults()
+        })
     }
 
     fn setup_experiment(&mut self, x: &Experiment) {
@@ -133,14 +148,27 @@ impl FmuModel for PatientGait {
     }
 
     /// The FMU-level fields, then the model's parameters, inputs and state.
-    type Saved = (bool, Option<String>, SavedTrial, (KafoParameters, KneeInputs, PatientState));
+    type Saved = (
+        bool,
+        Option<String>,
+        SavedTrial,
+        (KafoParameters, KneeInputs, PatientState),
+    );
 
     fn save(&self) -> Self::Saved {
         let pending = self.pending_error.clone();
-        (self.warning_status, pending, self.trial.save(), self.model.save())
+        (
+            self.warning_status,
+            pending,
+            self.trial.save(),
+            self.model.save(),
+        )
     }
 
-    fn restore(&mut self, (warning_status, pending, trial, model): Self::Saved) -> Result<(), String> {
+    fn restore(
+        &mut self,
+        (warning_status, pending, trial, model): Self::Saved,
+    ) -> Result<(), String> {
         (self.warning_status, self.pending_error) = (warning_status, pending);
         self.model.set_gait(self.trial.restore(trial));
         self.model.restore(model);

@@ -3,8 +3,8 @@
 
 use std::any::{Any, TypeId};
 use std::collections::HashMap;
-use std::sync::{Mutex, OnceLock};
 use std::path::Path;
+use std::sync::{Mutex, OnceLock};
 
 use super::documentation::ModelText;
 use super::model_description::FmuInfo;
@@ -23,7 +23,12 @@ fn cached<K: 'static, T: Send + Sync + 'static>(init: impl FnOnce() -> T) -> &'s
     type Map = HashMap<(TypeId, TypeId), &'static (dyn Any + Send + Sync)>;
     static CACHE: OnceLock<Mutex<Map>> = OnceLock::new();
     let key = (TypeId::of::<K>(), TypeId::of::<T>());
-    let map = || CACHE.get_or_init(Default::default).lock().unwrap_or_else(|e| e.into_inner());
+    let map = || {
+        CACHE
+            .get_or_init(Default::default)
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+    };
     let found = map().get(&key).copied();
     // `init` runs unlocked: it may itself use the cache (the XML needs the table).
     let value = found.unwrap_or_else(|| {

@@ -214,7 +214,12 @@ impl<M> VariableTable<M> {
     }
 
     /// Checks an assignment without applying it (so a batch can be all-or-nothing).
-    pub fn check<T: Value>(&self, vr: u32, value: &T, ctx: SetContext) -> Result<(), VariableError> {
+    pub fn check<T: Value>(
+        &self,
+        vr: u32,
+        value: &T,
+        ctx: SetContext,
+    ) -> Result<(), VariableError> {
         let v = self.lookup(vr, T::TYPE)?;
         self.check_settable(v, vr, ctx)?;
         match value.invalid(&v.access) {
@@ -334,7 +339,14 @@ const fn def(
 
 /// A fixed parameter.
 pub const fn param(name: &'static str, ty: Type, description: &'static str) -> Def {
-    def(name, ty, Causality::Parameter, Variability::Fixed, None, description)
+    def(
+        name,
+        ty,
+        Causality::Parameter,
+        Variability::Fixed,
+        None,
+        description,
+    )
 }
 
 /// A fixed calculated parameter.
@@ -345,7 +357,14 @@ pub const fn calculated(name: &'static str, ty: Type, description: &'static str)
 
 /// A continuous input.
 pub const fn input(name: &'static str, ty: Type, description: &'static str) -> Def {
-    def(name, ty, Causality::Input, Variability::Continuous, None, description)
+    def(
+        name,
+        ty,
+        Causality::Input,
+        Variability::Continuous,
+        None,
+        description,
+    )
 }
 
 /// A continuous output that depends on no input (see [`Def::deps`]).
@@ -427,22 +446,41 @@ macro_rules! value {
         }
     };
 }
-value!(f64, Float64, |v: &f64| *v, fn invalid<M>(&self, access: &Access<M>) -> Option<String> {
-    let &Access::Float64 { min, max, .. } = access else { return None };
-    let x = *self;
-    if !x.is_finite() {
-        return Some(format!("must be finite, got {x}"));
+value!(
+    f64,
+    Float64,
+    |v: &f64| *v,
+    fn invalid<M>(&self, access: &Access<M>) -> Option<String> {
+        let &Access::Float64 { min, max, .. } = access else {
+            return None;
+        };
+        let x = *self;
+        if !x.is_finite() {
+            return Some(format!("must be finite, got {x}"));
+        }
+        let bound = |b: Option<f64>, inf: &str| b.map_or(inf.into(), |b| b.to_string());
+        (min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi)).then(|| {
+            format!(
+                "= {x} is outside [{}, {}]",
+                bound(min, "-inf"),
+                bound(max, "inf")
+            )
+        })
     }
-    let bound = |b: Option<f64>, inf: &str| b.map_or(inf.into(), |b| b.to_string());
-    (min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi))
-        .then(|| format!("= {x} is outside [{}, {}]", bound(min, "-inf"), bound(max, "inf")))
-});
-value!(i32, Int32, |v: &i32| *v, fn invalid<M>(&self, access: &Access<M>) -> Option<String> {
-    let &Access::Int32 { min, max, .. } = access else { return None };
-    let x = *self;
-    (min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi))
-        .then(|| format!("= {x} is out of range"))
-});
+);
+value!(
+    i32,
+    Int32,
+    |v: &i32| *v,
+    fn invalid<M>(&self, access: &Access<M>) -> Option<String> {
+        let &Access::Int32 { min, max, .. } = access else {
+            return None;
+        };
+        let x = *self;
+        (min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi))
+            .then(|| format!("= {x} is out of range"))
+    }
+);
 value!(bool, Boolean, |v: &bool| *v);
 value!(String, String, |v: &String| v.clone());
 
@@ -530,19 +568,18 @@ impl<M> VariableTable<M> {
             };
             for (name, index) in names {
                 let access = match (def.ty, &acc) {
-                    (Type::Float64 { unit, min, max }, &Acc::Float64(get, set)) => Access::Float64 {
-                        get,
-                        set,
-                        unit,
-                        min,
-                        max,
-                    },
-                    (Type::Int32 { min, max }, &Acc::Int32(get, set)) => Access::Int32 {
-                        get,
-                        set,
-                        min,
-                        max,
-                    },
+                    (Type::Float64 { unit, min, max }, &Acc::Float64(get, set)) => {
+                        Access::Float64 {
+                            get,
+                            set,
+                            unit,
+                            min,
+                            max,
+                        }
+                    }
+                    (Type::Int32 { min, max }, &Acc::Int32(get, set)) => {
+                        Access::Int32 { get, set, min, max }
+                    }
                     (Type::Boolean, &Acc::Boolean(get, set)) => Access::Boolean { get, set },
                     (Type::String, &Acc::String(get, set)) => Access::String { get, set },
                     (ty, _) => panic!("'{}': the accessor is not of type {ty:?}", def.name),
