@@ -141,6 +141,19 @@ impl FmuState {
     }
 }
 
+/// A typed get or set whose values pass to the FMU unconverted; buffers of one length.
+macro_rules! typed {
+    ($name:ident, $function:ident, $values:ident: $t:ty, $ptr:ident) => {
+        pub fn $name(&mut self, vrs: &[fmi2ValueReference], $values: $t) -> Result<Status> {
+            same_len(vrs.len(), $values.len(), stringify!($function))?;
+            self.call(stringify!($function), |f, c| unsafe {
+                // SAFETY: both buffers hold vrs.len() elements.
+                (f.$function)(c, vrs.as_ptr(), vrs.len(), $values.$ptr())
+            })
+        }
+    };
+}
+
 /// An instantiated FMU component. Freed exactly once, by [`Instance::free`] or drop.
 pub struct Instance {
     component: fmi2Component,
@@ -418,25 +431,8 @@ impl Instance {
 
     // ---- get / set by value reference ------------------------------------------
 
-    pub fn get_real(&mut self, vrs: &[fmi2ValueReference], values: &mut [f64]) -> Result<Status> {
-        same_len(vrs.len(), values.len(), "fmi2GetReal")?;
-        self.call("fmi2GetReal", |f, c| unsafe {
-            // SAFETY: both buffers hold vrs.len() elements.
-            (f.fmi2GetReal)(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
-        })
-    }
-
-    pub fn get_integer(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &mut [i32],
-    ) -> Result<Status> {
-        same_len(vrs.len(), values.len(), "fmi2GetInteger")?;
-        self.call("fmi2GetInteger", |f, c| unsafe {
-            // SAFETY: both buffers hold vrs.len() elements.
-            (f.fmi2GetInteger)(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
-        })
-    }
+    typed!(get_real, fmi2GetReal, values: &mut [f64], as_mut_ptr);
+    typed!(get_integer, fmi2GetInteger, values: &mut [i32], as_mut_ptr);
 
     pub fn get_boolean(
         &mut self,
@@ -478,21 +474,8 @@ impl Instance {
         Ok(st)
     }
 
-    pub fn set_real(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> Result<Status> {
-        same_len(vrs.len(), values.len(), "fmi2SetReal")?;
-        self.call("fmi2SetReal", |f, c| unsafe {
-            // SAFETY: both buffers hold vrs.len() elements.
-            (f.fmi2SetReal)(c, vrs.as_ptr(), vrs.len(), values.as_ptr())
-        })
-    }
-
-    pub fn set_integer(&mut self, vrs: &[fmi2ValueReference], values: &[i32]) -> Result<Status> {
-        same_len(vrs.len(), values.len(), "fmi2SetInteger")?;
-        self.call("fmi2SetInteger", |f, c| unsafe {
-            // SAFETY: both buffers hold vrs.len() elements.
-            (f.fmi2SetInteger)(c, vrs.as_ptr(), vrs.len(), values.as_ptr())
-        })
-    }
+    typed!(set_real, fmi2SetReal, values: &[f64], as_ptr);
+    typed!(set_integer, fmi2SetInteger, values: &[i32], as_ptr);
 
     pub fn set_boolean(&mut self, vrs: &[fmi2ValueReference], values: &[bool]) -> Result<Status> {
         same_len(vrs.len(), values.len(), "fmi2SetBoolean")?;
@@ -805,106 +788,37 @@ impl Instance {
 /// buffer shorter than that is refused with fmi2Error without calling the FMU, since the
 /// FMU would write out of bounds. For anything wilder use `functions()` and `component()`
 /// directly.
+/// A raw typed get or set: the values buffer must hold vrs.len() elements (else fmi2Error
+/// without calling the FMU).
+#[cfg(feature = "hostile")]
+macro_rules! raw_typed {
+    ($name:ident, $function:ident, $values:ident: $t:ty, $ptr:ident) => {
+        pub fn $name(&mut self, vrs: &[fmi2ValueReference], $values: $t) -> fmi2Status {
+            if $values.len() < vrs.len() {
+                return fmi2Error;
+            }
+            // SAFETY: the buffer holds at least vrs.len() elements.
+            unsafe {
+                (self.fmu.functions.$function)(
+                    self.component,
+                    vrs.as_ptr(),
+                    vrs.len(),
+                    $values.$ptr(),
+                )
+            }
+        }
+    };
+}
+
 #[cfg(feature = "hostile")]
 impl Instance {
-    pub fn raw_get_real(&mut self, vrs: &[fmi2ValueReference], out: &mut [f64]) -> fmi2Status {
-        if out.len() < vrs.len() {
-            return fmi2Error;
-        }
-        // SAFETY: `out` holds at least vrs.len() elements.
-        unsafe {
-            (self.fmu.functions.fmi2GetReal)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                out.as_mut_ptr(),
-            )
-        }
-    }
-
-    pub fn raw_set_real(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> fmi2Status {
-        if values.len() < vrs.len() {
-            return fmi2Error;
-        }
-        // SAFETY: `values` holds at least vrs.len() elements.
-        unsafe {
-            (self.fmu.functions.fmi2SetReal)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-            )
-        }
-    }
-
-    pub fn raw_get_integer(&mut self, vrs: &[fmi2ValueReference], out: &mut [i32]) -> fmi2Status {
-        if out.len() < vrs.len() {
-            return fmi2Error;
-        }
-        // SAFETY: `out` holds at least vrs.len() elements.
-        unsafe {
-            (self.fmu.functions.fmi2GetInteger)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                out.as_mut_ptr(),
-            )
-        }
-    }
-
-    pub fn raw_set_integer(&mut self, vrs: &[fmi2ValueReference], values: &[i32]) -> fmi2Status {
-        if values.len() < vrs.len() {
-            return fmi2Error;
-        }
-        // SAFETY: `values` holds at least vrs.len() elements.
-        unsafe {
-            (self.fmu.functions.fmi2SetInteger)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-            )
-        }
-    }
-
-    pub fn raw_get_boolean(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        out: &mut [fmi2Boolean],
-    ) -> fmi2Status {
-        if out.len() < vrs.len() {
-            return fmi2Error;
-        }
-        // SAFETY: `out` holds at least vrs.len() elements.
-        unsafe {
-            (self.fmu.functions.fmi2GetBoolean)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                out.as_mut_ptr(),
-            )
-        }
-    }
-
-    /// Any fmi2Boolean value (e.g. 2 or -1) is passed through unchanged.
-    pub fn raw_set_boolean(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &[fmi2Boolean],
-    ) -> fmi2Status {
-        if values.len() < vrs.len() {
-            return fmi2Error;
-        }
-        // SAFETY: `values` holds at least vrs.len() elements.
-        unsafe {
-            (self.fmu.functions.fmi2SetBoolean)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-            )
-        }
-    }
+    raw_typed!(raw_get_real, fmi2GetReal, out: &mut [f64], as_mut_ptr);
+    raw_typed!(raw_set_real, fmi2SetReal, values: &[f64], as_ptr);
+    raw_typed!(raw_get_integer, fmi2GetInteger, out: &mut [i32], as_mut_ptr);
+    raw_typed!(raw_set_integer, fmi2SetInteger, values: &[i32], as_ptr);
+    raw_typed!(raw_get_boolean, fmi2GetBoolean, out: &mut [fmi2Boolean], as_mut_ptr);
+    // Any fmi2Boolean value (e.g. 2 or -1) is passed through unchanged.
+    raw_typed!(raw_set_boolean, fmi2SetBoolean, values: &[fmi2Boolean], as_ptr);
 
     /// `None` passes a NULL string.
     pub fn raw_set_string(
