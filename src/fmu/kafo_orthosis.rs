@@ -6,7 +6,7 @@ use super::documentation::*;
 use super::groups::{FMI_WARNING_STATUS, GAIT_TRIAL_FILE, MOTOR_VOLTAGE_DISTURBANCE};
 use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
-use super::trial_parameter::{SavedTrial, TrialParameter};
+use super::trial_parameter::{initialize_on_copy, SavedTrial, TrialParameter};
 use super::variables::{float, input, output, param, Decl, SetContext, BOOLEAN};
 use crate::model::kafo::{KafoModel, KafoState};
 use crate::{controller_group, frame_group, kafo_params_group, metrics_group, motor_group};
@@ -137,12 +137,14 @@ impl FmuModel for KafoOrthosis {
     }
 
     fn exit_initialization(&mut self, x: &Experiment) -> Result<Vec<String>, String> {
-        // On a copy: a refused trial or a failed start leaves the instance as it was.
-        let mut next = self.clone();
-        next.model.set_gait(next.trial.apply()?);
-        next.model.initialize(x.start_time)?;
-        *self = next;
-        Ok(Vec::new())
+        initialize_on_copy(
+            self,
+            |m| &mut m.trial,
+            |m, gait| {
+                m.model.set_gait(gait);
+                m.model.initialize(x.start_time)
+            },
+        )
     }
 
     fn init_notes(&self) -> Vec<String> {

@@ -69,3 +69,18 @@ impl TrialParameter {
         self.gait()
     }
 }
+
+/// fmi2ExitInitializationMode of an FMU with a trial parameter, on a copy so that a refused
+/// trial or a failed start leaves the instance as it was: `start` gets the copy and the
+/// gait to start on.
+pub fn initialize_on_copy<F: Clone, T>(
+    fmu: &mut F,
+    trial: fn(&mut F) -> &mut TrialParameter,
+    start: impl FnOnce(&mut F, Arc<GaitTrajectory>) -> Result<T, String>,
+) -> Result<Vec<String>, String> {
+    let mut next = fmu.clone();
+    let gait = trial(&mut next).apply()?;
+    start(&mut next, gait)?;
+    *fmu = next;
+    Ok(Vec::new())
+}
