@@ -12,6 +12,8 @@ use super::state_machine::{self as state, State};
 use super::types::*;
 use super::uri::file_uri_to_path;
 use crate::fmu;
+use crate::fmu::slave::Slave;
+use crate::fmu::variables::SetContext;
 
 fn panic_text(payload: Box<dyn std::any::Any + Send>) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
@@ -346,44 +348,46 @@ unsafe fn get_values<T: Copy>(
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    get_values(c, "fmi2GetReal", vr, nvr, value, |i, r| {
-        i.slave.get_real(r).map_err(|e| e.0)
-    })
+/// An exported fmi2Get<Type> / fmi2Set<Type>: `value` is the C array; the closure gets
+/// the instance (get) or slave (set) and the value references.
+macro_rules! typed_export {
+    (get $name:ident, $t:ty, |$i:ident, $r:ident| $body:expr) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *mut $t,
+        ) -> fmi2Status {
+            get_values(c, stringify!($name), vr, nvr, value, |$i, $r| $body)
+        }
+    };
+    (set $name:ident, $t:ty, |$s:ident, $vrs:ident, $vals:ident, $ctx:ident| $body:expr) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *const $t,
+        ) -> fmi2Status {
+            set_values(
+                c,
+                stringify!($name),
+                vr,
+                nvr,
+                value,
+                |$s, $vrs, $vals, $ctx| $body,
+            )
+        }
+    };
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    get_values(c, "fmi2GetInteger", vr, nvr, value, |i, r| {
-        i.slave.get_integer(r).map_err(|e| e.0)
-    })
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    get_values(c, "fmi2GetBoolean", vr, nvr, value, |i, r| {
-        i.slave
-            .get_boolean(r)
-            .map(|b| if b { fmi2True } else { fmi2False })
-            .map_err(|e| e.0)
-    })
-}
+typed_export!(get fmi2GetReal, fmi2Real, |i, r| i.slave.get_real(r).map_err(|e| e.0));
+typed_export!(get fmi2GetInteger, fmi2Integer, |i, r| i.slave.get_integer(r).map_err(|e| e.0));
+typed_export!(get fmi2GetBoolean, fmi2Boolean, |i, r| {
+    let b = i.slave.get_boolean(r).map_err(|e| e.0)?;
+    Ok(if b { fmi2True } else { fmi2False })
+});
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetString(
@@ -411,93 +415,46 @@ pub unsafe extern "C" fn fmi2GetString(
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(
+/// The body of every fmi2Set*: `set` converts the C values and hands them to the slave,
+/// all or none; an error names the cause and that nothing was set.
+unsafe fn set_values<T>(
     c: fmi2Component,
+    function: &str,
     vr: *const fmi2ValueReference,
     nvr: usize,
-    value: *const fmi2Real,
+    value: *const T,
+    set: impl FnOnce(&mut dyn Slave, &[u32], &[T], SetContext) -> Result<(), String>,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetReal";
-    checked(c, F, state::SET, |inst| {
+    checked(c, function, state::SET, |inst| {
         let (Some(vrs), Some(vals)) = (array(vr, nvr), array(value, nvr)) else {
-            return inst.error(F, "vr or value is NULL but nvr > 0");
+            return inst.error(function, "vr or value is NULL but nvr > 0");
         };
         let ctx = inst.set_context();
-        match inst.slave.set_reals(vrs, vals, ctx) {
+        match set(inst.slave.as_mut(), vrs, vals, ctx) {
             Ok(()) => fmi2OK,
-            Err(e) => inst.error(F, &format!("{e}; nothing was set")),
+            Err(e) => inst.error(function, &format!("{e}; nothing was set")),
         }
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    const F: &str = "fmi2SetInteger";
-    checked(c, F, state::SET, |inst| {
-        let (Some(vrs), Some(vals)) = (array(vr, nvr), array(value, nvr)) else {
-            return inst.error(F, "vr or value is NULL but nvr > 0");
-        };
-        let ctx = inst.set_context();
-        match inst.slave.set_integers(vrs, vals, ctx) {
-            Ok(()) => fmi2OK,
-            Err(e) => inst.error(F, &format!("{e}; nothing was set")),
-        }
-    })
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    const F: &str = "fmi2SetBoolean";
-    checked(c, F, state::SET, |inst| {
-        let (Some(vrs), Some(vals)) = (array(vr, nvr), array(value, nvr)) else {
-            return inst.error(F, "vr or value is NULL but nvr > 0");
-        };
-        let bools: Vec<bool> = vals.iter().map(|&b| b != fmi2False).collect();
-        let ctx = inst.set_context();
-        match inst.slave.set_booleans(vrs, &bools, ctx) {
-            Ok(()) => fmi2OK,
-            Err(e) => inst.error(F, &format!("{e}; nothing was set")),
-        }
-    })
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    const F: &str = "fmi2SetString";
-    checked(c, F, state::SET, |inst| {
-        let (Some(vrs), Some(vals)) = (array(vr, nvr), array(value, nvr)) else {
-            return inst.error(F, "vr or value is NULL but nvr > 0");
-        };
-        let mut strings = Vec::with_capacity(nvr);
-        for &p in vals {
-            match c_str(p).map(|s| s.to_str()) {
-                Some(Ok(s)) => strings.push(s),
-                _ => return inst.error(F, "a value is NULL or not UTF-8; nothing was set"),
-            }
-        }
-        let ctx = inst.set_context();
-        match inst.slave.set_strings(vrs, &strings, ctx) {
-            Ok(()) => fmi2OK,
-            Err(e) => inst.error(F, &format!("{e}; nothing was set")),
-        }
-    })
-}
+typed_export!(set fmi2SetReal, fmi2Real, |s, vrs, vals, ctx| {
+    s.set_reals(vrs, vals, ctx).map_err(|e| e.0)
+});
+typed_export!(set fmi2SetInteger, fmi2Integer, |s, vrs, vals, ctx| {
+    s.set_integers(vrs, vals, ctx).map_err(|e| e.0)
+});
+typed_export!(set fmi2SetBoolean, fmi2Boolean, |s, vrs, vals, ctx| {
+    let bools: Vec<bool> = vals.iter().map(|&b| b != fmi2False).collect();
+    s.set_booleans(vrs, &bools, ctx).map_err(|e| e.0)
+});
+typed_export!(set fmi2SetString, fmi2String, |s, vrs, vals, ctx| {
+    let strings: Option<Vec<&str>> = vals
+        .iter()
+        .map(|&p| c_str(p).and_then(|s| s.to_str().ok()))
+        .collect();
+    let strings = strings.ok_or("a value is NULL or not UTF-8")?;
+    s.set_strings(vrs, &strings, ctx).map_err(|e| e.0)
+});
 
 // ---------------------------------------------------------------- capabilities declared false
 

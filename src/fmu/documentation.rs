@@ -19,9 +19,28 @@ pub struct ModelText {
     /// What the FMU is (an HTML fragment).
     pub summary: &'static str,
     /// (heading, plain-text equations) blocks from src/model.
-    pub equations: &'static [(&'static str, &'static str)],
+    pub equations: &'static [Equations],
     /// FMU-level notes: time stepping, statuses, choices (an HTML fragment).
     pub notes: &'static str,
+}
+
+/// The equation blocks the FMUs' documentation shows: (heading, `EQUATIONS` of src/model).
+pub type Equations = (&'static str, &'static str);
+pub use equations::*;
+
+#[rustfmt::skip]
+mod equations {
+    use super::Equations;
+    use crate::model::*;
+    pub const KNEE_LOOP: Equations = ("Gait reference, PI controller and knee motor (SPEC §3, §7)", knee_loop::EQUATIONS);
+    pub const KNEE_INPUT: Equations = ("Knee input and frames", patient_gait::EQUATIONS);
+    pub const INVERSE_DYNAMICS: Equations = ("Inverse dynamics (SPEC §4)", mechanics::EQUATIONS);
+    pub const PASSIVE: Equations = ("Passive moments (SPEC §5)", passive::EQUATIONS);
+    pub const MUSCLES: Equations = ("Muscles (SPEC §5)", muscle::EQUATIONS);
+    pub const SHARING: Equations = ("Load sharing (SPEC §6)", sharing::EQUATIONS);
+    pub const METRICS: Equations = ("MISE and cost J (SPEC §8)", metrics::EQUATIONS);
+    pub const MOTOR: Equations = ("Knee motor (SPEC §7)", motor::EQUATIONS);
+    pub const CONTROLLER: Equations = ("PI controller (SPEC §7)", controller::EQUATIONS);
 }
 
 pub fn render<M>(
@@ -34,26 +53,22 @@ pub fn render<M>(
     let mut rows = String::new();
     for v in &table.variables {
         let vr = v.value_reference;
-        let (ty, unit, start) = match &v.access {
-            Access::Real { get, unit, .. } => (
-                "Real",
+        let ty = v.access.base_type().fmi2_name();
+        let (unit, start) = match &v.access {
+            Access::Float64 { get, unit, .. } => (
                 unit.unwrap_or(""),
                 v.has_start()
                     .then(|| format!("{:?}", get(defaults, v.index))),
             ),
-            Access::Integer { get, .. } => (
-                "Integer",
+            Access::Int32 { get, .. } => (
                 "",
                 v.has_start().then(|| get(defaults, v.index).to_string()),
             ),
             Access::Boolean { get, .. } => (
-                "Boolean",
                 "",
                 v.has_start().then(|| get(defaults, v.index).to_string()),
             ),
-            Access::String { get, .. } => {
-                ("String", "", v.has_start().then(|| get(defaults, v.index)))
-            }
+            Access::String { get, .. } => ("", v.has_start().then(|| get(defaults, v.index))),
         };
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{vr}</td><td>{ty}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
@@ -114,8 +129,8 @@ gait cycle is right toe-off.</p>
         id = escape(info.model_identifier),
         guid = escape(guid),
         version = env!("CARGO_PKG_VERSION"),
-        summary = text.summary,
+        summary = text.summary.trim_end(),
         equations = equations,
-        notes = text.notes,
+        notes = text.notes.trim_end(),
     )
 }

@@ -1,15 +1,16 @@
 //! FMU definitions without C types: variable tables, modelDescription.xml, packaging.
 pub mod documentation;
 pub mod gait_trial;
+pub mod groups;
 pub mod kafo_orthosis;
 pub mod knee_controller;
 pub mod knee_motor;
 pub mod load_sharing;
 pub mod model_description;
-pub mod patient_body;
 pub mod patient_gait;
 pub mod slave;
 pub mod state_codec;
+pub mod trial_parameter;
 pub mod units;
 pub mod variables;
 
