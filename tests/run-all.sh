@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
-# The README's test command: installs what the tests need, then runs every test.
-#   - Debian packages: gcc (header check, master's logger shim), valgrind, python3-venv if missing
-#   - a local virtual environment .venv with fmpy (validation, co-simulation and cross-check tests)
-#     and dask[distributed], pyarrow, tqdm, pytest + python/ (population studies)
+# The README's test command: installs what the tests need, then runs every test, the
+# ignored ones too (`--include-ignored`: each says what it needs and fails when that is
+# missing, so this command fails if any test cannot run).
+#   - Debian packages: gcc (header check, master's logger shim), valgrind, python3-venv,
+#     wine64 (the win64 FMU under wine, cli/tests/portable.rs) if missing
+#   - a local virtual environment .venv with python/requirements-test.txt (fmpy: validation,
+#     co-simulation and cross-check tests; dask[distributed], pyarrow, tqdm, pytest +
+#     python/: population studies)
+#   - the portable FMU binaries: `kafo dist --install-tools` (docs/platforms.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,6 +16,7 @@ command -v cc >/dev/null 2>&1 || need+=(gcc)
 command -v c++ >/dev/null 2>&1 || need+=(g++)   # libFuzzer (cargo-fuzz) is C++
 command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
+[ -x /usr/lib/wine/wine64 ] || need+=(wine64)
 if [ ${#need[@]} -gt 0 ]; then
   echo "installing Debian packages: ${need[*]}"
   apt-get update -qq
@@ -20,28 +26,23 @@ fi
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
-if ! .venv/bin/python -c 'import fmpy, lxml, matplotlib, scipy, pythonfmu' >/dev/null 2>&1; then
-  # scipy: fmpy.cross_check's result validation; pythonfmu: the Python device FMU of cli/tests/python_actuator.rs
-  .venv/bin/python -m pip install -q --disable-pip-version-check fmpy lxml matplotlib scipy pythonfmu
-fi
-# Population studies (python/kafo_population, cli/tests/population.rs): Dask, Parquet, the
-# progress bar, pytest, and the package itself (editable, from this checkout).
-if ! .venv/bin/python -c 'import dask, distributed, pyarrow, tqdm, pytest, kafo_population' >/dev/null 2>&1; then
-  .venv/bin/python -m pip install -q --disable-pip-version-check 'dask[distributed]' pyarrow tqdm pytest
-  .venv/bin/python -m pip install -q --disable-pip-version-check -e python/
-fi
+# Pinned versions (a no-op when they are installed); the population package itself
+# editable, from this checkout.
+.venv/bin/python -m pip install -q --disable-pip-version-check -r python/requirements-test.txt
+.venv/bin/python -c 'import kafo_population' >/dev/null 2>&1 \
+  || .venv/bin/python -m pip install -q --disable-pip-version-check -e python/
 export KAFO_PYTHON="$PWD/.venv/bin/python"
 
-# Portable binaries (cli/tests/portable.rs checks them): linux64 against glibc 2.17
-# (ziglang + cargo-zigbuild into .venv), win64 FMU binary and kafo.exe with Debian's rustc-web
-# and mingw-w64, smoke-tested under wine64 (apt packages installed by the script).
-bash tools/cross-build.sh --only linux --package kafo-fmu --lib-name kafo_fmu
-bash tools/cross-build.sh --only win --package kafo-fmu --lib-name kafo_fmu --bin-package kafo --bin kafo
+# Portable binaries (cli/tests/portable.rs checks them): linux64 against glibc 2.17 and
+# win64 with kafo.exe for the wine test; `kafo dist` installs its tools (Debian packages,
+# python/requirements-dist.txt into .venv) and writes dist/*.fmu.
+cargo run --release -- dist --install-tools --windows-cli
 
 # Release build of the workspace: the FMU binary the tests load is
-# target/release/libkafo_fmu.so.
+# target/release/libkafo_fmu.so. Every test, the ignored ones too (they need ../shared/data,
+# fmpy in .venv, the portable build or wine, all of which are there now).
 cargo build --release --workspace --all-targets
-cargo test --release --workspace --all-targets
+cargo test --release --workspace --all-targets -- --include-ignored
 
 # valgrind memcheck: a full cycle of both FMUs through the master plus an FMU-state round
 # trip (tests/valgrind_cycle.rs, ~15 s); fails on any invalid access or definite/indirect leak.
@@ -89,6 +90,10 @@ if [ "${KAFO_FRESH_CLONE:-1}" != 0 ]; then
     > "$fresh/main-job.log" 2>&1 || { tail -n 40 "$fresh/main-job.log" >&2; echo "the main job failed on a fresh clone" >&2; exit 1; }
   for f in KafoOrthosis.fmu LoadSharing.fmu report/report.md; do
     [ -s "$fresh/kafo/fmu-out/$f" ] || { echo "fresh clone: fmu-out/$f missing" >&2; exit 1; }
+  done
+  # The main job installs nothing (no .venv, no cross tools) and leaves no portable build.
+  for d in .venv dist target/x86_64-unknown-linux-gnu target/win; do
+    [ ! -e "$fresh/kafo/$d" ] || { echo "fresh clone: the main job made $d" >&2; exit 1; }
   done
   tail -n 5 "$fresh/main-job.log"
   echo "fresh clone: main job OK"

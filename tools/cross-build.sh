@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # cross-build.sh — portable release binaries of the FMU cdylib (and optionally a CLI bin):
-#   linux64: glibc-2.17 compatible .so via cargo-zigbuild (zig + cargo-zigbuild from PyPI in .venv),
-#            std rebuilt by Debian's rustc-web where installable (else rustup's prebuilt std)
+#   linux64: glibc-2.17 compatible .so via cargo-zigbuild (zig + cargo-zigbuild in .venv),
+#            std rebuilt by Debian's rustc-web
 #   win64:   .dll/.exe via Debian's rustc-web/cargo-web + mingw-w64, std rebuilt for
 #            x86_64-win7-windows-gnu (imports ADVAPI32 RNG, not bcryptprimitives!ProcessPrng,
-#            which Wine 8.0 lacks); smoke-tested under Debian's wine64.
-# Run from the cargo workspace root, e.g.
+#            which Wine 8.0 lacks).
+# It installs nothing: `kafo dist` (cli/src/dist.rs) checks the tools first, says what is
+# missing and installs it with --install-tools, then runs this script. Run from the cargo
+# workspace root, e.g.
 #   tools/cross-build.sh --package kafo-fmu --lib-name kafo_fmu --bin-package kafo --bin kafo
 # Outputs: <target-dir>/x86_64-unknown-linux-gnu/<profile>/lib<lib>.so
 #          <win-target-dir>/<win-triple>/<profile>/<lib>.dll, <bin>.exe
@@ -15,15 +17,15 @@
 set -euo pipefail
 
 PKG=kafo-fmu LIB=kafo_fmu BIN_PKG="" BIN="" TARGET_DIR="" WIN_TARGET_DIR=""
-WIN_TRIPLE=x86_64-win7-windows-gnu STRIP="" PLATFORMS="linux win" WINE_TEST=1 PROFILE=dist
-GLIBC_MAX=2.17 STD_APT=1
+WIN_TRIPLE=x86_64-win7-windows-gnu STRIP="" PLATFORMS="linux win" PROFILE=dist
+GLIBC_MAX=2.17
 usage() {
   cat <<EOF
 usage: $0 [options]
   -p, --package P        package with the cdylib            (default: $PKG)
   --lib-name L           lib name of that package           (default: $LIB)
   --bin-package P        package of the CLI binary          (default: same as --package)
-  --bin B                also build binary B (.exe is run under wine with --help)
+  --bin B                also build binary B
   --target-dir D         target dir for the linux build     (default: cargo's, i.e. ./target;
                          zigbuild output lands in its own triple folder)
   --win-target-dir D     target dir for the windows build   (default: <target-dir>/win;
@@ -32,9 +34,6 @@ usage: $0 [options]
   --profile P            cargo profile                      (default: $PROFILE)
   --strip S              override the profile's strip: debuginfo | symbols | none
   --only linux|win       build one platform only
-  --no-wine              skip the wine smoke test
-  --no-std-apt           linux: do not apt-install Debian's rustc-web for the rebuilt std
-                         (use it only if installed; else rustup's prebuilt std)
 EOF
 }
 die() { echo "cross-build: ERROR: $*" >&2; exit 1; }
@@ -53,8 +52,6 @@ while [ $# -gt 0 ]; do
     --strip) STRIP=$2; shift ;;
     --profile) PROFILE=$2; shift ;;
     --only) PLATFORMS=$2; shift ;;
-    --no-wine) WINE_TEST=0 ;;
-    --no-std-apt) STD_APT=0 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die "unknown argument: $1" ;;
   esac
@@ -79,19 +76,8 @@ case $STRIP in
   *) die "--strip must be debuginfo, symbols or none" ;;
 esac
 
-# apt_need PKG...: install the Debian packages that are not installed yet.
-apt_need() {
-  local missing=() p
-  for p in "$@"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'ok installed' || missing+=("$p")
-  done
-  [ ${#missing[@]} -eq 0 ] && return 0
-  [ "$(id -u)" = 0 ] && SUDO="" || SUDO=sudo
-  say "installing Debian packages: ${missing[*]}"
-  run $SUDO apt-get update -qq || die "apt-get update failed"
-  DEBIAN_FRONTEND=noninteractive run $SUDO apt-get install -y --no-install-recommends "${missing[@]}" \
-    || die "apt-get install ${missing[*]} failed"
-}
+# need TEST HINT: die naming the missing tool unless TEST succeeds.
+need() { eval "$1" >/dev/null 2>&1 || die "missing: $2 (kafo dist names what it needs; \`kafo dist --install-tools\` installs it)"; }
 # size_of FILE: human-readable size for the log.
 size_of() { echo "$(stat -c %s "$1") bytes ($(du -h "$1" | cut -f1))"; }
 
@@ -103,51 +89,33 @@ debian_rust_ok() {
 
 build_linux() {
   local venv=$ROOT/.venv triple=x86_64-unknown-linux-gnu
-  apt_need binutils
-  # 1. ziglang + cargo-zigbuild from PyPI into the project's .venv.
-  if [ ! -x "$venv/bin/python" ]; then
-    python3 -m venv "$venv" 2>/dev/null || { apt_need python3-venv; run /usr/bin/python3 -m venv "$venv"; } \
-      || die "cannot create $venv"
-  fi
-  if [ -x "$venv/bin/cargo-zigbuild" ] && "$venv/bin/python" -c 'import ziglang' 2>/dev/null; then
-    say "ziglang and cargo-zigbuild already in $venv"
-  else
-    run "$venv/bin/python" -m pip install --quiet --disable-pip-version-check ziglang cargo-zigbuild \
-      || die "pip install ziglang cargo-zigbuild failed"
-  fi
+  need 'objdump --version' "objdump (Debian package binutils)"
+  need '[ -x "$venv/bin/cargo-zigbuild" ] && "$venv/bin/python" -c "import ziglang"' \
+    "ziglang and cargo-zigbuild in $venv (pip install -r python/requirements-dist.txt)"
+  need debian_rust_ok "Debian's rustc-web, cargo-web and rust-web-src"
   # cargo-zigbuild finds zig as `python3 -m ziglang`; the venv's bin must come first on PATH.
   export PATH=$venv/bin:$PATH
-  # 2. Build; the .2.17 suffix selects the glibc version, the output dir is the plain triple.
-  #    With Debian's rustc-web + rust-web-src (which the win64 build needs too) std is rebuilt
-  #    without its `backtrace` feature, as for win64: no symbolizer (gimli, addr2line,
-  #    rustc-demangle, miniz_oxide ≈ 120 kB) in the .so. Without them: rustup's toolchain and
-  #    its prebuilt std (a larger .so, same behaviour).
-  local args=(--profile "$PROFILE" --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" "${STRIP_CFG[@]}")
-  local envs=()
-  if [ "$STD_APT" = 1 ]; then
-    ( apt_need rustc-web cargo-web rust-web-src ) || say "WARNING: Debian's rustc-web not installable"
-  fi
-  if debian_rust_ok; then
-    # cargo-zigbuild runs $CARGO (under `cargo run` that is rustup's cargo), hence called
-    # directly, not as `cargo zigbuild` (cargo would set CARGO for its subcommand).
-    envs=(CARGO=/usr/bin/cargo RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1)
-    args+=(-Zbuild-std=std,panic_abort -Zbuild-std-features=panic-unwind)
-  else
-    say "WARNING: building linux64 with the prebuilt std (backtrace symbolizer included)"
-  fi
+  # The .2.17 suffix selects the glibc version, the output dir is the plain triple. std is
+  # rebuilt by Debian's rustc-web without its `backtrace` feature, as for win64: no
+  # symbolizer (gimli, addr2line, rustc-demangle, miniz_oxide ≈ 120 kB) in the .so.
+  # cargo-zigbuild runs $CARGO (under `cargo run` that is rustup's cargo), hence called
+  # directly, not as `cargo zigbuild` (cargo would set CARGO for its subcommand).
+  local envs=(CARGO=/usr/bin/cargo RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1)
+  local args=(--profile "$PROFILE" --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" "${STRIP_CFG[@]}"
+    -Zbuild-std=std,panic_abort -Zbuild-std-features=panic-unwind)
   # `rustc --crate-type cdylib`: the package declares cdylib + rlib, and cargo does not pass
   # the profile's `lto` to a unit that also emits an rlib, so a plain build links the
   # library without LTO (1.33 MB vs 1.27 MB here, 1.86 vs 1.06 MB on win64).
   run env "${envs[@]}" cargo-zigbuild rustc "${args[@]}" -p "$PKG" --lib --crate-type cdylib \
     || die "linux cdylib build failed"
-  local out=$TARGET_DIR/$triple/$PROFILE files=("$TARGET_DIR/$triple/$PROFILE/lib$LIB.so")
+  local files=("$TARGET_DIR/$triple/$PROFILE/lib$LIB.so")
   if [ -n "$BIN" ]; then
     # The CLI is a test tool, not shipped: the release profile (no LTO) builds it faster.
     run cargo zigbuild --release --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" \
       -p "$BIN_PKG" --bin "$BIN" || die "linux bin build failed"
     files+=("$TARGET_DIR/$triple/release/$BIN")
   fi
-  # 3. Check the newest GLIBC_x.y version each file requires.
+  # Check the newest GLIBC_x.y version each file requires.
   local f max
   for f in "${files[@]}"; do
     [ -f "$f" ] || die "missing output $f"
@@ -161,12 +129,12 @@ build_linux() {
 
 build_win() {
   local t=$WIN_TRIPLE T
-  apt_need rustc-web cargo-web rust-web-src gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64
+  need debian_rust_ok "Debian's rustc-web, cargo-web and rust-web-src"
+  need 'x86_64-w64-mingw32-gcc --version' "x86_64-w64-mingw32-gcc (Debian package gcc-mingw-w64-x86-64)"
+  need 'x86_64-w64-mingw32-ar --version' "x86_64-w64-mingw32-ar (Debian package binutils-mingw-w64-x86-64)"
+  need 'objdump --version' "objdump (Debian package binutils)"
   # Debian's toolchain by full path (rustup's shims in ~/.cargo/bin shadow /usr/bin on PATH).
   local cargo=/usr/bin/cargo rustc=/usr/bin/rustc
-  "$rustc" -V | grep -q 'built from a source tarball' || die "$rustc is not Debian's rustc"
-  [ -f "$("$rustc" --print sysroot)/lib/rustlib/src/rust/library/Cargo.lock" ] \
-    || die "rust-src not found under $("$rustc" --print sysroot)/lib/rustlib/src/rust"
   T=$(echo "$t" | tr 'a-z-' 'A-Z_')
   # The linker, the C compiler/archiver for cc-rs build scripts; RUSTC_BOOTSTRAP for -Zbuild-std
   # (Debian's rustc ships no std for windows, and win7 is a tier-3 target anyway).
@@ -197,22 +165,6 @@ build_win() {
     --target-dir "$WIN_TARGET_DIR" -p "$BIN_PKG" --bin "$BIN" || die "windows bin build failed"
   [ -f "$out/$BIN.exe" ] || die "missing output $out/$BIN.exe"
   say "OK $out/$BIN.exe: $(size_of "$out/$BIN.exe")"
-  [ "$WINE_TEST" = 1 ] || return 0
-  # Smoke test under wine64 (its binary is not on PATH without the `wine` package).
-  apt_need wine64
-  local wine=/usr/lib/wine/wine64 prefix
-  [ -x "$wine" ] || die "$wine not found (dpkg -L wine64)"
-  prefix=$(mktemp -d /tmp/cross-build-wine.XXXXXX)
-  say "running $BIN.exe --help under $wine (fresh WINEPREFIX=$prefix)"
-  # mscoree/mshtml disabled: no wine-mono/wine-gecko install prompt when creating the prefix.
-  if ! WINEPREFIX=$prefix WINEDEBUG=-all WINEDLLOVERRIDES="mscoree,mshtml=" \
-       timeout 300 "$wine" "$out/$BIN.exe" --help </dev/null >"$prefix/out.txt" 2>&1; then
-    cat "$prefix/out.txt" >&2; die "$BIN.exe --help failed under wine"
-  fi
-  head -5 "$prefix/out.txt" >&2
-  say "OK $BIN.exe ran under wine"
-  WINEPREFIX=$prefix "$(dirname "$wine")/wineserver" -k 2>/dev/null || true
-  rm -rf "$prefix"
 }
 
 for p in $PLATFORMS; do

@@ -78,6 +78,31 @@ enum Command {
     /// <Model>_out.csv, passed (or failed) and ReadMe.txt.
     #[command(args_override_self = true)]
     CrossCheck(CrossCheckArgs),
+    /// Build the portable FMU binaries (linux64 against glibc 2.17, win64) and write
+    /// DIR/<model>.fmu and DIR/KafoSystem.ssp with them (docs/platforms.md).
+    ///
+    /// Checks the tools each platform needs and names any that is missing with how to get
+    /// it; installs them only with --install-tools.
+    #[command(args_override_self = true)]
+    Dist(DistArgs),
+}
+
+#[derive(Args)]
+struct DistArgs {
+    /// Output directory of the .fmu files and the SSP.
+    #[arg(long, value_name = "DIR", default_value = "dist")]
+    out_dir: PathBuf,
+    /// Platforms to build (repeatable; default: all): linux64, win64.
+    #[arg(long = "platform", value_name = "NAME", action = clap::ArgAction::Append)]
+    platforms: Vec<String>,
+    /// Install missing tools: Debian packages (apt-get, with sudo unless root) and the
+    /// PyPI packages of python/requirements-dist.txt into .venv.
+    #[arg(long)]
+    install_tools: bool,
+    /// With win64: also build kafo.exe (target/win/x86_64-win7-windows-gnu/release/), which
+    /// the tests run under wine.
+    #[arg(long)]
+    windows_cli: bool,
 }
 
 #[derive(Args)]
@@ -85,12 +110,11 @@ struct BuildArgs {
     /// Output directory of the .fmu files.
     #[arg(long, value_name = "DIR", default_value = "fmu-out")]
     out_dir: PathBuf,
-    /// The linux64 FMU library to package (default: this build's libkafo_fmu.so; under
-    /// `cargo run --release` the glibc-2.17 build of tools/cross-build.sh).
+    /// The linux64 FMU library to package (default: this build's libkafo_fmu.so, brought
+    /// up to date first under `cargo run`; the glibc-2.17 build comes from `kafo dist`).
     #[arg(long, value_name = "PATH")]
     library: Option<PathBuf>,
-    /// A win64 FMU library (kafo_fmu.dll) to package as well (default: under
-    /// `cargo run --release`, the cross build where its tools are installed).
+    /// A win64 FMU library (kafo_fmu.dll) to package as well (`kafo dist` builds one).
     #[arg(long, value_name = "PATH")]
     win64_library: Option<PathBuf>,
     /// A gait trial CSV to pack as resources/gait_trial.csv into KafoOrthosis.fmu and
@@ -282,6 +306,7 @@ fn main() -> ExitCode {
         Some(Command::Tune(a)) => tune(&a),
         Some(Command::FinalTime(a)) => final_time(&a),
         Some(Command::CrossCheck(a)) => cross_check(&a),
+        Some(Command::Dist(a)) => dist(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -293,25 +318,46 @@ fn main() -> ExitCode {
 }
 
 fn build(a: &BuildArgs) -> Result<Vec<PathBuf>, String> {
-    let mut binaries = Vec::new();
-    if let Some(p) = &a.library {
-        binaries.push((Platform::Linux64, p.clone()));
-    } else {
-        let built = kafo::fmu_binary::platform_binaries()?;
-        for note in &built.notes {
-            eprintln!("kafo build: note: {note}");
-        }
-        binaries.push((Platform::Linux64, built.linux64));
-        if a.win64_library.is_none() {
-            if let Some(dll) = built.win64 {
-                binaries.push((Platform::Win64, dll));
-            }
-        }
-    }
+    let linux64 = match &a.library {
+        Some(p) => p.clone(),
+        None => kafo::fmu_binary::host_library()?,
+    };
+    let mut binaries = vec![(Platform::Linux64, linux64)];
     if let Some(p) = &a.win64_library {
         binaries.push((Platform::Win64, p.clone()));
     }
-    let trial = match &a.trial {
+    package(&binaries, &a.out_dir, a.trial.as_deref())
+}
+
+/// `kafo dist`: the portable binaries (kafo::dist), packaged like `kafo build` does.
+fn dist(a: &DistArgs) -> Result<(), String> {
+    let binaries = kafo::dist::build_binaries(&kafo::dist::DistOptions {
+        platforms: a.platforms.clone(),
+        install_tools: a.install_tools,
+        windows_cli: a.windows_cli,
+    })?;
+    for p in package(&binaries, &a.out_dir, None)? {
+        let len = std::fs::metadata(&p)
+            .map_err(|e| format!("{}: {e}", p.display()))?
+            .len();
+        println!("{} ({len} bytes)", p.display());
+        if p.extension().is_some_and(|e| e == "fmu") && len > kafo::dist::MAX_FMU_BYTES {
+            return Err(format!(
+                "{} is {len} bytes, over the 1 MB of SPEC §9",
+                p.display()
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Writes DIR/<model>.fmu for every model with `binaries`, and DIR/KafoSystem.ssp.
+fn package(
+    binaries: &[(Platform, PathBuf)],
+    out_dir: &Path,
+    trial: Option<&Path>,
+) -> Result<Vec<PathBuf>, String> {
+    let trial = match trial {
         Some(f) => {
             kafo::study::check_trial(f)?;
             let bytes =
@@ -340,13 +386,13 @@ fn build(a: &BuildArgs) -> Result<Vec<PathBuf>, String> {
                 model_identifier: entry.model_identifier,
                 model_description: &description,
                 documentation: &documentation,
-                binaries: &binaries,
+                binaries,
                 resources,
             };
-            write_fmu(&contents, &a.out_dir)
+            write_fmu(&contents, out_dir)
         })
         .collect::<Result<Vec<_>, _>>()?;
-    paths.push(kafo::ssp::write_kafo_system(&a.out_dir)?);
+    paths.push(kafo::ssp::write_kafo_system(out_dir)?);
     Ok(paths)
 }
 

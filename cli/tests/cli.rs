@@ -117,7 +117,7 @@ fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-const SUBCOMMANDS: [&str; 9] = [
+const SUBCOMMANDS: [&str; 10] = [
     "build",
     "model-description",
     "simulate",
@@ -127,6 +127,7 @@ const SUBCOMMANDS: [&str; 9] = [
     "tune",
     "final-time",
     "cross-check",
+    "dist",
 ];
 
 #[test]
