@@ -421,9 +421,7 @@ mod tests {
                 assert!(!how_to_get(n.source).is_empty());
             }
         }
-        assert!(chosen(&["mac".into()])
-            .unwrap_err()
-            .contains("linux64, win64"));
+        assert!(chosen(&["mac".into()]).is_err_and(|e| e.contains("linux64, win64")));
         assert_eq!(chosen(&[]).unwrap().len(), TARGETS.len());
     }
 }

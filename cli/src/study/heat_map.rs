@@ -5,7 +5,7 @@
 
 use std::fmt::Write;
 
-use super::svg_plot::PALETTE;
+use super::svg_plot::{text_width, PALETTE};
 use super::{CycleMetrics, TuneOptions, TuneResult};
 
 /// The grid point with the smallest finite J (the first of equals, in grid order): where the
@@ -48,12 +48,14 @@ fn esc(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
+/// The title of the colour bar.
+const BAR_TITLE: &str = "J (log scale)";
+
 /// The SVG of the cost map of `t` (a tuning with options `opts`), `table1` the paper's gains.
 pub fn cost_map_svg(title: &str, opts: &TuneOptions, t: &TuneResult, table1: (f64, f64)) -> String {
     let (nkp, nki) = opts.grid;
-    let (w, h) = (720.0, 560.0);
-    let (ml, mr, mt, mb) = (78.0, 150.0, 40.0, 58.0);
-    let (pw, ph) = (w - ml - mr, h - mt - mb);
+    let (ml, mt, mb, h) = (78.0, 40.0, 58.0, 560.0);
+    let (pw, ph) = (492.0, h - mt - mb);
     // Cells centred on the grid points: the frame spans half a cell beyond the box.
     let (du, dv) = (1.0 / (nkp - 1) as f64, 1.0 / (nki - 1) as f64);
     let sx = |u: f64| ml + (u + 0.5 * du) / (1.0 + du) * pw;
@@ -69,6 +71,20 @@ pub fn cost_map_svg(title: &str, opts: &TuneOptions, t: &TuneResult, table1: (f6
         .iter()
         .fold(f64::NEG_INFINITY, |a, c| a.max(c.log10()));
     let span = if hi > lo { hi - lo } else { 1.0 };
+    // The colour bar and the legend right of the plot; the right margin is as wide as their
+    // widest text (bar: 18 px, 4 px gap, tick labels; legend: 20 px marks, then labels).
+    let (bw, gap, pad) = (18.0, 20.0, 12.0);
+    let bar_labels: Vec<String> = (0..=4)
+        .map(|k| format!("{:.3}", 10f64.powf(lo + k as f64 / 4.0 * span)))
+        .collect();
+    let legend_labels = ["grid optimum", "Nelder–Mead path", "tuned", "Table 1"];
+    let right = bar_labels
+        .iter()
+        .map(|l| bw + 4.0 + text_width(l, 13.0))
+        .chain(legend_labels.iter().map(|l| 20.0 + text_width(l, 13.0)))
+        .chain([text_width(BAR_TITLE, 13.0)])
+        .fold(0.0, f64::max);
+    let w = (ml + pw + gap + right + pad).ceil();
 
     let mut s = String::new();
     let _ = writeln!(
@@ -121,11 +137,17 @@ pub fn cost_map_svg(title: &str, opts: &TuneOptions, t: &TuneResult, table1: (f6
             b = mt + ph
         );
     }
+    // k_i is linear near 0: a tick closer than 14 px to the one below is left out.
+    let mut last_y = f64::INFINITY;
     for &ki in ticks
         .iter()
         .filter(|&&g| g >= opts.ki_range.0 && g <= opts.ki_range.1)
     {
         let y = sy(opts.unit(opts.kp_range.0, ki)[1]);
+        if last_y - y < 14.0 {
+            continue;
+        }
+        last_y = y;
         let _ = writeln!(
             s,
             r#"<line x1="{:.2}" y1="{y:.2}" x2="{ml:.2}" y2="{y:.2}" stroke="black"/><text x="{:.2}" y="{:.2}" text-anchor="end">{ki}</text>"#,
@@ -199,7 +221,7 @@ pub fn cost_map_svg(title: &str, opts: &TuneOptions, t: &TuneResult, table1: (f6
         PALETTE[3]
     );
     // Colour bar and legend at the right.
-    let (bx, bw) = (ml + pw + 20.0, 18.0);
+    let bx = ml + pw + gap;
     let steps = 40;
     for k in 0..steps {
         let f = k as f64 / steps as f64;
@@ -211,61 +233,50 @@ pub fn cost_map_svg(title: &str, opts: &TuneOptions, t: &TuneResult, table1: (f6
             viridis(f + 0.5 / steps as f64)
         );
     }
-    for k in 0..=4 {
+    for (k, label) in bar_labels.iter().enumerate() {
         let f = k as f64 / 4.0;
         let y = mt + (1.0 - f) * 0.55 * ph;
         let _ = writeln!(
             s,
-            r#"<text x="{:.2}" y="{:.2}">{:.3}</text>"#,
+            r#"<text x="{:.2}" y="{:.2}">{label}</text>"#,
             bx + bw + 4.0,
-            y + 4.5,
-            10f64.powf(lo + f * span)
+            y + 4.5
         );
     }
     let _ = writeln!(
         s,
-        r#"<text x="{bx:.2}" y="{:.2}">J (log scale)</text>"#,
-        mt - 6.0
+        r#"<text x="{bx:.2}" y="{:.2}">{BAR_TITLE}</text>"#,
+        mt - 12.0
     );
+    // Legend: label k on the baseline ly + 24 k, its mark centred on the label's middle.
     let ly = mt + 0.55 * ph + 30.0;
-    let legend = [
-        (
-            format!(
-                r#"<rect x="{bx:.2}" y="{:.2}" width="12" height="12" fill="none" stroke="{}" stroke-width="3"/>"#,
-                ly - 10.0,
-                PALETTE[1]
-            ),
-            "grid optimum",
+    let mid = |k: usize| ly + 24.0 * k as f64 - 4.5;
+    let marks = [
+        format!(
+            r#"<rect x="{bx:.2}" y="{:.2}" width="12" height="12" fill="none" stroke="{}" stroke-width="3"/>"#,
+            mid(0) - 6.0,
+            PALETTE[1]
         ),
-        (
-            format!(
-                "<line x1=\"{bx:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"#404040\" stroke-width=\"2\"/>",
-                ly + 14.0,
-                bx + 14.0,
-                ly + 14.0
-            ),
-            "Nelder–Mead path",
+        format!(
+            "<line x1=\"{bx:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"#404040\" stroke-width=\"2\"/>",
+            mid(1),
+            bx + 14.0,
+            mid(1)
         ),
-        (
-            format!(
-                r#"<circle cx="{:.2}" cy="{:.2}" r="6" fill="{}" stroke="black"/>"#,
-                bx + 6.0,
-                ly + 34.0,
-                PALETTE[1]
-            ),
-            "tuned",
+        format!(
+            r#"<circle cx="{:.2}" cy="{:.2}" r="6" fill="{}" stroke="black"/>"#,
+            bx + 6.0,
+            mid(2),
+            PALETTE[1]
         ),
-        (
-            format!(
-                r#"<path d="M{:.2},{:.2} l7,7 l-7,7 l-7,-7 Z" fill="{}" stroke="black"/>"#,
-                bx + 6.0,
-                ly + 51.0,
-                PALETTE[3]
-            ),
-            "Table 1",
+        format!(
+            r#"<path d="M{:.2},{:.2} l7,7 l-7,7 l-7,-7 Z" fill="{}" stroke="black"/>"#,
+            bx + 6.0,
+            mid(3) - 7.0,
+            PALETTE[3]
         ),
     ];
-    for (k, (mark, label)) in legend.iter().enumerate() {
+    for (k, (mark, label)) in marks.iter().zip(legend_labels).enumerate() {
         let _ = writeln!(
             s,
             r#"{mark}<text x="{:.2}" y="{:.2}">{label}</text>"#,
@@ -275,4 +286,105 @@ pub fn cost_map_svg(title: &str, opts: &TuneOptions, t: &TuneResult, table1: (f6
     }
     s.push_str("</svg>\n");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 5×5 tuning whose J spans 0.01 … 123.456 (the widest colour-bar labels), with a
+    /// Nelder–Mead path.
+    fn tuning(opts: &TuneOptions) -> TuneResult {
+        let (n, _) = opts.grid;
+        let grid: Vec<CycleMetrics> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k / n, k % n);
+                let cost = 0.01 * 12345.6f64.powf(((i + j) as f64 / (2 * n - 2) as f64).powi(2));
+                CycleMetrics {
+                    kp: 0.1 + 20.0 * i as f64,
+                    ki: 20.0 * j as f64,
+                    duration: 0.987,
+                    cost,
+                    cost_muscle: cost / 2.0,
+                    cost_tracking: cost / 2.0,
+                    mise: 1e-3,
+                }
+            })
+            .collect();
+        TuneResult {
+            kp: 3.0,
+            ki: 4.0,
+            cost: 0.01,
+            cost_muscle: 0.005,
+            cost_tracking: 0.005,
+            mise: 1e-3,
+            simulations: n * n + 10,
+            grid_simulations: n * n,
+            evaluations: n * n + 10,
+            infeasible: 0,
+            grid,
+            paths: vec![vec![(0.1, 0.0), (1.0, 2.0), (3.0, 4.0)]],
+        }
+    }
+
+    /// Every left-anchored text (the colour bar's and the legend's) ends inside the image,
+    /// by the conservative width estimate of [`text_width`].
+    #[test]
+    fn colour_bar_and_legend_fit_inside_the_image() {
+        let opts = TuneOptions {
+            grid: (5, 5),
+            ..TuneOptions::default()
+        };
+        let svg = cost_map_svg("AIS C", &opts, &tuning(&opts), (10.0, 5.0));
+        #[cfg(feature = "png")]
+        {
+            // With the system's fonts: no ink in the image's last 3 px (the legend's labels
+            // are not cut at the right edge).
+            let pixmap = crate::study::report::png::render(&svg, 1.0).unwrap();
+            let (w, h) = (pixmap.width(), pixmap.height());
+            for y in 0..h {
+                for x in w - 3..w {
+                    let p = pixmap.pixel(x, y).unwrap();
+                    assert!(
+                        p.red() > 250 && p.green() > 250 && p.blue() > 250,
+                        "ink at ({x}, {y}) of a {w} px wide cost map"
+                    );
+                }
+            }
+            if let Some(png) = std::env::var_os("KAFO_COST_MAP_PNG") {
+                pixmap.save_png(png).unwrap();
+            }
+        }
+        let attr = |tag: &str, name: &str| -> Option<f64> {
+            let k = tag.find(&format!(" {name}=\""))? + name.len() + 3;
+            tag[k..].split('"').next()?.parse().ok()
+        };
+        let width = attr(svg.lines().next().unwrap(), "width").expect("svg width");
+        let mut checked = Vec::new();
+        for piece in svg.split("<text").skip(1) {
+            let (tag, rest) = piece.split_once('>').unwrap();
+            let text = rest.split("</text>").next().unwrap();
+            if tag.contains("text-anchor") || tag.contains("transform") {
+                continue;
+            }
+            let x = attr(tag, "x").expect("x");
+            let end = x + text_width(text, 13.0);
+            assert!(
+                end <= width,
+                "'{text}' ends at {end:.1} px, the image is {width} px wide"
+            );
+            checked.push(text.to_string());
+        }
+        for label in [
+            "Nelder–Mead path",
+            "grid optimum",
+            "J (log scale)",
+            "123.456",
+        ] {
+            assert!(
+                checked.iter().any(|t| t == label),
+                "{label} not in {checked:?}"
+            );
+        }
+    }
 }

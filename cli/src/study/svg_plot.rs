@@ -260,13 +260,12 @@ impl Plot {
         let _ = writeln!(s, "</g>");
         // Legend, top right (or left) inside the frame.
         if !self.series.is_empty() {
-            let chars = self
+            let label_w = self
                 .series
                 .iter()
-                .map(|se| se.label.chars().count())
-                .max()
-                .unwrap_or(0) as f64;
-            let lw = 46.0 + 7.2 * chars;
+                .map(|se| text_width(&se.label, 13.0))
+                .fold(0.0, f64::max);
+            let lw = 48.0 + label_w;
             let lx = if self.legend_left {
                 MARGIN_LEFT + 8.0
             } else {
@@ -301,6 +300,23 @@ impl Plot {
         s.push_str("</svg>\n");
         s
     }
+}
+
+/// Width [px] of `text` at `font_size` px in DejaVu Sans (the plots' first font), rounded
+/// up per character class from its advance widths (Arial, the fallback, is narrower): for
+/// laying out labels without the font at hand.
+pub fn text_width(text: &str, font_size: f64) -> f64 {
+    let em: f64 = text
+        .chars()
+        .map(|c| match c {
+            'i' | 'j' | 'l' | '.' | ',' | ':' | ';' | '\'' | '!' | '|' | ' ' => 0.33,
+            'f' | 'r' | 't' | '(' | ')' | '[' | ']' | '/' => 0.43,
+            'm' | 'w' | 'M' | 'W' | '—' | '%' => 1.0,
+            c if c.is_ascii_uppercase() => 0.8,
+            _ => 0.66,
+        })
+        .sum();
+    em * font_size
 }
 
 fn esc(s: &str) -> String {

@@ -10,6 +10,14 @@ pub const AVAILABLE: bool = cfg!(feature = "png");
 /// Renders `svg` at 2× its size into the PNG file `path`.
 #[cfg(feature = "png")]
 pub fn svg_to_png(svg: &str, path: &Path) -> Result<(), String> {
+    render(svg, 2.0)?
+        .save_png(path)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Renders `svg` at `scale` times its size.
+#[cfg(feature = "png")]
+pub fn render(svg: &str, scale: f32) -> Result<resvg::tiny_skia::Pixmap, String> {
     use resvg::{tiny_skia, usvg};
     use std::sync::OnceLock;
     static FONTS: OnceLock<std::sync::Arc<usvg::fontdb::Database>> = OnceLock::new();
@@ -24,7 +32,6 @@ pub fn svg_to_png(svg: &str, path: &Path) -> Result<(), String> {
         ..usvg::Options::default()
     };
     let tree = usvg::Tree::from_str(svg, &opt).map_err(|e| format!("invalid SVG: {e}"))?;
-    let scale = 2.0;
     let size = tree
         .size()
         .to_int_size()
@@ -36,9 +43,7 @@ pub fn svg_to_png(svg: &str, path: &Path) -> Result<(), String> {
         tiny_skia::Transform::from_scale(scale, scale),
         &mut pixmap.as_mut(),
     );
-    pixmap
-        .save_png(path)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    Ok(pixmap)
 }
 
 /// Without the `png` feature: always an error.
