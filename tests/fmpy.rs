@@ -9,6 +9,7 @@ use kafo_fmu::model::patient::PRESETS;
 use kafo_master::{simulate, Fmu, SimulationOptions, Value};
 
 #[test]
+#[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmpy_validate_reports_no_problems() {
     let fmu = common::kafo_fmu();
     let out = Command::new(common::python())
@@ -64,6 +65,7 @@ fn fmpy_run(start_values: &str) -> (f64, f64, f64) {
 }
 
 #[test]
+#[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmpy_cosimulation_gives_the_rust_masters_mise() {
     let fmu = Fmu::open(common::kafo_fmu()).unwrap();
     for p in &PRESETS {
@@ -153,6 +155,7 @@ print('ok')
 "#;
 
 #[test]
+#[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmpy_gets_sets_and_serializes_fmu_state() {
     let out = Command::new(common::python())
         .args(["-c", FMU_STATE])

@@ -2,8 +2,9 @@
 //!
 //! The data-dependent part needs Winter's raw table, which is not in the repository: it is
 //! looked for in `$KAFO_DATA_DIR`, then `$CARGO_MANIFEST_DIR/../shared/data` ([`data_dir`]).
-//! When absent the data-dependent tests fail if `CI=true`, and otherwise pass with a loud
-//! "SKIPPED" message on stderr. Set `KAFO_REGENERATE_GAIT=1` to rewrite the committed
+//! Those tests are `#[ignore]`d with the reason (plain `cargo test` counts them as
+//! ignored); the test command runs them with `--include-ignored`, and they fail when the
+//! table is missing. Set `KAFO_REGENERATE_GAIT=1` to rewrite the committed
 //! `coefficients.rs` from a fresh fit before comparing (same as `kafo fit-gait`), then run the tests again.
 
 use std::f64::consts::PI;
@@ -43,28 +44,25 @@ fn assert_series_close(name: &str, a: &FourierSeries, b: &FourierSeries, tol: f6
     }
 }
 
-/// The fit of the raw table, or None (after a loud message) when the table is missing
-/// outside CI. With `CI=true` a missing table fails the test: CI must run these checks.
-fn fresh_fit(test: &str) -> Option<GaitFit> {
-    let Some(dir) = data_dir() else {
-        let msg = format!(
-            "{RAW_MARKERS_FILE} not found in $KAFO_DATA_DIR or {}/../shared/data",
+/// The folder of Winter's raw table; fails the test when it is missing.
+fn required_data_dir(test: &str) -> PathBuf {
+    data_dir().unwrap_or_else(|| {
+        panic!(
+            "{test}: {RAW_MARKERS_FILE} not found in $KAFO_DATA_DIR or {}/../shared/data",
             env!("CARGO_MANIFEST_DIR")
-        );
-        if std::env::var("CI").is_ok_and(|v| v == "true") {
-            panic!("{test}: {msg} (CI=true: the gait data is required)");
-        }
-        eprintln!("\n*** SKIPPED {test}: {msg}; its fit-vs-committed checks did NOT run ***\n");
-        return None;
-    };
-    Some(fit_gait_from_dir(&dir).expect("fit of the raw table"))
+        )
+    })
+}
+
+/// The fit of the raw table; fails the test when the table is missing.
+fn fresh_fit(test: &str) -> GaitFit {
+    fit_gait_from_dir(&required_data_dir(test)).expect("fit of the raw table")
 }
 
 #[test]
+#[ignore = "needs ../shared/data (Winter's raw markers) or KAFO_DATA_DIR"]
 fn committed_coefficients_equal_a_fresh_fit() {
-    let Some(fit) = fresh_fit("committed_coefficients_equal_a_fresh_fit") else {
-        return;
-    };
+    let fit = fresh_fit("committed_coefficients_equal_a_fresh_fit");
     let src = generate_rust_source(&fit);
     if std::env::var_os("KAFO_REGENERATE_GAIT").is_some() {
         std::fs::write(committed_path(), &src).expect("write coefficients.rs");
@@ -88,29 +86,26 @@ fn committed_coefficients_equal_a_fresh_fit() {
     assert!((w.heel_contact_phase - f.heel_contact_phase).abs() < 1e-12);
     assert_eq!(w.segments, f.segments);
 
-    // The generated file is what rustfmt would write (when rustfmt is installed).
-    if let Ok(mut child) = std::process::Command::new("rustfmt")
+    // The generated file is what rustfmt would write.
+    let mut child = std::process::Command::new("rustfmt")
         .args(["--edition", "2021", "--check"])
         .stdin(std::process::Stdio::piped())
         .stdout(std::process::Stdio::null())
         .spawn()
+        .expect("rustfmt runs (rustup component add rustfmt)");
     {
         use std::io::Write;
-        if let Some(mut stdin) = child.stdin.take() {
-            stdin.write_all(src.as_bytes()).expect("pipe to rustfmt");
-        }
-        let status = child.wait().expect("rustfmt ran");
-        assert!(status.success(), "generated source is not rustfmt-clean");
-    } else {
-        println!("rustfmt not found: formatting of the generated source not checked");
+        let mut stdin = child.stdin.take().expect("rustfmt's stdin");
+        stdin.write_all(src.as_bytes()).expect("pipe to rustfmt");
     }
+    let status = child.wait().expect("rustfmt ran");
+    assert!(status.success(), "generated source is not rustfmt-clean");
 }
 
 #[test]
+#[ignore = "needs ../shared/data (Winter's raw markers) or KAFO_DATA_DIR"]
 fn series_reproduce_filtered_data() {
-    let Some(fit) = fresh_fit("series_reproduce_filtered_data") else {
-        return;
-    };
+    let fit = fresh_fit("series_reproduce_filtered_data");
     let w = GaitTrajectory::winter();
     let phase = &fit.samples.phase;
     assert_eq!(phase.len(), 69);
@@ -139,11 +134,10 @@ fn series_reproduce_filtered_data() {
 /// own data: the thigh θ_HAT + φ_hip equals the N-harmonic fit of the thigh samples, and
 /// the leg θ_thigh − φ_knee that of the leg samples (the fit is linear at a common N).
 #[test]
+#[ignore = "needs ../shared/data (Winter's raw markers) or KAFO_DATA_DIR"]
 fn angles_share_one_number_of_harmonics_so_segment_angles_are_truncations() {
     use kafo_fmu::model::gait::fit::ANGLE_TOLERANCE;
-    let Some(fit) = fresh_fit("angles_share_one_number_of_harmonics") else {
-        return;
-    };
+    let fit = fresh_fit("angles_share_one_number_of_harmonics");
     let n = fit.harmonics[2];
     assert_eq!(&fit.harmonics[2..], &[n; 4], "{:?}", fit.harmonics);
     // n is the largest of the angles' own N (the smallest meeting 0.5° for each).
@@ -340,16 +334,11 @@ fn duration_scaling_and_periodicity() {
 /// ankle to 3.5 mm RMS per coordinate. (A diagnostic: the model keeps the rigid vector, see
 /// `src/model/gait/knee_marker.rs`.)
 #[test]
+#[ignore = "needs ../shared/data (Winter's raw markers) or KAFO_DATA_DIR"]
 fn knee_marker_moves_in_the_leg_frame_with_knee_flexion() {
     use kafo_fmu::model::gait::knee_marker::knee_marker_check;
     let test = "knee_marker_moves_in_the_leg_frame_with_knee_flexion";
-    let Some(dir) = data_dir() else {
-        if std::env::var("CI").is_ok_and(|v| v == "true") {
-            panic!("{test}: {RAW_MARKERS_FILE} not found (CI=true: the gait data is required)");
-        }
-        eprintln!("\n*** SKIPPED {test}: {RAW_MARKERS_FILE} not found ***\n");
-        return;
-    };
+    let dir = required_data_dir(test);
     let text = std::fs::read_to_string(dir.join(RAW_MARKERS_FILE)).expect("read markers");
     let c = knee_marker_check(&text).expect("check");
     let (deg_lo, deg_hi) = (c.offset_range.0.to_degrees(), c.offset_range.1.to_degrees());

@@ -50,6 +50,7 @@ fn official_functions() -> Vec<String> {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn generated_header_matches_the_official_signatures() {
     let (path, _) = generated();
     let out = syntax_check(path.parent().unwrap());
@@ -61,6 +62,7 @@ fn generated_header_matches_the_official_signatures() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn every_official_function_is_exported() {
     let (_, text) = generated();
     let names = official_functions();
@@ -94,6 +96,7 @@ fn every_official_function_is_exported() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn the_check_catches_a_changed_signature() {
     let (_, text) = generated();
     let bad = text.replacen("fmi2Real startTime", "float startTime", 1);

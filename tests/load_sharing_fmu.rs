@@ -510,6 +510,7 @@ fn nan_inputs_and_bad_parameters_are_refused_with_a_reason() {
 }
 
 #[test]
+#[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmpy_validate_reports_no_problems() {
     let out = Command::new(common::python())
         .args(["-m", "fmpy", "validate"])
@@ -535,6 +536,7 @@ print(json.dumps([repr(float(x)) for x in r['muscle.power']]))
 "#;
 
 #[test]
+#[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmpy_cosimulation_gives_the_rust_masters_muscle_power() {
     let constant: Vec<(&str, f64)> = INPUT_NAMES
         .iter()

@@ -13,6 +13,7 @@ use std::process::Command;
 use kafo::cross_check::{fmu_dir, result_dir, MODELS};
 
 #[test]
+#[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn cross_check_tree_passes_fmpy_validation() {
     let root =
         Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cross-check-{}", std::process::id()));

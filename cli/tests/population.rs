@@ -6,8 +6,8 @@
 //! on a loaded 2-core machine).
 //!
 //! Needs the project's Python ($KAFO_PYTHON, else .venv) with dask[distributed], pyarrow,
-//! tqdm, matplotlib and pytest (tests/run-all.sh installs them). Without them the test fails
-//! under CI=true and otherwise prints a SKIPPED notice.
+//! tqdm, matplotlib and pytest (tests/run-all.sh installs them), hence ignored by default;
+//! run (the test command runs it with `--include-ignored`) without them it fails.
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
@@ -22,6 +22,7 @@ fn python() -> PathBuf {
 }
 
 #[test]
+#[ignore = "needs dask[distributed], pyarrow, tqdm, matplotlib, pytest in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn population_suite() {
     let root = common::workspace_root();
     let python = python();
@@ -52,9 +53,7 @@ fn population_suite() {
              (tests/run-all.sh installs them): {why}",
             python.display()
         );
-        assert!(std::env::var("CI").as_deref() != Ok("true"), "{msg}");
-        eprintln!("\n*** SKIPPED population_suite: {msg} ***\n");
-        return;
+        panic!("{msg}");
     }
     let out = Command::new(&python)
         .args([

@@ -1,7 +1,8 @@
 //! The shipped FMU binaries (SPEC §9): linux64 built against glibc 2.17 and win64
 //! cross-built for x86_64-win7-windows-gnu, run under wine by the project's own master
-//! cross-compiled for Windows. They come from tools/cross-build.sh, which the test command
-//! runs first; under CI=true a missing one fails the test, elsewhere it is skipped loudly.
+//! cross-compiled for Windows. They come from `kafo dist --windows-cli`, which the test
+//! command runs first (docs/platforms.md); the tests are ignored by default and, run
+//! (`--include-ignored`), fail when a binary or wine is missing.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -9,27 +10,23 @@ use std::process::Command;
 #[path = "../../tests/common/mod.rs"]
 mod common;
 
-/// target/ of this build (the test executable is target/release/deps/<test>).
+/// target/ of this build (the test executable is target/<profile>/deps/<test>).
 fn target_dir() -> PathBuf {
     common::host_library()
         .parent()
         .and_then(Path::parent)
-        .expect("target/release")
+        .expect("target/<profile>")
         .to_path_buf()
 }
 
-/// `path` if it exists; otherwise fail under CI, else print why and return None.
-fn built(path: PathBuf, what: &str) -> Option<PathBuf> {
-    if path.is_file() {
-        return Some(path);
-    }
-    let msg = format!(
-        "{what} not built ({} missing): run `bash tools/cross-build.sh --bin-package kafo --bin kafo`",
+/// `path`; fails the test when it is missing.
+fn built(path: PathBuf, what: &str) -> PathBuf {
+    assert!(
+        path.is_file(),
+        "{what} not built ({} missing): run `cargo run --release -- dist --install-tools --windows-cli`",
         path.display()
     );
-    assert!(std::env::var("CI").as_deref() != Ok("true"), "{msg}");
-    eprintln!("*** SKIPPED: {msg} ***");
-    None
+    path
 }
 
 fn objdump(args: &[&str], file: &Path) -> String {
@@ -161,13 +158,12 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 }
 
 #[test]
+#[ignore = "needs the portable build: cargo run --release -- dist --install-tools"]
 fn linux64_needs_at_most_glibc_2_17_and_matches_the_native_build_bit_for_bit() {
-    let Some(portable) = built(
+    let portable = built(
         target_dir().join("x86_64-unknown-linux-gnu/dist/libkafo_fmu.so"),
         "the glibc-2.17 FMU binary",
-    ) else {
-        return;
-    };
+    );
     let (major, minor) = highest_glibc(&portable);
     eprintln!("highest GLIBC version required: {major}.{minor}");
     assert!((major, minor) <= (2, 17), "needs GLIBC_{major}.{minor}");
@@ -208,18 +204,17 @@ fn linux64_needs_at_most_glibc_2_17_and_matches_the_native_build_bit_for_bit() {
 }
 
 #[test]
+#[ignore = "needs the portable build (cargo run --release -- dist --install-tools --windows-cli) and wine64 (Debian package)"]
 fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
     let win = target_dir().join("win/x86_64-win7-windows-gnu");
-    let (Some(dll), Some(exe)) = (
-        built(win.join("dist/kafo_fmu.dll"), "the win64 FMU binary"),
-        built(win.join("release/kafo.exe"), "the win64 kafo.exe"),
-    ) else {
-        return;
-    };
-    let wine = Path::new("/usr/lib/wine/wine64");
-    let Some(wine) = built(wine.to_path_buf(), "wine64 (Debian package wine64)") else {
-        return;
-    };
+    let dll = built(win.join("dist/kafo_fmu.dll"), "the win64 FMU binary");
+    let exe = built(win.join("release/kafo.exe"), "the win64 kafo.exe");
+    let wine = Path::new("/usr/lib/wine/wine64").to_path_buf();
+    assert!(
+        wine.is_file(),
+        "{} missing: apt-get install wine64",
+        wine.display()
+    );
     let expected = exported_fmi_functions_elf(&common::host_library());
     assert_eq!(expected.len(), 34, "{expected:?}");
     assert_eq!(
@@ -305,19 +300,16 @@ fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
 /// SPEC §9: each .fmu with both shipped binaries (linux64 for glibc 2.17, win64) is at
 /// most 1 MB (10^6 bytes, the stricter reading).
 #[test]
+#[ignore = "needs the portable build: cargo run --release -- dist --install-tools"]
 fn every_fmu_with_linux64_and_win64_is_at_most_1_mb() {
-    let (Some(so), Some(dll)) = (
-        built(
-            target_dir().join("x86_64-unknown-linux-gnu/dist/libkafo_fmu.so"),
-            "the glibc-2.17 FMU binary",
-        ),
-        built(
-            target_dir().join("win/x86_64-win7-windows-gnu/dist/kafo_fmu.dll"),
-            "the win64 FMU binary",
-        ),
-    ) else {
-        return;
-    };
+    let so = built(
+        target_dir().join("x86_64-unknown-linux-gnu/dist/libkafo_fmu.so"),
+        "the glibc-2.17 FMU binary",
+    );
+    let dll = built(
+        target_dir().join("win/x86_64-win7-windows-gnu/dist/kafo_fmu.dll"),
+        "the win64 FMU binary",
+    );
     let dir = tempfile::tempdir().unwrap();
     package(
         dir.path(),

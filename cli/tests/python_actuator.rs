@@ -50,6 +50,7 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 }
 
 #[test]
+#[ignore = "needs fmpy and pythonfmu in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn pythonfmu_actuator_replaces_the_knee_motor() {
     let dir = scratch();
     let root = common::workspace_root();

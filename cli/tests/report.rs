@@ -161,6 +161,7 @@ fn muscle_knee_torque_and_orthosis_torque_balance_the_net_torque() {
 }
 
 #[test]
+#[ignore = "needs fmpy and matplotlib in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmpy_example_matches_the_rust_master() {
     let out_dir = tempfile::tempdir().unwrap();
     let script = common::workspace_root().join("examples/fmpy_three_patients.py");

@@ -26,6 +26,7 @@ fn script() -> PathBuf {
 }
 
 #[test]
+#[ignore = "needs fmpy and lxml in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn ssd_and_every_ssv_validate_against_the_ssp_schemas() {
     let ssp = package();
     let out = Command::new(common::python())
@@ -115,6 +116,7 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 }
 
 #[test]
+#[ignore = "needs fmpy and lxml in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmpy_simulate_ssp_and_the_rust_master_in_fmpy_mode_agree() {
     let ssp = package();
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));

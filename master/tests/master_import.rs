@@ -69,6 +69,7 @@ fn load() -> Fmu {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn load_instantiate_step_get_free() {
     let fmu = load();
     assert_eq!(fmu.types_platform().unwrap(), "default");
@@ -110,6 +111,7 @@ fn load_instantiate_step_get_free() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn logging_off_and_long_messages() {
     let fmu = load();
     let mut inst = fmu.instantiate("quiet", false, false).unwrap();
@@ -131,6 +133,7 @@ fn logging_off_and_long_messages() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn errors_carry_status_and_log() {
     let fmu = load();
     let mut inst = fmu.instantiate("e", false, true).unwrap();
@@ -180,6 +183,7 @@ fn errors_carry_status_and_log() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn instantiate_rejects_wrong_guid_and_type() {
     let fmu = load();
     let res = fmu.resource_uri().to_string();
@@ -219,6 +223,7 @@ fn instantiate_rejects_wrong_guid_and_type() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn fmu_state_get_set_serialize() {
     let fmu = load();
     let mut inst = fmu.instantiate("s", false, false).unwrap();
@@ -255,6 +260,7 @@ fn fmu_state_get_set_serialize() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn open_archive_and_resource_uri() {
     let so = test_so();
     let tmp = tempfile::tempdir().unwrap();
@@ -299,6 +305,7 @@ fn open_archive_and_resource_uri() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn missing_symbol_is_named() {
     let so = compile("testfmu_nocancel.so", &["-DOMIT_CANCEL_STEP"]);
     let err = Fmu::from_parts(&so, MD, env!("CARGO_TARGET_TMPDIR")).unwrap_err();
@@ -310,6 +317,7 @@ fn missing_symbol_is_named() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn simulate_fixed_step_and_csv() {
     let fmu = load();
     let mut opts = SimulationOptions::from_default_experiment(&fmu, 0.0, 10.0, 1.0);
@@ -361,6 +369,7 @@ fn simulate_fixed_step_and_csv() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn eight_threads_two_instances_each() {
     let fmu = load();
     std::thread::scope(|s| {
@@ -402,6 +411,7 @@ fn instances_are_send() {
 }
 
 #[test]
+#[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn every_instance_is_freed_exactly_once() {
     // A private copy: its counter is not shared with the other tests' instances.
     let so = compile("testfmu_count.so", &[]);

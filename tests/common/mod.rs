@@ -9,21 +9,43 @@ mod python;
 #[allow(unused_imports)]
 pub use python::*;
 
-/// The FMU binary of this build: target/<profile>/libkafo_fmu.so, beside the test
-/// executables' deps/ folder (the test command builds it first).
+/// The FMU binary of this test's cargo profile: target/<profile>/libkafo_fmu.so, beside
+/// the test executables' deps/ folder. Cargo builds a package's cdylib only for that
+/// package's own tests, so once per test binary it is brought up to date with the cargo
+/// that runs the tests (`cargo build -p kafo-fmu --lib --profile <this profile>`, a no-op
+/// when fresh): the tests of every member load a current library, in debug as in release.
 pub fn host_library() -> PathBuf {
-    let exe = std::env::current_exe().expect("test executable");
-    let profile_dir = exe
-        .parent()
-        .and_then(Path::parent)
-        .expect("target/<profile>/deps/<test>");
-    let lib = profile_dir.join("libkafo_fmu.so");
-    assert!(
-        lib.is_file(),
-        "{} not built (run `cargo build --release --workspace` first, as tests/run-all.sh does)",
-        lib.display()
-    );
-    lib
+    static LIB: OnceLock<PathBuf> = OnceLock::new();
+    LIB.get_or_init(|| {
+        let exe = std::env::current_exe().expect("test executable");
+        let profile_dir = exe
+            .parent()
+            .and_then(Path::parent)
+            .expect("target/<profile>/deps/<test>");
+        let profile = match profile_dir.file_name().and_then(|n| n.to_str()) {
+            Some("debug") => "dev",
+            Some(p) => p,
+            None => panic!("no profile folder above {}", exe.display()),
+        };
+        let lib = profile_dir.join("libkafo_fmu.so");
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let target_dir = profile_dir.parent().expect("target/");
+        let status = std::process::Command::new(&cargo)
+            .args(["build", "-p", "kafo-fmu", "--lib", "--profile", profile])
+            .arg("--manifest-path")
+            .arg(workspace_root().join("Cargo.toml"))
+            .arg("--target-dir")
+            .arg(target_dir)
+            .status()
+            .unwrap_or_else(|e| panic!("cannot run {cargo} to build the FMU binary: {e}"));
+        assert!(
+            status.success(),
+            "building the FMU binary failed ({status})"
+        );
+        assert!(lib.is_file(), "{} not built", lib.display());
+        lib
+    })
+    .clone()
 }
 
 /// Packages every FMU of the registry around `library` into `dir`, as `kafo build` does.

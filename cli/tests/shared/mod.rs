@@ -2,15 +2,16 @@
 //!
 //! Tuning the three presets is the slowest part of both test binaries; it is done once with
 //! [`options`] and cached as JSON in `$CARGO_TARGET_TMPDIR/preset-tunings-<key>.json`, the key
-//! a hash of the FMU binary (libkafo_fmu.so) and of the options and presets, so a rebuilt
-//! FMU or changed options make a new entry. The file is written to a temporary name and
+//! a hash of everything that determines the result: the FMU binary (libkafo_fmu.so), the
+//! sources of the tuning (cli/src/study/**) and of the master that runs it (master/src/**),
+//! and the options and presets; a change to any makes a new entry. The file is written to a temporary name and
 //! renamed into place, so a concurrent reader sees either no file or a whole one. Reals are
 //! stored as their bit patterns (exact, and J = +∞ / MISE = NaN of infeasible grid points
 //! survive, which JSON numbers cannot hold).
 #![allow(dead_code)]
 
 use std::hash::Hasher;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use kafo::study::report::ReportOptions;
@@ -57,9 +58,38 @@ impl Hasher for Fnv {
     }
 }
 
+/// Every file under `dir`, sorted by path.
+fn files_under(dir: &Path, out: &mut Vec<PathBuf>) {
+    let entries = std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    for e in entries {
+        let path = e.expect("directory entry").path();
+        if path.is_dir() {
+            files_under(&path, out);
+        } else {
+            out.push(path);
+        }
+    }
+    out.sort();
+}
+
 fn cache_file() -> PathBuf {
     let mut h = Fnv(0xcbf2_9ce4_8422_2325);
     h.write(&std::fs::read(common::host_library()).expect("read the FMU binary"));
+    let root = common::workspace_root();
+    for dir in ["cli/src/study", "master/src"] {
+        let mut files = Vec::new();
+        files_under(&root.join(dir), &mut files);
+        assert!(!files.is_empty(), "no sources under {dir}");
+        for f in files {
+            h.write(
+                f.strip_prefix(&root)
+                    .expect("under the root")
+                    .to_string_lossy()
+                    .as_bytes(),
+            );
+            h.write(&std::fs::read(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display())));
+        }
+    }
     h.write(format!("{:?}{:?}", options().tune, PRESETS).as_bytes());
     PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join(format!("preset-tunings-{:016x}.json", h.finish()))
@@ -179,6 +209,7 @@ pub fn preset_tunings(fmu: &Fmu) -> &'static [TuneResult] {
             return t;
         }
         let opts = options();
+        let started = std::time::Instant::now();
         let t: Vec<TuneResult> = PRESETS
             .iter()
             .map(|p| kafo::study::tune(fmu, &StudyPatient::from_preset(p), &opts.tune).unwrap())
@@ -190,7 +221,11 @@ pub fn preset_tunings(fmu: &Fmu) -> &'static [TuneResult] {
         )
         .expect("write the tuning cache");
         std::fs::rename(&tmp, &file).expect("rename the tuning cache");
-        eprintln!("preset tunings computed, cached in {}", file.display());
+        eprintln!(
+            "preset tunings computed in {:.1} s, cached in {}",
+            started.elapsed().as_secs_f64(),
+            file.display()
+        );
         t
     })
 }
