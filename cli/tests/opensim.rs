@@ -3,8 +3,9 @@
 //! there), and the converted trial's net joint moments against OpenSim's published inverse
 //! dynamics (docs/validation.md, "OpenSim subject01").
 //!
-//! The data are not in the repository: without them the tests fail under `CI=true` and
-//! otherwise pass with a loud "SKIPPED" message on stderr (as tests/gait.rs does).
+//! The data are not in the repository: the tests that read them are `#[ignore]`d with the
+//! reason (plain `cargo test` counts them as ignored); the test command runs them with
+//! `--include-ignored`, and they fail when the data are missing (as tests/gait.rs does).
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
@@ -27,12 +28,10 @@ fn data_dir(test: &str) -> Option<PathBuf> {
     if d.join("subject01.osim").is_file() {
         return Some(d);
     }
-    let msg = format!("{} not found", d.display());
-    if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!("{test}: {msg} (CI=true: the OpenSim data are required)");
-    }
-    eprintln!("\n*** SKIPPED {test}: {msg}; its OpenSim checks did NOT run ***\n");
-    None
+    panic!(
+        "{test}: {} not found (the OpenSim subject01 data are required)",
+        d.display()
+    );
 }
 
 fn args(d: &Path, no_grf: bool) -> ImportOpensimArgs {
@@ -59,6 +58,7 @@ fn subject01(test: &str) -> Option<(PathBuf, Imported)> {
 /// here: the leg is the tibia → talus offset (0.425065 m), the thigh the femur → tibia
 /// translation (its SimmSpline × 1.14724) at the stride's knee angles.
 #[test]
+#[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 // The knots are the .osim's printed values, not fractions of π.
 #[allow(clippy::approx_constant)]
 fn subject01_events_body_and_lengths() {
@@ -146,6 +146,7 @@ fn subject01_events_body_and_lengths() {
 /// ankle_angle_r exactly; the hip differs by the HAT line (hip → HAT centre of mass) vs
 /// the pelvis frame.
 #[test]
+#[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 fn subject01_angles_reproduce_the_joint_centres() {
     let Some((_, im)) = subject01("subject01_angles_reproduce_the_joint_centres") else {
         return;
@@ -232,6 +233,7 @@ fn report(name: &str, c: &Comparison) {
 /// stride, with the measured and with the estimated ground reaction (figures and bounds:
 /// docs/validation.md). Writes the figure to docs/ with KAFO_WRITE_FIGURES=1.
 #[test]
+#[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 fn subject01_moments_against_opensim_id() {
     let Some(d) = data_dir("subject01_moments_against_opensim_id") else {
         return;
@@ -428,6 +430,7 @@ fn subject01_moments_against_opensim_id() {
 
 /// Bad input names the file, the line or element and the cause.
 #[test]
+#[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 fn subject01_errors_name_file_line_and_cause() {
     let Some(d) = data_dir("subject01_errors_name_file_line_and_cause") else {
         return;
@@ -500,6 +503,7 @@ fn subject01_errors_name_file_line_and_cause() {
 /// The command a user runs: `kafo import-opensim` writes the trial and prints the events;
 /// `kafo inverse-dynamics --trial` takes it (the trial's body: 72.6 kg, its lengths).
 #[test]
+#[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 fn subject01_through_the_cli() {
     let Some(d) = data_dir("subject01_through_the_cli") else {
         return;
@@ -562,6 +566,7 @@ fn subject01_through_the_cli() {
 /// trial's body (its effective thigh and leg are the trial's), walks the trial's knee, and
 /// its net ankle torque reaches OpenSim's plantarflexor peak (−130.3 N·m) within 10 %.
 #[test]
+#[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 fn subject01_through_the_fmu() {
     let Some(d) = data_dir("subject01_through_the_fmu") else {
         return;

@@ -53,6 +53,7 @@ fn script(name: &str) -> PathBuf {
 }
 
 #[test]
+#[ignore = "needs fmpy and lxml in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn every_ssd_and_ssv_validates_against_the_ssp_schemas() {
     let ssp = packages();
     assert_eq!(ssp.len(), PRESETS.len(), "{ssp:?}");
@@ -325,6 +326,7 @@ fn monolithic(p: &Patient) -> (f64, f64) {
 }
 
 #[test]
+#[ignore = "needs fmpy and libcosimpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn every_master_runs_the_same_patient_from_each_ssd_and_reproduces_the_preset() {
     let ssp = package();
     println!("master × patient, 1 ms, one cycle: MISE and J relative to KafoOrthosis");
@@ -475,6 +477,7 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 }
 
 #[test]
+#[ignore = "needs fmpy and lxml in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmpy_simulate_ssp_and_the_rust_master_in_fmpy_mode_agree() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     for p in patients() {
