@@ -348,46 +348,44 @@ unsafe fn get_values<T: Copy>(
     })
 }
 
-/// An exported fmi2Get<Type> / fmi2Set<Type>: `value` is the C array; the closure gets
-/// the instance (get) or slave (set) and the value references.
-macro_rules! typed_export {
-    (get $name:ident, $t:ty, |$i:ident, $r:ident| $body:expr) => {
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(
-            c: fmi2Component,
-            vr: *const fmi2ValueReference,
-            nvr: usize,
-            value: *mut $t,
-        ) -> fmi2Status {
-            get_values(c, stringify!($name), vr, nvr, value, |$i, $r| $body)
-        }
-    };
-    (set $name:ident, $t:ty, |$s:ident, $vrs:ident, $vals:ident, $ctx:ident| $body:expr) => {
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(
-            c: fmi2Component,
-            vr: *const fmi2ValueReference,
-            nvr: usize,
-            value: *const $t,
-        ) -> fmi2Status {
-            set_values(
-                c,
-                stringify!($name),
-                vr,
-                nvr,
-                value,
-                |$s, $vrs, $vals, $ctx| $body,
-            )
-        }
-    };
-}
+// The typed fmi2Get<Type> / fmi2Set<Type>: each a one-line call of get_values /
+// set_values, written out (not by a macro) so that cbindgen puts them in the header that
+// tests/header.rs checks against the official one.
 
-typed_export!(get fmi2GetReal, fmi2Real, |i, r| i.slave.get_real(r).map_err(|e| e.0));
-typed_export!(get fmi2GetInteger, fmi2Integer, |i, r| i.slave.get_integer(r).map_err(|e| e.0));
-typed_export!(get fmi2GetBoolean, fmi2Boolean, |i, r| {
-    let b = i.slave.get_boolean(r).map_err(|e| e.0)?;
-    Ok(if b { fmi2True } else { fmi2False })
-});
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    get_values(c, "fmi2GetReal", vr, nvr, value, |i, r| {
+        i.slave.get_real(r).map_err(|e| e.0)
+    })
+}
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    get_values(c, "fmi2GetInteger", vr, nvr, value, |i, r| {
+        i.slave.get_integer(r).map_err(|e| e.0)
+    })
+}
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    get_values(c, "fmi2GetBoolean", vr, nvr, value, |i, r| {
+        let b = i.slave.get_boolean(r).map_err(|e| e.0)?;
+        Ok(if b { fmi2True } else { fmi2False })
+    })
+}
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetString(
@@ -437,24 +435,56 @@ unsafe fn set_values<T>(
     })
 }
 
-typed_export!(set fmi2SetReal, fmi2Real, |s, vrs, vals, ctx| {
-    s.set_reals(vrs, vals, ctx).map_err(|e| e.0)
-});
-typed_export!(set fmi2SetInteger, fmi2Integer, |s, vrs, vals, ctx| {
-    s.set_integers(vrs, vals, ctx).map_err(|e| e.0)
-});
-typed_export!(set fmi2SetBoolean, fmi2Boolean, |s, vrs, vals, ctx| {
-    let bools: Vec<bool> = vals.iter().map(|&b| b != fmi2False).collect();
-    s.set_booleans(vrs, &bools, ctx).map_err(|e| e.0)
-});
-typed_export!(set fmi2SetString, fmi2String, |s, vrs, vals, ctx| {
-    let strings: Option<Vec<&str>> = vals
-        .iter()
-        .map(|&p| c_str(p).and_then(|s| s.to_str().ok()))
-        .collect();
-    let strings = strings.ok_or("a value is NULL or not UTF-8")?;
-    s.set_strings(vrs, &strings, ctx).map_err(|e| e.0)
-});
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    set_values(c, "fmi2SetReal", vr, nvr, value, |s, vrs, vals, ctx| {
+        s.set_reals(vrs, vals, ctx).map_err(|e| e.0)
+    })
+}
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    set_values(c, "fmi2SetInteger", vr, nvr, value, |s, vrs, vals, ctx| {
+        s.set_integers(vrs, vals, ctx).map_err(|e| e.0)
+    })
+}
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    set_values(c, "fmi2SetBoolean", vr, nvr, value, |s, vrs, vals, ctx| {
+        let bools: Vec<bool> = vals.iter().map(|&b| b != fmi2False).collect();
+        s.set_booleans(vrs, &bools, ctx).map_err(|e| e.0)
+    })
+}
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    set_values(c, "fmi2SetString", vr, nvr, value, |s, vrs, vals, ctx| {
+        let strings: Option<Vec<&str>> = vals
+            .iter()
+            .map(|&p| c_str(p).and_then(|s| s.to_str().ok()))
+            .collect();
+        let strings = strings.ok_or("a value is NULL or not UTF-8")?;
+        s.set_strings(vrs, &strings, ctx).map_err(|e| e.0)
+    })
+}
 
 // ---------------------------------------------------------------- capabilities declared false
 
