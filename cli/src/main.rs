@@ -259,6 +259,26 @@ impl StudyArgs {
 }
 
 /// `--segment` values by [`study::SEGMENTS`] index (the last given wins).
+/// The body of `--height` and `--segment` as the FMU parameters patient.height and
+/// patient.*_length take it (0 = not given: the trial's setting, else scaled with height).
+fn body_options(
+    height: Option<f64>,
+    segments: &[(usize, f64)],
+) -> Result<mechanics::body_dimensions::BodyDimensions, String> {
+    let [thigh, leg, hat, heel, toe, ankle] = segment_slots(segments).map(|v| v.unwrap_or(0.0));
+    let body = mechanics::body_dimensions::BodyDimensions {
+        height: height.unwrap_or(0.0),
+        thigh_length: thigh,
+        leg_length: leg,
+        hat_length: hat,
+        heel_length: heel,
+        toe_length: toe,
+        ankle_height: ankle,
+    };
+    body.validate()?;
+    Ok(body)
+}
+
 fn segment_slots(given: &[(usize, f64)]) -> [Option<f64>; 6] {
     let mut slots = [None; 6];
     for &(k, v) in given {
@@ -791,40 +811,22 @@ fn inverse_dynamics(a: &InverseDynamicsArgs) -> Result<(), String> {
         Some(f) => {
             let text = std::fs::read_to_string(f)
                 .map_err(|e| format!("cannot read {}: {e}", f.display()))?;
-            let mut fit = gait::trial::load_trial(&text, &gait::GaitTrajectory::winter())
+            let fit = gait::trial::load_trial(&text, &gait::GaitTrajectory::winter())
                 .map_err(|e| format!("{}: {e}", f.display()))?;
             for w in &fit.warnings {
                 eprintln!("kafo: warning: trial {}: {w}", f.display());
             }
             println!("{}", fit.report());
-            // The command line's body replaces the trial's settings.
-            let body = &mut fit.trajectory.body;
-            if a.height.is_some() {
-                body.height = a.height;
-            }
-            let slots = segment_slots(&a.segments);
-            let names = [
-                "thigh_length",
-                "leg_length",
-                "hat_length",
-                "heel_length",
-                "toe_length",
-                "ankle_height",
-            ];
-            for (name, v) in names.iter().zip(slots) {
-                if let (Some(v), Some(slot)) = (v, body.slot(name)) {
-                    *slot = Some(v);
-                }
-            }
             let mass = a
                 .body_mass
-                .or(body.body_mass)
+                .or(fit.trajectory.body.body_mass)
                 .unwrap_or(mechanics::DEFAULT_BODY_MASS);
             mechanics::BodyParameters::new(mass).validate()?;
             let frames = fit.stride_samples + 1;
-            // The body applied as the FMUs apply it: lengths, and Winter's hip path scaled
-            // when the trial gives none.
-            let gait = mechanics::body_dimensions::BodyDimensions::default().apply(&fit.trajectory);
+            // The command line's body over the trial's settings, applied as the FMUs apply
+            // patient.*: lengths, and Winter's hip path scaled when the trial gives none.
+            let body = body_options(a.height, &a.segments)?;
+            let gait = body.apply(&fit.trajectory);
             (
                 mechanics::inverse_dynamics::inverse_dynamics_csv_for(&gait, mass, frames),
                 frames,
@@ -837,20 +839,8 @@ fn inverse_dynamics(a: &InverseDynamicsArgs) -> Result<(), String> {
             if a.height.is_none() && a.segments.is_empty() {
                 (mechanics::inverse_dynamics_csv(mass), 70, mass)
             } else {
-                // Winter's stride on the body the options give (as the FMU parameters
-                // patient.height and patient.*_length would), at the 70 trial frames.
-                let [thigh, leg, hat, heel, toe, ankle] =
-                    segment_slots(&a.segments).map(|v| v.unwrap_or(0.0));
-                let body = mechanics::body_dimensions::BodyDimensions {
-                    height: a.height.unwrap_or(0.0),
-                    thigh_length: thigh,
-                    leg_length: leg,
-                    hat_length: hat,
-                    heel_length: heel,
-                    toe_length: toe,
-                    ankle_height: ankle,
-                };
-                body.validate()?;
+                // Winter's stride on the body the options give, at the 70 trial frames.
+                let body = body_options(a.height, &a.segments)?;
                 let gait = body.apply(&gait::GaitTrajectory::winter());
                 let csv = mechanics::inverse_dynamics::inverse_dynamics_csv_for(&gait, mass, 70);
                 (csv, 70, mass)
