@@ -898,20 +898,7 @@ pub fn reference_muscle_power(
 /// KafoOrthosis starts from with `controller.periodic_start`, the default): the start
 /// values of a composed KneeController + KneeMotor system that should match it.
 pub fn periodic_start(params: &KafoParameters, t0: f64) -> Result<LoopState, String> {
-    let mut m = KafoModel {
-        params: KafoParameters {
-            periodic_start: true,
-            human_enabled: false,
-            ..params.clone()
-        },
-        ..KafoModel::default()
-    };
-    m.validate()?;
-    m.restart(t0);
-    match m.start_error {
-        Some(e) => Err(e),
-        None => Ok(m.knee_loop.state),
-    }
+    periodic_signals(params, t0).map(|s| s.state)
 }
 
 /// The loop's signals at t0 on its periodic orbit: what a composed KneeController +
