@@ -122,6 +122,7 @@ fn a_trial_packed_into_resources_is_found_by_its_relative_name_and_as_a_file_uri
     let documentation = (entry.documentation)();
     let fmu_path = kafo_master::package::write_fmu(
         &kafo_master::package::FmuContents {
+            fmi3: false,
             model_identifier: entry.model_identifier,
             model_description: (entry.model_description)(),
             documentation: &documentation,

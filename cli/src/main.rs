@@ -428,7 +428,8 @@ fn dist(a: &DistArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// Writes DIR/<model>.fmu for every model with `binaries`, and DIR/KafoSystem.ssp.
+/// Writes DIR/<model>.fmu (FMI 2.0) and DIR/fmi3/<model>.fmu (FMI 3.0) for every model
+/// with `binaries`, and DIR/KafoSystem.ssp.
 fn package(
     binaries: &[(Platform, PathBuf)],
     out_dir: &Path,
@@ -449,11 +450,21 @@ fn package(
         None => None,
     };
     // In parallel: compressing the binaries is most of the packaging time.
-    let mut paths = fmu::registry()
+    let fmi3_dir = out_dir.join("fmi3");
+    let registry = fmu::registry();
+    let versions: Vec<(bool, &fmu::Entry)> = [false, true]
+        .into_iter()
+        .flat_map(|v| registry.iter().map(move |e| (v, e)))
+        .collect();
+    let mut paths = versions
         .par_iter()
-        .map(|entry| {
+        .map(|&(fmi3, entry)| {
             let documentation = (entry.documentation)();
-            let description = (entry.model_description)();
+            let description = if fmi3 {
+                (entry.model_description3)()
+            } else {
+                (entry.model_description)()
+            };
             // Only the FMUs with the parameter get the trial.
             let (description, resources) = match &trial {
                 Some(r) if description.contains(TRIAL_VARIABLE) => {
@@ -462,13 +473,14 @@ fn package(
                 _ => (description.to_string(), &[][..]),
             };
             let contents = FmuContents {
+                fmi3,
                 model_identifier: entry.model_identifier,
                 model_description: &description,
                 documentation: &documentation,
                 binaries,
                 resources,
             };
-            write_fmu(&contents, out_dir)
+            write_fmu(&contents, if fmi3 { &fmi3_dir } else { out_dir })
         })
         .collect::<Result<Vec<_>, _>>()?;
     paths.extend(kafo::ssp::write_kafo_system(out_dir)?);
@@ -484,20 +496,21 @@ fn with_packed_trial_start(description: &str) -> Result<String, String> {
     let at = description
         .find(TRIAL_VARIABLE)
         .ok_or("model description without gait.trial_file")?;
-    let empty = "<String start=\"\"/>";
-    let k = description[at..]
-        .find(empty)
-        .map(|k| at + k)
-        .ok_or("gait.trial_file has no empty String start")?;
-    let packed = format!(
-        "<String start=\"{}\"/>",
-        kafo_fmu::fmu::gait_trial::PACKED_TRIAL
-    );
-    Ok(format!(
-        "{}{packed}{}",
-        &description[..k],
-        &description[k + empty.len()..]
-    ))
+    // FMI 2.0: <String start=""/>; FMI 3.0: <Start value=""/> inside <String>.
+    let packed = kafo_fmu::fmu::gait_trial::PACKED_TRIAL;
+    for (empty, attribute) in [
+        ("<String start=\"\"/>", "<String start=\""),
+        ("<Start value=\"\"/>", "<Start value=\""),
+    ] {
+        if let Some(k) = description[at..].find(empty).map(|k| at + k) {
+            return Ok(format!(
+                "{}{attribute}{packed}\"/>{}",
+                &description[..k],
+                &description[k + empty.len()..]
+            ));
+        }
+    }
+    Err("gait.trial_file has no empty start value".into())
 }
 
 fn write_model_descriptions(a: &ModelDescriptionArgs) -> Result<(), String> {

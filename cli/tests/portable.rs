@@ -93,6 +93,7 @@ fn package(dir: &Path, binaries: &[(kafo_master::package::Platform, PathBuf)]) {
         let documentation = (entry.documentation)();
         kafo_master::package::write_fmu(
             &kafo_master::package::FmuContents {
+                fmi3: false,
                 model_identifier: entry.model_identifier,
                 model_description: (entry.model_description)(),
                 documentation: &documentation,

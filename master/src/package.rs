@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
-/// A platform folder of the FMI 2.0 standard this project builds for.
+/// A platform this project builds for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Platform {
     Linux64,
@@ -17,11 +17,19 @@ pub enum Platform {
 }
 
 impl Platform {
-    /// The folder name under binaries/.
+    /// The folder name under binaries/ in an FMI 2.0 archive.
     pub fn folder(self) -> &'static str {
         match self {
             Platform::Linux64 => "linux64",
             Platform::Win64 => "win64",
+        }
+    }
+
+    /// The platform tuple (folder under binaries/) in an FMI 3.0 archive.
+    pub fn fmi3_folder(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "x86_64-linux",
+            Platform::Win64 => "x86_64-windows",
         }
     }
 
@@ -36,6 +44,8 @@ impl Platform {
 
 /// Everything one archive holds.
 pub struct FmuContents<'a> {
+    /// FMI 3.0 (platform tuples as folders) or 2.0.
+    pub fmi3: bool,
     pub model_identifier: &'a str,
     pub model_description: &'a str,
     pub documentation: &'a str,
@@ -82,11 +92,12 @@ pub fn write_fmu(contents: &FmuContents, out_dir: &Path) -> Result<PathBuf, Stri
         ),
     ];
     for (platform, bytes) in &binaries {
-        let name = format!(
-            "binaries/{}/{id}.{}",
-            platform.folder(),
-            platform.extension()
-        );
+        let folder = if contents.fmi3 {
+            platform.fmi3_folder()
+        } else {
+            platform.folder()
+        };
+        let name = format!("binaries/{folder}/{id}.{}", platform.extension());
         files.push((name, bytes, 0o755));
     }
     for (name, bytes) in contents.resources {

@@ -3,84 +3,23 @@
 //! none crosses the C boundary, and escalates fmi2Error/fmi2Fatal into the state.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
-use std::ffi::{c_char, CString};
+use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
-use super::instance::{c_str, Instance, MAGIC};
 use super::state_machine::{self as state, State};
 use super::types::*;
-use super::uri::file_uri_to_path;
-use crate::fmu;
-use crate::fmu::slave::Slave;
-use crate::fmu::variables::SetContext;
-
-fn panic_text(payload: Box<dyn std::any::Any + Send>) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".into()
-    }
-}
-
-/// Runs `f` on the instance behind `c`, with panics caught and status escalation.
-unsafe fn guard(
-    c: fmi2Component,
-    function: &str,
-    f: impl FnOnce(&mut Instance) -> fmi2Status,
-) -> fmi2Status {
-    let p = c as *mut Instance;
-    if p.is_null() || (*p).magic != MAGIC {
-        // No instance, so no logger to report through.
-        return fmi2Error;
-    }
-    match catch_unwind(AssertUnwindSafe(|| f(&mut *p))) {
-        Ok(status) => (*p).escalate(status),
-        Err(payload) => {
-            let inst = &mut *p;
-            inst.error(
-                function,
-                &format!("internal error: {}", panic_text(payload)),
-            );
-            inst.escalate(fmi2Error)
-        }
-    }
-}
+use crate::instance::uri::file_uri_to_path;
+use crate::instance::{c_str, calls, Instance, Logger, Status};
 
 /// `guard` with the state check first.
 unsafe fn checked(
     c: fmi2Component,
     function: &str,
     allowed: &[State],
-    f: impl FnOnce(&mut Instance) -> fmi2Status,
+    f: impl FnOnce(&mut Instance) -> Status,
 ) -> fmi2Status {
-    guard(c, function, |inst| match inst.require(function, allowed) {
-        Ok(()) => f(inst),
-        Err(status) => status,
-    })
-}
-
-/// Borrows a C array of `n` elements; NULL is only legal when n = 0.
-unsafe fn array<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if p.is_null() {
-        None
-    } else {
-        Some(std::slice::from_raw_parts(p, n))
-    }
-}
-
-unsafe fn array_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if p.is_null() {
-        None
-    } else {
-        Some(std::slice::from_raw_parts_mut(p, n))
-    }
+    crate::instance::checked(c, function, allowed, f).code()
 }
 
 // ---------------------------------------------------------------- common functions
@@ -102,20 +41,9 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetDebugLogging";
-    checked(c, F, state::ANY_BUT_FATAL, |inst| {
-        let Some(list) = array(categories, nCategories) else {
-            return inst.error(F, "categories is NULL but nCategories > 0");
-        };
-        let mut names = Vec::with_capacity(list.len());
-        for &p in list {
-            match c_str(p).map(|s| s.to_str()) {
-                Some(Ok(s)) => names.push(s),
-                _ => return inst.error(F, "a category is NULL or not UTF-8"),
-            }
-        }
-        inst.set_debug_logging(loggingOn != fmi2False, &names)
-    })
+    let on = loggingOn != fmi2False;
+    let f = "fmi2SetDebugLogging";
+    calls::set_debug_logging(c, f, state::ANY_BUT_FATAL, on, nCategories, categories).code()
 }
 
 #[no_mangle]
@@ -146,28 +74,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
 }
 
 /// Logs through `functions` before an instance exists.
-unsafe fn early_log(
-    functions: &fmi2CallbackFunctions,
-    name: &CString,
-    status: fmi2Status,
-    text: &str,
-) {
-    if let Some(logger) = functions.logger {
-        let text = CString::new(text.replace('\0', "\\0")).unwrap_or_default();
-        let category = if status == fmi2Error {
-            c"logStatusError"
-        } else {
-            c"logStatusWarning"
-        };
-        logger(
-            functions.componentEnvironment,
-            name.as_ptr(),
-            status,
-            category.as_ptr(),
-            c"%s".as_ptr(),
-            text.as_ptr(),
-        );
-    }
+fn early_log(functions: &fmi2CallbackFunctions, name: &CStr, status: Status, text: &str) {
+    Logger::Fmi2(*functions).send(name, status, crate::instance::status_category(status), text);
 }
 
 unsafe fn instantiate(
@@ -188,15 +96,15 @@ unsafe fn instantiate(
         _ => {
             early_log(
                 &functions,
-                &CString::from(c"?"),
-                fmi2Error,
+                c"?",
+                Status::Error,
                 &format!("{F}: instanceName must be a non-empty string"),
             );
             return ptr::null_mut();
         }
     };
     let fail = |text: String| {
-        early_log(&functions, &name, fmi2Error, &format!("{F}: {text}"));
+        early_log(&functions, &name, Status::Error, &format!("{F}: {text}"));
         ptr::null_mut()
     };
     if fmu_type != fmi2CoSimulation {
@@ -205,28 +113,18 @@ unsafe fn instantiate(
     let Some(guid) = c_str(guid).and_then(|g| g.to_str().ok()) else {
         return fail("fmuGUID is NULL or not UTF-8".into());
     };
-    let registry = fmu::registry();
-    let Some(entry) = registry.iter().find(|e| (e.guid)() == guid) else {
-        let known: Vec<String> = registry
-            .iter()
-            .map(|e| format!("{} {}", e.model_identifier, (e.guid)()))
-            .collect();
-        return fail(format!(
-            "fmuGUID '{guid}' matches no model of this binary ({})",
-            known.join("; ")
-        ));
-    };
     let resource_dir = match c_str(resource_location).map(|s| s.to_str()) {
         None => None,
         Some(Ok("")) => None,
         Some(Ok(uri)) => match file_uri_to_path(uri) {
             Ok(p) => Some(p),
             Err(e) => {
-                // The models read no resources, so a bad location is reported, not fatal.
+                // Reported, not fatal: only a model that needs a resource (a packed trial)
+                // fails, with its own reason.
                 early_log(
                     &functions,
                     &name,
-                    fmi2Warning,
+                    Status::Warning,
                     &format!("{F}: {e}; continuing without resources"),
                 );
                 None
@@ -236,41 +134,25 @@ unsafe fn instantiate(
             early_log(
                 &functions,
                 &name,
-                fmi2Warning,
+                Status::Warning,
                 &format!("{F}: fmuResourceLocation is not UTF-8; continuing without resources"),
             );
             None
         }
     };
-    let slave = match (entry.create)(resource_dir.as_deref()) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
-    let inst = Box::new(Instance::new(
+    crate::instance::instantiate(
+        F,
         name,
-        functions,
+        Logger::Fmi2(functions),
         logging_on != fmi2False,
-        slave,
+        ("fmuGUID", guid, |e| (e.guid)()),
         resource_dir,
-    ));
-    inst.log(
-        fmi2OK,
-        "logEvents",
-        &format!("{F}: {} instantiated", entry.model_identifier),
-    );
-    Box::into_raw(inst) as fmi2Component
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    let p = c as *mut Instance;
-    if p.is_null() || (*p).magic != MAGIC {
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        (*p).magic = 0; // a stale pointer is then refused instead of used
-        drop(Box::from_raw(p));
-    }));
+    crate::instance::free(c)
 }
 
 #[no_mangle]
@@ -284,6 +166,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 ) -> fmi2Status {
     checked(c, "fmi2SetupExperiment", state::SETUP, |inst| {
         inst.setup_experiment(
+            "fmi2SetupExperiment",
             (toleranceDefined != fmi2False).then_some(tolerance),
             startTime,
             (stopTimeDefined != fmi2False).then_some(stopTime),
@@ -295,14 +178,14 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     checked(c, "fmi2EnterInitializationMode", state::SETUP, |inst| {
         inst.state = State::InitializationMode;
-        fmi2OK
+        Status::Ok
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     checked(c, "fmi2ExitInitializationMode", state::EXIT_INIT, |inst| {
-        inst.exit_initialization()
+        inst.exit_initialization("fmi2ExitInitializationMode")
     })
 }
 
@@ -310,8 +193,8 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     checked(c, "fmi2Terminate", state::TERMINATE, |inst| {
         inst.state = State::Terminated;
-        inst.log(fmi2OK, "logEvents", "fmi2Terminate: terminated");
-        fmi2OK
+        inst.log(Status::Ok, "logEvents", "fmi2Terminate: terminated");
+        Status::Ok
     })
 }
 
@@ -319,38 +202,15 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     checked(c, "fmi2Reset", state::ANY_BUT_FATAL, |inst| {
         inst.reset();
-        fmi2OK
+        Status::Ok
     })
 }
 
 // ---------------------------------------------------------------- get / set
-
-/// Shared body of the four getters.
-unsafe fn get_values<T: Copy>(
-    c: fmi2Component,
-    function: &str,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut T,
-    get: impl Fn(&Instance, u32) -> Result<T, String>,
-) -> fmi2Status {
-    checked(c, function, state::GET, |inst| {
-        let (Some(vrs), Some(out)) = (array(vr, nvr), array_mut(value, nvr)) else {
-            return inst.error(function, "vr or value is NULL but nvr > 0");
-        };
-        for (k, &r) in vrs.iter().enumerate() {
-            match get(inst, r) {
-                Ok(v) => out[k] = v,
-                Err(e) => return inst.error(function, &e),
-            }
-        }
-        fmi2OK
-    })
-}
-
-// The typed fmi2Get<Type> / fmi2Set<Type>: each a one-line call of get_values /
-// set_values, written out (not by a macro) so that cbindgen puts them in the header that
-// tests/header.rs checks against the official one.
+//
+// Each a one-line call of the shared body (crate::instance::calls), written out (not by a
+// macro) so that cbindgen puts them in the header that tests/header.rs checks against the
+// official one.
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetReal(
@@ -359,9 +219,10 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    get_values(c, "fmi2GetReal", vr, nvr, value, |i, r| {
+    calls::get_values(c, "fmi2GetReal", state::GET, vr, nvr, value, |i, r| {
         i.slave.get_real(r).map_err(|e| e.0)
     })
+    .code()
 }
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetInteger(
@@ -370,9 +231,10 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    get_values(c, "fmi2GetInteger", vr, nvr, value, |i, r| {
+    calls::get_values(c, "fmi2GetInteger", state::GET, vr, nvr, value, |i, r| {
         i.slave.get_integer(r).map_err(|e| e.0)
     })
+    .code()
 }
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBoolean(
@@ -381,12 +243,12 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    get_values(c, "fmi2GetBoolean", vr, nvr, value, |i, r| {
+    calls::get_values(c, "fmi2GetBoolean", state::GET, vr, nvr, value, |i, r| {
         let b = i.slave.get_boolean(r).map_err(|e| e.0)?;
         Ok(if b { fmi2True } else { fmi2False })
     })
+    .code()
 }
-
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetString(
     c: fmi2Component,
@@ -394,45 +256,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetString";
-    checked(c, F, state::GET, |inst| {
-        let (Some(vrs), Some(out)) = (array(vr, nvr), array_mut(value, nvr)) else {
-            return inst.error(F, "vr or value is NULL but nvr > 0");
-        };
-        let mut strings = Vec::with_capacity(nvr);
-        for &r in vrs {
-            match inst.slave.get_string(r) {
-                Ok(s) => strings.push(s),
-                Err(e) => return inst.error(F, &e.0),
-            }
-        }
-        for (o, p) in out.iter_mut().zip(inst.hand_out_strings(strings)) {
-            *o = p;
-        }
-        fmi2OK
-    })
-}
-
-/// The body of every fmi2Set*: `set` converts the C values and hands them to the slave,
-/// all or none; an error names the cause and that nothing was set.
-unsafe fn set_values<T>(
-    c: fmi2Component,
-    function: &str,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const T,
-    set: impl FnOnce(&mut dyn Slave, &[u32], &[T], SetContext) -> Result<(), String>,
-) -> fmi2Status {
-    checked(c, function, state::SET, |inst| {
-        let (Some(vrs), Some(vals)) = (array(vr, nvr), array(value, nvr)) else {
-            return inst.error(function, "vr or value is NULL but nvr > 0");
-        };
-        let ctx = inst.set_context();
-        match set(inst.slave.as_mut(), vrs, vals, ctx) {
-            Ok(()) => fmi2OK,
-            Err(e) => inst.error(function, &format!("{e}; nothing was set")),
-        }
-    })
+    calls::get_strings(c, "fmi2GetString", state::GET, vr, nvr, value).code()
 }
 
 #[no_mangle]
@@ -442,9 +266,16 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    set_values(c, "fmi2SetReal", vr, nvr, value, |s, vrs, vals, ctx| {
-        s.set_reals(vrs, vals, ctx).map_err(|e| e.0)
-    })
+    calls::set_values(
+        c,
+        "fmi2SetReal",
+        state::SET,
+        vr,
+        nvr,
+        value,
+        |s, r, v, ctx| s.set_reals(r, v, ctx).map_err(|e| e.0),
+    )
+    .code()
 }
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetInteger(
@@ -453,9 +284,16 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    set_values(c, "fmi2SetInteger", vr, nvr, value, |s, vrs, vals, ctx| {
-        s.set_integers(vrs, vals, ctx).map_err(|e| e.0)
-    })
+    calls::set_values(
+        c,
+        "fmi2SetInteger",
+        state::SET,
+        vr,
+        nvr,
+        value,
+        |s, r, v, ctx| s.set_integers(r, v, ctx).map_err(|e| e.0),
+    )
+    .code()
 }
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetBoolean(
@@ -464,10 +302,19 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    set_values(c, "fmi2SetBoolean", vr, nvr, value, |s, vrs, vals, ctx| {
-        let bools: Vec<bool> = vals.iter().map(|&b| b != fmi2False).collect();
-        s.set_booleans(vrs, &bools, ctx).map_err(|e| e.0)
-    })
+    calls::set_values(
+        c,
+        "fmi2SetBoolean",
+        state::SET,
+        vr,
+        nvr,
+        value,
+        |s, r, v, ctx| {
+            let bools: Vec<bool> = v.iter().map(|&b| b != fmi2False).collect();
+            s.set_booleans(r, &bools, ctx).map_err(|e| e.0)
+        },
+    )
+    .code()
 }
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetString(
@@ -476,27 +323,16 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    set_values(c, "fmi2SetString", vr, nvr, value, |s, vrs, vals, ctx| {
-        let strings: Option<Vec<&str>> = vals
-            .iter()
-            .map(|&p| c_str(p).and_then(|s| s.to_str().ok()))
-            .collect();
-        let strings = strings.ok_or("a value is NULL or not UTF-8")?;
-        s.set_strings(vrs, &strings, ctx).map_err(|e| e.0)
-    })
-}
-
-// ---------------------------------------------------------------- capabilities declared false
-
-unsafe fn unsupported(
-    c: fmi2Component,
-    function: &str,
-    allowed: &[State],
-    why: &str,
-) -> fmi2Status {
-    checked(c, function, allowed, |inst| {
-        inst.error(function, &format!("not supported: {why}"))
-    })
+    calls::set_values(
+        c,
+        "fmi2SetString",
+        state::SET,
+        vr,
+        nvr,
+        value,
+        |s, r, v, ctx| s.set_strings(r, &calls::strs(v)?, ctx).map_err(|e| e.0),
+    )
+    .code()
 }
 
 // ---------------------------------------------------------------- FMU state
@@ -506,42 +342,12 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetFMUstate";
-    checked(c, F, state::ANY_BUT_FATAL, |inst| {
-        if FMUstate.is_null() {
-            return inst.error(F, "FMUstate (the fmi2FMUstate* argument) is NULL");
-        }
-        match inst.get_fmu_state(*FMUstate) {
-            Ok(p) => {
-                *FMUstate = p;
-                inst.log(fmi2OK, "logEvents", &format!("{F}: state {p:?} saved"));
-                fmi2OK
-            }
-            Err(e) => inst.error(F, &e),
-        }
-    })
+    calls::get_fmu_state(c, "fmi2GetFMUstate", state::ANY_BUT_FATAL, FMUstate).code()
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2SetFMUstate";
-    checked(c, F, state::ANY_BUT_FATAL, |inst| {
-        match inst.set_fmu_state(FMUstate) {
-            Ok(()) => {
-                inst.log(
-                    fmi2OK,
-                    "logEvents",
-                    &format!(
-                        "{F}: state {FMUstate:?} restored (time {}, {})",
-                        inst.slave.time(),
-                        inst.state
-                    ),
-                );
-                fmi2OK
-            }
-            Err(e) => inst.error(F, &format!("{e}; nothing was changed")),
-        }
-    })
+    calls::set_fmu_state(c, "fmi2SetFMUstate", state::ANY_BUT_FATAL, FMUstate).code()
 }
 
 #[no_mangle]
@@ -549,19 +355,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2FreeFMUstate";
-    checked(c, F, state::ANY_BUT_FATAL, |inst| {
-        if FMUstate.is_null() {
-            return fmi2OK; // nothing to free
-        }
-        match inst.free_fmu_state(*FMUstate) {
-            Ok(()) => {
-                *FMUstate = ptr::null_mut();
-                fmi2OK
-            }
-            Err(e) => inst.error(F, &e),
-        }
-    })
+    calls::free_fmu_state(c, "fmi2FreeFMUstate", state::ANY_BUT_FATAL, FMUstate).code()
 }
 
 #[no_mangle]
@@ -570,19 +364,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializedFMUstateSize";
-    checked(c, F, state::ANY_BUT_FATAL, |inst| {
-        if size.is_null() {
-            return inst.error(F, "size is NULL");
-        }
-        match inst.serialize_fmu_state(FMUstate) {
-            Ok(bytes) => {
-                *size = bytes.len();
-                fmi2OK
-            }
-            Err(e) => inst.error(F, &e),
-        }
-    })
+    let f = "fmi2SerializedFMUstateSize";
+    calls::serialized_size(c, f, state::ANY_BUT_FATAL, FMUstate, size).code()
 }
 
 #[no_mangle]
@@ -592,27 +375,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializeFMUstate";
-    checked(c, F, state::ANY_BUT_FATAL, |inst| {
-        let bytes = match inst.serialize_fmu_state(FMUstate) {
-            Ok(b) => b,
-            Err(e) => return inst.error(F, &e),
-        };
-        if size < bytes.len() {
-            return inst.error(
-                F,
-                &format!(
-                    "the buffer holds {size} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
-                    bytes.len()
-                ),
-            );
-        }
-        let Some(out) = array_mut(serializedState as *mut u8, bytes.len()) else {
-            return inst.error(F, "serializedState is NULL");
-        };
-        out.copy_from_slice(&bytes);
-        fmi2OK
-    })
+    let (f, out) = ("fmi2SerializeFMUstate", serializedState as *mut u8);
+    calls::serialize(c, f, state::ANY_BUT_FATAL, FMUstate, out, size).code()
 }
 
 #[no_mangle]
@@ -622,22 +386,18 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2DeSerializeFMUstate";
-    checked(c, F, state::ANY_BUT_FATAL, |inst| {
-        if FMUstate.is_null() {
-            return inst.error(F, "FMUstate (the fmi2FMUstate* argument) is NULL");
-        }
-        let Some(bytes) = array(serializedState as *const u8, size) else {
-            return inst.error(F, "serializedState is NULL but size > 0");
-        };
-        match inst.deserialize_fmu_state(bytes, *FMUstate) {
-            Ok(p) => {
-                *FMUstate = p;
-                fmi2OK
-            }
-            Err(e) => inst.error(F, &format!("{e}; no state was made")),
-        }
-    })
+    let (f, bytes) = ("fmi2DeSerializeFMUstate", serializedState as *const u8);
+    calls::deserialize(c, f, state::ANY_BUT_FATAL, bytes, size, FMUstate).code()
+}
+
+/// A function of a capability declared false.
+unsafe fn unsupported(
+    c: fmi2Component,
+    function: &str,
+    allowed: &[State],
+    why: &str,
+) -> fmi2Status {
+    calls::unsupported(c, function, allowed, why).code()
 }
 
 #[no_mangle]
@@ -701,14 +461,18 @@ pub unsafe extern "C" fn fmi2DoStep(
 ) -> fmi2Status {
     let _ = noSetFMUStatePriorToCurrentPoint; // no history is kept either way
     checked(c, "fmi2DoStep", state::DO_STEP, |inst| {
-        inst.do_step(currentCommunicationPoint, communicationStepSize)
+        inst.do_step(
+            "fmi2DoStep",
+            currentCommunicationPoint,
+            communicationStepSize,
+        )
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     // Steps are synchronous, so stepInProgress never occurs and this is always illegal.
-    checked(c, "fmi2CancelStep", state::CANCEL_STEP, |_| fmi2OK)
+    checked(c, "fmi2CancelStep", state::CANCEL_STEP, |_| Status::Ok)
 }
 
 fn kind_name(s: fmi2StatusKind) -> &'static str {
@@ -736,17 +500,17 @@ unsafe fn get_status<T>(
         match answer(inst, s) {
             Some(v) => {
                 *value = v;
-                fmi2OK
+                Status::Ok
             }
             None => {
                 inst.log_status(
-                    fmi2Discard,
+                    Status::Discard,
                     &format!(
                         "{function}: {} is not available (steps are synchronous)",
                         kind_name(s)
                     ),
                 );
-                fmi2Discard
+                Status::Discard
             }
         }
     })

@@ -1,38 +1,7 @@
-//! The FMI 2.0 Co-Simulation state machine (standard §4.2.4): states and which functions
-//! each state allows.
+//! The FMI 2.0 Co-Simulation state machine (standard §4.2.4): which functions each state
+//! allows.
 
-use serde::{Deserialize, Serialize};
-
-use std::fmt;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum State {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-    Fatal,
-}
-
-impl fmt::Display for State {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            State::Instantiated => "instantiated",
-            State::InitializationMode => "initializationMode",
-            State::StepComplete => "stepComplete",
-            State::StepInProgress => "stepInProgress",
-            State::StepFailed => "stepFailed",
-            State::StepCanceled => "stepCanceled",
-            State::Terminated => "terminated",
-            State::Error => "error",
-            State::Fatal => "fatal",
-        })
-    }
-}
+pub use crate::instance::state::{names, State};
 
 use State::*;
 
@@ -65,11 +34,3 @@ pub const SET_INPUT_DERIVATIVES: &[State] = &[Instantiated, InitializationMode, 
 pub const GET_OUTPUT_DERIVATIVES: &[State] =
     &[StepComplete, StepFailed, StepCanceled, Terminated, Error];
 pub const GET_STATUS: &[State] = &[StepComplete, StepInProgress, StepFailed, Terminated];
-
-pub fn names(states: &[State]) -> String {
-    states
-        .iter()
-        .map(|s| s.to_string())
-        .collect::<Vec<_>>()
-        .join(", ")
-}

@@ -46,7 +46,7 @@ pub struct AppliedTrial {
 /// resources directory.
 pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, String> {
     if name.starts_with("file:") {
-        return crate::fmi2::uri::file_uri_to_path(name);
+        return crate::instance::uri::file_uri_to_path(name);
     }
     let path = Path::new(name);
     if path.is_absolute() {

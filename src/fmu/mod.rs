@@ -26,6 +26,9 @@ pub struct Entry {
     pub model_identifier: &'static str,
     pub guid: fn() -> &'static str,
     pub model_description: fn() -> &'static str,
+    /// The FMI 3.0 instantiation token and model description.
+    pub token: fn() -> &'static str,
+    pub model_description3: fn() -> &'static str,
     pub documentation: fn() -> String,
     pub create: CreateSlave,
 }
@@ -35,6 +38,8 @@ fn entry<M: FmuModel>() -> Entry {
         model_identifier: M::info().model_identifier,
         guid: || &M::model_description().1,
         model_description: || &M::model_description().0,
+        token: || &M::model_description3().1,
+        model_description3: || &M::model_description3().0,
         documentation: || {
             documentation::render(
                 M::info(),
@@ -48,7 +53,8 @@ fn entry<M: FmuModel>() -> Entry {
     }
 }
 
-/// Every FMU served by this binary; fmi2Instantiate picks one by GUID.
+/// Every FMU served by this binary; fmi2Instantiate picks one by GUID,
+/// fmi3InstantiateCoSimulation by instantiation token.
 pub fn registry() -> Vec<Entry> {
     vec![
         entry::<kafo_orthosis::KafoOrthosis>(),

@@ -124,9 +124,30 @@ enum Kind {
     String,
 }
 
-/// Renders the document with the given guid.
+/// The FMI version of a model description.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmiVersion {
+    V2,
+    V3,
+}
+
+/// The value reference of `time`, the independent variable FMI 3.0 model descriptions
+/// declare (FMI 2.0 ones do not): outside every FMU's own references.
+pub const TIME_VALUE_REFERENCE: u32 = 1_000_000;
+
+/// Renders the FMI 2.0 document with the given guid.
 pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &str) -> String {
-    let variables: Vec<Described> = table
+    render_described(info, &describe(table, defaults), guid)
+}
+
+/// Renders the FMI 3.0 document with the given instantiation token.
+pub fn render3<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, token: &str) -> String {
+    render_described3(info, &describe(table, defaults), token)
+}
+
+/// The table's variables with their start values read from `defaults`.
+fn describe<'a, M>(table: &'a VariableTable<M>, defaults: &M) -> Vec<Described<'a>> {
+    table
         .variables
         .iter()
         .map(|v| {
@@ -170,8 +191,7 @@ pub fn render<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M, guid: &
                 depends_on: v.depends_on,
             }
         })
-        .collect();
-    render_described(info, &variables, guid)
+        .collect()
 }
 
 fn render_described(info: &FmuInfo, variables: &[Described], guid: &str) -> String {
@@ -213,65 +233,7 @@ fn render_described(info: &FmuInfo, variables: &[Described], guid: &str) -> Stri
         ],
     );
 
-    // Units actually used, in the order of the unit list.
-    let used: Vec<&units::UnitDefinition> = units::UNITS
-        .iter()
-        .filter(|u| {
-            variables
-                .iter()
-                .any(|v| matches!(&v.kind, Kind::Real { unit: Some(n), .. } if *n == u.name))
-        })
-        .collect();
-    if !used.is_empty() {
-        x.start("UnitDefinitions", &[]);
-        for u in used {
-            x.start("Unit", &[("name", u.name.into())]);
-            let mut base = Vec::new();
-            for (k, e) in [
-                ("kg", u.kg),
-                ("m", u.m),
-                ("s", u.s),
-                ("A", u.a),
-                ("rad", u.rad),
-            ] {
-                if e != 0 {
-                    base.push((k, e.to_string()));
-                }
-            }
-            x.empty("BaseUnit", &base);
-            if let Some((name, factor)) = u.display {
-                x.empty(
-                    "DisplayUnit",
-                    &[("name", name.into()), ("factor", real_text(factor))],
-                );
-            }
-            x.end("Unit");
-        }
-        x.end("UnitDefinitions");
-    }
-
-    x.start("LogCategories", &[]);
-    for (name, description) in LOG_CATEGORIES {
-        x.empty(
-            "Category",
-            &[
-                ("name", (*name).into()),
-                ("description", (*description).into()),
-            ],
-        );
-    }
-    x.end("LogCategories");
-
-    let d = info.default_experiment;
-    x.empty(
-        "DefaultExperiment",
-        &[
-            ("startTime", real_text(d.start_time)),
-            ("stopTime", real_text(d.stop_time)),
-            ("tolerance", real_text(d.tolerance)),
-            ("stepSize", real_text(d.step_size)),
-        ],
-    );
+    write_units_categories_experiment(&mut x, info, variables, FmiVersion::V2);
 
     x.start("ModelVariables", &[]);
     for (i, v) in variables.iter().enumerate() {
@@ -371,9 +333,238 @@ fn render_described(info: &FmuInfo, variables: &[Described], guid: &str) -> Stri
     text
 }
 
-/// GUID of a document rendered with an empty guid: SHA-256, first 16 bytes as a UUID.
-pub fn content_guid<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M) -> String {
-    let digest = Sha256::digest(render(info, table, defaults, "").as_bytes());
+/// UnitDefinitions, LogCategories and DefaultExperiment: the same in both versions but for
+/// the status names in the categories' descriptions.
+fn write_units_categories_experiment(
+    x: &mut Xml,
+    info: &FmuInfo,
+    variables: &[Described],
+    version: FmiVersion,
+) {
+    // Units actually used, in the order of the unit list.
+    let used: Vec<&units::UnitDefinition> = units::UNITS
+        .iter()
+        .filter(|u| {
+            variables
+                .iter()
+                .any(|v| matches!(&v.kind, Kind::Real { unit: Some(n), .. } if *n == u.name))
+        })
+        .collect();
+    if !used.is_empty() {
+        x.start("UnitDefinitions", &[]);
+        for u in used {
+            x.start("Unit", &[("name", u.name.into())]);
+            let mut base = Vec::new();
+            for (k, e) in [
+                ("kg", u.kg),
+                ("m", u.m),
+                ("s", u.s),
+                ("A", u.a),
+                ("rad", u.rad),
+            ] {
+                if e != 0 {
+                    base.push((k, e.to_string()));
+                }
+            }
+            x.empty("BaseUnit", &base);
+            if let Some((name, factor)) = u.display {
+                x.empty(
+                    "DisplayUnit",
+                    &[("name", name.into()), ("factor", real_text(factor))],
+                );
+            }
+            x.end("Unit");
+        }
+        x.end("UnitDefinitions");
+    }
+
+    x.start("LogCategories", &[]);
+    for (name, description) in LOG_CATEGORIES {
+        x.empty(
+            "Category",
+            &[
+                ("name", (*name).into()),
+                (
+                    "description",
+                    match version {
+                        FmiVersion::V2 => (*description).into(),
+                        FmiVersion::V3 => description.replace("fmi2", "fmi3"),
+                    },
+                ),
+            ],
+        );
+    }
+    x.end("LogCategories");
+
+    let d = info.default_experiment;
+    x.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", real_text(d.start_time)),
+            ("stopTime", real_text(d.stop_time)),
+            ("tolerance", real_text(d.tolerance)),
+            ("stepSize", real_text(d.step_size)),
+        ],
+    );
+}
+
+/// The FMI 3.0 document: the same variables, names, value references, units and start
+/// values as [`render_described`], in FMI 3.0's elements (`Float64`, `Int32`, ...), with
+/// `time` as the independent variable and ModelStructure by value reference.
+fn render_described3(info: &FmuInfo, variables: &[Described], token: &str) -> String {
+    let mut x = Xml {
+        w: Writer::new_with_indent(Vec::new(), b' ', 2),
+    };
+    x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    x.start(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "3.0".into()),
+            ("modelName", info.model_name.into()),
+            ("instantiationToken", token.into()),
+            ("description", info.description.into()),
+            (
+                "generationTool",
+                format!("kafo {}", env!("CARGO_PKG_VERSION")),
+            ),
+            ("variableNamingConvention", "structured".into()),
+        ],
+    );
+    let flag = |b: bool| if b { "true" } else { "false" }.to_string();
+    x.empty(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", info.model_identifier.into()),
+            ("needsExecutionTool", "false".into()),
+            ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+            ("canGetAndSetFMUState", flag(info.can_get_and_set_fmu_state)),
+            ("canSerializeFMUState", flag(info.can_serialize_fmu_state)),
+            ("providesDirectionalDerivatives", "false".into()),
+            ("providesAdjointDerivatives", "false".into()),
+            ("providesPerElementDependencies", "false".into()),
+            ("canHandleVariableCommunicationStepSize", "true".into()),
+            ("maxOutputDerivativeOrder", "0".into()),
+            ("providesIntermediateUpdate", "false".into()),
+            ("mightReturnEarlyFromDoStep", "false".into()),
+            ("canReturnEarlyAfterIntermediateUpdate", "false".into()),
+            ("hasEventMode", "false".into()),
+            ("providesEvaluateDiscreteStates", "false".into()),
+        ],
+    );
+    write_units_categories_experiment(&mut x, info, variables, FmiVersion::V3);
+
+    x.start("ModelVariables", &[]);
+    x.empty(
+        "Float64",
+        &[
+            ("name", "time".into()),
+            ("valueReference", TIME_VALUE_REFERENCE.to_string()),
+            ("description", "Simulation time".into()),
+            ("causality", "independent".into()),
+            ("variability", "continuous".into()),
+        ],
+    );
+    for v in variables {
+        let mut a = vec![
+            ("name", v.name.to_string()),
+            ("valueReference", v.value_reference.to_string()),
+            ("description", v.description.to_string()),
+            ("causality", v.causality.as_str().into()),
+            ("variability", v.variability.as_str().into()),
+        ];
+        if matches!(v.causality, Causality::CalculatedParameter) {
+            a.push(("initial", "calculated".into()));
+        }
+        let element = match &v.kind {
+            Kind::Real { unit, min, max } => {
+                if let Some(u) = unit {
+                    a.push(("unit", (*u).to_string()));
+                    if let Some((dname, _)) = units::find(u).and_then(|d| d.display) {
+                        a.push(("displayUnit", dname.to_string()));
+                    }
+                }
+                if let Some(lo) = min {
+                    a.push(("min", real_text(*lo)));
+                }
+                if let Some(hi) = max {
+                    a.push(("max", real_text(*hi)));
+                }
+                "Float64"
+            }
+            Kind::Integer { min, max } => {
+                if let Some(lo) = min {
+                    a.push(("min", lo.to_string()));
+                }
+                if let Some(hi) = max {
+                    a.push(("max", hi.to_string()));
+                }
+                "Int32"
+            }
+            Kind::Boolean => "Boolean",
+            Kind::String => "String",
+        };
+        match (&v.kind, &v.start) {
+            // A String's start value is a child element in FMI 3.0.
+            (Kind::String, Some(start)) => {
+                x.start(element, &a);
+                x.empty("Start", &[("value", start.clone())]);
+                x.end(element);
+            }
+            (_, start) => {
+                if let Some(s) = start {
+                    a.push(("start", s.clone()));
+                }
+                x.empty(element, &a);
+            }
+        }
+    }
+    x.end("ModelVariables");
+
+    // ModelStructure by value reference; dependencies are the inputs' references.
+    let reference_of = |name: &str| {
+        variables
+            .iter()
+            .find(|v| v.name == name)
+            .map(|v| v.value_reference)
+    };
+    x.start("ModelStructure", &[]);
+    for v in variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+    {
+        let mut a = vec![("valueReference", v.value_reference.to_string())];
+        if let Some(deps) = &v.depends_on {
+            let list: Vec<String> = deps
+                .iter()
+                .filter_map(|n| reference_of(n))
+                .map(|r| r.to_string())
+                .collect();
+            a.push(("dependencies", list.join(" ")));
+        }
+        x.empty("Output", &a);
+    }
+    for v in variables.iter().filter(|v| {
+        matches!(
+            v.causality,
+            Causality::Output | Causality::CalculatedParameter
+        )
+    }) {
+        x.empty(
+            "InitialUnknown",
+            &[("valueReference", v.value_reference.to_string())],
+        );
+    }
+    x.end("ModelStructure");
+    x.end("fmiModelDescription");
+    let mut text = String::from_utf8(x.w.into_inner()).expect("quick-xml writes UTF-8");
+    text.push('\n');
+    text
+}
+
+/// The GUID / instantiation token of a document: SHA-256 of it rendered with an empty
+/// one, the first 16 bytes formatted as a UUID.
+fn content_token(empty: &str) -> String {
+    let digest = Sha256::digest(empty.as_bytes());
     let h: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
     format!(
         "{{{}-{}-{}-{}-{}}}",
@@ -385,12 +576,24 @@ pub fn content_guid<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M) -
     )
 }
 
-/// The complete document and its GUID.
+/// GUID of the FMI 2.0 document.
+pub fn content_guid<M>(info: &FmuInfo, table: &VariableTable<M>, defaults: &M) -> String {
+    content_token(&render(info, table, defaults, ""))
+}
+
+/// The complete document of `version` and its GUID (FMI 2.0) or instantiation token
+/// (FMI 3.0).
 pub fn model_description<M>(
+    version: FmiVersion,
     info: &FmuInfo,
     table: &VariableTable<M>,
     defaults: &M,
 ) -> (String, String) {
-    let guid = content_guid(info, table, defaults);
-    (render(info, table, defaults, &guid), guid)
+    let variables = describe(table, defaults);
+    let render = |token: &str| match version {
+        FmiVersion::V2 => render_described(info, &variables, token),
+        FmiVersion::V3 => render_described3(info, &variables, token),
+    };
+    let token = content_token(&render(""));
+    (render(&token), token)
 }

@@ -12,9 +12,14 @@ use serde::de::DeserializeOwned;
 use serde::Deserialize;
 use serde::Serialize;
 
-use super::model_description;
+use super::model_description::{self, FmiVersion};
+
+/// The cache key of the FMI 3.0 description (beside the model's own type).
+struct Fmi3;
 use super::state_codec::{decode_model, decode_value, encode_value};
-use super::variables::{Access, Causality, Decl, SetContext, Value, VariableError, VariableTable};
+use super::variables::{
+    Access, BaseType, Causality, Decl, SetContext, Value, VariableError, VariableTable,
+};
 
 /// One value of type `T` per model type `K`, made by `init` on first use and kept for the
 /// process (a generic function cannot own a static per type parameter, so this is the
@@ -72,10 +77,26 @@ pub trait FmuModel: Clone + Send + 'static {
     fn table() -> &'static VariableTable<Self> {
         cached::<Self, _>(|| VariableTable::declare(Self::variables()))
     }
-    /// modelDescription.xml and its GUID (computed once per process; immutable after).
+    /// The FMI 2.0 modelDescription.xml and its GUID (computed once per process).
     fn model_description() -> &'static (String, String) {
         cached::<Self, _>(|| {
-            model_description::model_description(Self::INFO, Self::table(), &Self::defaults())
+            model_description::model_description(
+                FmiVersion::V2,
+                Self::INFO,
+                Self::table(),
+                &Self::defaults(),
+            )
+        })
+    }
+    /// The FMI 3.0 modelDescription.xml and its instantiation token, from the same table.
+    fn model_description3() -> &'static (String, String) {
+        cached::<(Self, Fmi3), _>(|| {
+            model_description::model_description(
+                FmiVersion::V3,
+                Self::INFO,
+                Self::table(),
+                &Self::defaults(),
+            )
         })
     }
     /// A fresh instance; `resources` is the decoded resource directory if the master gave one.
@@ -147,6 +168,8 @@ struct Saved<M> {
 pub trait Slave: Send {
     fn info(&self) -> &'static FmuInfo;
     fn guid(&self) -> &'static str;
+    /// The name and type of the variable with value reference `vr`.
+    fn variable(&self, vr: u32) -> Option<(&'static str, BaseType)>;
     fn get_real(&self, vr: u32) -> Result<f64, VariableError>;
     fn get_integer(&self, vr: u32) -> Result<i32, VariableError>;
     fn get_boolean(&self, vr: u32) -> Result<bool, VariableError>;
@@ -255,6 +278,10 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
     }
     fn guid(&self) -> &'static str {
         &M::model_description().1
+    }
+    fn variable(&self, vr: u32) -> Option<(&'static str, BaseType)> {
+        let v = self.table.by_reference(vr)?;
+        Some((v.name.as_str(), v.access.base_type()))
     }
     fn get_real(&self, vr: u32) -> Result<f64, VariableError> {
         self.table.get(&self.model, vr)

@@ -15,7 +15,7 @@
 //! 28+g+p  32    SHA-256 of bytes [0, 28+g+p)
 //! ```
 //!
-//! Payload: the FMI layer's part ([`crate::fmi2::snapshot::FmiLevel`]), the experiment
+//! Payload: the FMI layer's part ([`crate::instance::snapshot::FmiLevel`]), the experiment
 //! ([`crate::fmu::slave::Experiment`]) and the model's part
 //! ([`crate::fmu::slave::FmuModel::Saved`]), each a postcard value. Postcard
 //! (wire format 1.0, frozen and specified) was chosen over bincode because it is

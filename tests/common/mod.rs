@@ -57,6 +57,7 @@ pub fn package_fmus(library: &Path, dir: &Path) {
     for entry in kafo_fmu::fmu::registry() {
         let documentation = (entry.documentation)();
         let contents = kafo_master::package::FmuContents {
+            fmi3: false,
             model_identifier: entry.model_identifier,
             model_description: (entry.model_description)(),
             documentation: &documentation,

@@ -1,4 +1,4 @@
-//! fmi2GetFMUstate and friends at the instance level: an FMU state is a boxed snapshot of
+//! FMU states (fmi2GetFMUstate, fmi3GetFMUState and friends) at the instance level: an FMU state is a boxed snapshot of
 //! the model and its experiment (see [`crate::fmu::slave::Slave::save_state`]) plus the
 //! FMI layer's own state (state machine, terminate flag). The byte format of a
 //! serialized state is [`crate::fmu::state_codec`]'s; no physics here.
@@ -11,11 +11,10 @@
 
 use std::ffi::c_void;
 
-use super::instance::Instance;
+use super::Instance;
 use serde::{Deserialize, Serialize};
 
-use super::state_machine::State;
-use super::types::fmi2FMUstate;
+use super::state::State;
 use crate::fmu::slave::SavedModel;
 use crate::fmu::state_codec::{decode_value, encode_value, seal, unseal};
 
@@ -29,7 +28,10 @@ pub struct FmiLevel {
     pub terminate_requested: bool,
 }
 
-/// What an `fmi2FMUstate` points to.
+/// An FMU state as both interfaces pass it (`StatePtr`, `fmi3FMUState`).
+pub type StatePtr = *mut c_void;
+
+/// What an FMU state points to.
 pub struct Snapshot {
     magic: u64,
     guid: &'static str,
@@ -37,13 +39,13 @@ pub struct Snapshot {
     model: SavedModel,
 }
 
-fn address(s: &Snapshot) -> fmi2FMUstate {
+fn address(s: &Snapshot) -> StatePtr {
     s as *const Snapshot as *mut c_void
 }
 
 impl Instance {
     /// Position of `p` in this instance's states, with the reason when it is not one.
-    fn find_state(&self, p: fmi2FMUstate) -> Result<usize, String> {
+    fn find_state(&self, p: StatePtr) -> Result<usize, String> {
         if p.is_null() {
             return Err("FMUstate is NULL".into());
         }
@@ -52,7 +54,7 @@ impl Instance {
             .iter()
             .position(|s| address(s) == p)
             .ok_or_else(|| {
-                format!("FMUstate {p:?} was not made by this instance or was already freed (a state moves to another instance only through fmi2SerializeFMUstate / fmi2DeSerializeFMUstate)")
+                format!("FMUstate {p:?} was not made by this instance or was already freed (a state moves to another instance only by serializing and deserializing it)")
             })?;
         let s = &self.fmu_states[k];
         if s.magic != SNAPSHOT_MAGIC {
@@ -75,7 +77,7 @@ impl Instance {
         }
     }
 
-    fn keep(&mut self, snapshot: Snapshot) -> fmi2FMUstate {
+    fn keep(&mut self, snapshot: Snapshot) -> StatePtr {
         let b = Box::new(snapshot);
         let p = address(&b);
         self.fmu_states.push(b);
@@ -83,7 +85,7 @@ impl Instance {
     }
 
     /// fmi2GetFMUstate: a new state for NULL, else `current` (one of ours) overwritten.
-    pub fn get_fmu_state(&mut self, current: fmi2FMUstate) -> Result<fmi2FMUstate, String> {
+    pub fn get_fmu_state(&mut self, current: StatePtr) -> Result<StatePtr, String> {
         let fmi = self.fmi_level();
         if current.is_null() {
             let snapshot = Snapshot {
@@ -102,7 +104,7 @@ impl Instance {
     }
 
     /// fmi2SetFMUstate: model and FMI layer back to the snapshot.
-    pub fn set_fmu_state(&mut self, p: fmi2FMUstate) -> Result<(), String> {
+    pub fn set_fmu_state(&mut self, p: StatePtr) -> Result<(), String> {
         let k = self.find_state(p)?;
         let s = &self.fmu_states[k];
         self.slave.restore_state(&s.model)?;
@@ -113,7 +115,7 @@ impl Instance {
     }
 
     /// fmi2FreeFMUstate; NULL is ignored (standard).
-    pub fn free_fmu_state(&mut self, p: fmi2FMUstate) -> Result<(), String> {
+    pub fn free_fmu_state(&mut self, p: StatePtr) -> Result<(), String> {
         if p.is_null() {
             return Ok(());
         }
@@ -125,7 +127,7 @@ impl Instance {
     }
 
     /// The sealed bytes of one of this instance's states.
-    pub fn serialize_fmu_state(&self, p: fmi2FMUstate) -> Result<Vec<u8>, String> {
+    pub fn serialize_fmu_state(&self, p: StatePtr) -> Result<Vec<u8>, String> {
         let s = &self.fmu_states[self.find_state(p)?];
         let mut payload = Vec::new();
         encode_value(&s.fmi, &mut payload)?;
@@ -138,8 +140,8 @@ impl Instance {
     pub fn deserialize_fmu_state(
         &mut self,
         bytes: &[u8],
-        current: fmi2FMUstate,
-    ) -> Result<fmi2FMUstate, String> {
+        current: StatePtr,
+    ) -> Result<StatePtr, String> {
         let payload = unseal(bytes, self.slave.guid())?;
         let (fmi, rest): (FmiLevel, _) = decode_value(payload, "FMI layer")?;
         if fmi.state == State::Fatal {
