@@ -48,7 +48,8 @@ pub fn host_library() -> PathBuf {
     .clone()
 }
 
-/// Packages every FMU of the registry around `library` into `dir`, as `kafo build` does.
+/// Packages every FMU of the registry around `library` into `dir` (FMI 2.0) and
+/// `dir/fmi3` (FMI 3.0), as `kafo build` does.
 pub fn package_fmus(library: &Path, dir: &Path) {
     let binaries = [(
         kafo_master::package::Platform::Linux64,
@@ -56,15 +57,20 @@ pub fn package_fmus(library: &Path, dir: &Path) {
     )];
     for entry in kafo_fmu::fmu::registry() {
         let documentation = (entry.documentation)();
-        let contents = kafo_master::package::FmuContents {
-            fmi3: false,
-            model_identifier: entry.model_identifier,
-            model_description: (entry.model_description)(),
-            documentation: &documentation,
-            binaries: &binaries,
-            resources: &[],
-        };
-        kafo_master::package::write_fmu(&contents, dir).expect("write FMU");
+        for (fmi3, description, out) in [
+            (false, (entry.model_description)(), dir.to_path_buf()),
+            (true, (entry.model_description3)(), dir.join("fmi3")),
+        ] {
+            let contents = kafo_master::package::FmuContents {
+                fmi3,
+                model_identifier: entry.model_identifier,
+                model_description: description,
+                documentation: &documentation,
+                binaries: &binaries,
+                resources: &[],
+            };
+            kafo_master::package::write_fmu(&contents, &out).expect("write FMU");
+        }
     }
 }
 
