@@ -1,5 +1,6 @@
-//! The committed modelDescription files are exactly what the variable tables generate, and
-//! the GUID is a function of the content.
+//! The committed modelDescription files (FMI 2.0, and FMI 3.0 in modelDescription/fmi3)
+//! are exactly what the variable tables generate, and the GUID is a function of the
+//! content.
 
 use kafo_fmu::fmu::kafo_orthosis::{KafoOrthosis, INFO};
 use kafo_fmu::fmu::model_description::{content_guid, render};
@@ -10,14 +11,19 @@ use kafo_fmu::fmu::slave::FmuModel;
 fn committed_model_descriptions_match_the_tables() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
     for entry in registry() {
-        let path = dir.join(format!("{}.xml", entry.model_identifier));
-        let committed =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        assert!(
-            committed == (entry.model_description)(),
-            "{} differs from the variable table; regenerate with `cargo run --release -- model-description`",
-            path.display()
-        );
+        for (dir, generated) in [
+            (dir.clone(), (entry.model_description)()),
+            (dir.join("fmi3"), (entry.model_description3)()),
+        ] {
+            let path = dir.join(format!("{}.xml", entry.model_identifier));
+            let committed = std::fs::read_to_string(&path)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(
+                committed == generated,
+                "{} differs from the variable table; regenerate with `cargo run --release -- model-description`",
+                path.display()
+            );
+        }
     }
 }
 

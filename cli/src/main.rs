@@ -131,7 +131,7 @@ struct BuildArgs {
 
 #[derive(Args)]
 struct ModelDescriptionArgs {
-    /// Output directory of the <model>.xml files.
+    /// Output directory of the <model>.xml files (FMI 2.0; FMI 3.0 in DIR/fmi3).
     #[arg(long, value_name = "DIR", default_value = "modelDescription")]
     out_dir: PathBuf,
 }
@@ -514,13 +514,21 @@ fn with_packed_trial_start(description: &str) -> Result<String, String> {
 }
 
 fn write_model_descriptions(a: &ModelDescriptionArgs) -> Result<(), String> {
-    let dir = &a.out_dir;
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let dir3 = a.out_dir.join("fmi3");
+    for dir in [&a.out_dir, &dir3] {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
     for entry in fmu::registry() {
-        let path = dir.join(format!("{}.xml", entry.model_identifier));
-        std::fs::write(&path, (entry.model_description)())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        println!("{}", path.display());
+        for (dir, text) in [
+            (&a.out_dir, (entry.model_description)()),
+            (&dir3, (entry.model_description3)()),
+        ] {
+            let path = dir.join(format!("{}.xml", entry.model_identifier));
+            std::fs::write(&path, text)
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            println!("{}", path.display());
+        }
     }
     Ok(())
 }
