@@ -99,6 +99,8 @@ def parser() -> argparse.ArgumentParser:
     where.add_argument("--serial", action="store_true", help="no Dask: every patient in this process, in order")
     run.add_argument("--workers", type=_positive_int, default=None,
                      help="workers of the LocalCluster (default: one per core); not with --scheduler")
+    run.add_argument("--retry-errors", action="store_true",
+                     help="on resume, run the patients whose rows are errors again (ok rows are kept)")
     _add_task_options(run)
 
     sc = sub.add_parser("scaling", help="patients/min with 1, 2, ... workers as separate processes on 127.0.0.1")
@@ -145,7 +147,7 @@ def _run(a) -> int:
     opts = RunOptions(patients=a.patients, seed=a.seed, out=a.out, task=_task_config(a),
                       scheduler=a.scheduler, workers=a.workers, serial=a.serial,
                       batch_size=a.batch_size, connect_timeout=a.connect_timeout,
-                      progress=not a.no_progress)
+                      progress=not a.no_progress, retry_errors=a.retry_errors)
     stats = run_cohort(opts)
     import pyarrow.parquet as pq
 

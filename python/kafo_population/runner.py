@@ -5,7 +5,9 @@ Each patient is one task, `task.run_index(seed, index, cfg)`: the worker samples
 patient itself from (seed, index), so a task's arguments are three small values. Dask
 re-runs the tasks of a worker that dies (the scheduler's `allowed-failures`, default 3); a
 result reaches the client once per task key (`patient-<seed>-<index>`), so retried tasks
-give no duplicate rows.
+give no duplicate rows. A task that still fails (KilledWorker: it took down more workers
+than allowed) becomes the patient's error row (stage "cluster") and the run goes on;
+`retry_errors` runs the error rows of a resumed folder again.
 """
 
 from __future__ import annotations
@@ -19,9 +21,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Optional
 
-from .cohort import MODEL_VERSION
+from .cohort import MODEL_VERSION, sample_patient
 from .store import ResultStore
-from .task import TaskConfig, check_paths, run_index
+from .task import TaskConfig, check_paths, error_row, run_index
 
 
 class RunError(Exception):
@@ -41,6 +43,7 @@ class RunOptions:
     batch_seconds: float = 30.0
     connect_timeout: float = 10.0
     progress: bool = True
+    retry_errors: bool = False
 
 
 @dataclass
@@ -131,10 +134,14 @@ def run_cohort(opts: RunOptions, log: Callable[[str], None] = print) -> RunStats
                        "or pass --kafo / --fmu)")
     store = ResultStore(opts.out, run_config(opts))
     done = store.finished_rows()
-    todo = [i for i in range(opts.patients) if i not in done]
+    # With retry_errors, the error rows run again (their new rows supersede them).
+    retried = [i for i in range(opts.patients)
+               if opts.retry_errors and i in done and done[i]["status"] != "ok"]
+    todo = sorted([i for i in range(opts.patients) if i not in done] + retried)
     skipped = opts.patients - len(todo)
-    if skipped:
-        log(f"resuming: {skipped} of {opts.patients} patients already in {opts.out}, {len(todo)} to run")
+    if skipped or retried:
+        log(f"resuming: {skipped} of {opts.patients} patients already in {opts.out}, {len(todo)} to run"
+            + (f" ({len(retried)} error rows again)" if retried else ""))
     started = time.perf_counter()
     stats = RunStats(opts.patients, 0, skipped, 0, 0.0, 1, "serial")
     buffer: list = []
@@ -191,15 +198,16 @@ def _run_on_cluster(client, opts: RunOptions, todo, take, bar) -> None:
         client.submit(run_index, opts.seed, i, opts.task, key=f"patient-{opts.seed}-{i}", pure=False)
         for i in todo
     ]
+    index = {f.key: i for f, i in zip(futures, todo)}
     seen = set()
     for fut in as_completed(futures):
         try:
             row = fut.result()
-        except Exception as e:  # the task itself failed (e.g. KilledWorker after retries)
-            raise RunError(
-                f"task {fut.key} failed on the cluster: {type(e).__name__}: {e} "
-                "(finished patients are saved; run the same command again to resume)"
-            ) from e
+        except Exception as e:  # the task failed after Dask's retries (e.g. KilledWorker)
+            last = getattr(e, "last_worker", None)
+            worker = str(getattr(last, "name", None) or getattr(last, "address", None) or "")
+            row = error_row(sample_patient(opts.seed, index[fut.key]), "cluster",
+                            f"task {fut.key} failed on the cluster: {type(e).__name__}: {e}", worker)
         if row["index"] in seen:  # cannot happen with one future per key; keep rows unique
             continue
         seen.add(row["index"])

@@ -9,8 +9,9 @@ Layout of an output folder DIR::
 
 A batch is written to a temporary file in the same folder and renamed into place
 (os.replace is atomic on POSIX), so a killed client leaves whole batches only. On restart
-the finished indices are read from the batches and skipped; a patient found in two batches
-(a client killed between writing a batch and noting it) keeps its first row.
+the finished indices are read from the batches and skipped; a patient found in several
+batches keeps its first ok row (a client killed between writing a batch and noting it), else
+its last error row (the latest attempt: error rows run again with --retry-errors).
 """
 
 from __future__ import annotations
@@ -137,11 +138,14 @@ class ResultStore:
         return sorted(self.batches.glob("batch-*.parquet"), key=self._seq)
 
     def finished_rows(self) -> dict:
-        """index → row of every patient already written (first occurrence wins)."""
+        """index → row of every patient already written: the first ok row, else the last
+        error row."""
         rows = {}
         for p in self._batch_files():
             for r in pq.read_table(p).to_pylist():
-                rows.setdefault(r["index"], r)
+                old = rows.get(r["index"])
+                if old is None or old["status"] != "ok":
+                    rows[r["index"]] = r
         return rows
 
     def write_batch(self, rows: list) -> Path:

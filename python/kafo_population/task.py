@@ -52,17 +52,27 @@ class _StageError(Exception):
 def _run_kafo(args: list, cfg: TaskConfig, stage: str) -> dict:
     env = dict(os.environ, RAYON_NUM_THREADS=str(cfg.kafo_threads))
     try:
-        p = subprocess.run(
+        # Its own session, so that a timeout kills kafo and anything it started (a wrapper
+        # script's children would otherwise keep the pipes open and the worker waiting).
+        proc = subprocess.Popen(
             [cfg.kafo, *args],
-            capture_output=True,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
             text=True,
-            timeout=cfg.timeout,
             env=env,
+            start_new_session=True,
         )
-    except subprocess.TimeoutExpired:
-        raise _StageError(stage, f"kafo {stage} timed out after {cfg.timeout:g} s")
     except OSError as e:
         raise _StageError(stage, f"cannot run {cfg.kafo} on {platform.node()}: {e}")
+    try:
+        stdout, stderr = proc.communicate(timeout=cfg.timeout)
+    except subprocess.TimeoutExpired:
+        _kill_group(proc)
+        raise _StageError(stage, f"kafo {stage} timed out after {cfg.timeout:g} s")
+    except BaseException:
+        _kill_group(proc)
+        raise
+    p = subprocess.CompletedProcess(proc.args, proc.returncode, stdout, stderr)
     if p.returncode != 0:
         if p.returncode < 0:
             try:
@@ -83,6 +93,14 @@ def _run_kafo(args: list, cfg: TaskConfig, stage: str) -> dict:
     if not isinstance(out, dict):
         raise _StageError(stage, f"kafo {stage} printed {type(out).__name__}, not an object")
     return out
+
+
+def _kill_group(proc: subprocess.Popen) -> None:
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.communicate()
 
 
 def _worker_name() -> str:
@@ -115,13 +133,7 @@ _TUNE_FIELDS = (
 )
 
 
-def run_patient(patient: VirtualPatient, cfg: TaskConfig) -> dict:
-    """The result row of one patient. Never raises for a failing patient: the row then has
-    status "error", the failing stage and kafo's message (what was computed before stays)."""
-    started = time.perf_counter()
-    # CPU time of the kafo processes (waited-for children of this worker process; one task
-    # runs at a time per single-threaded worker): a load-independent cost per patient.
-    cpu0 = os.times()
+def _empty_row(patient: VirtualPatient) -> dict:
     row = patient.inputs()
     row.update({k: None for k, _ in _TUNE_FIELDS})
     row.update(
@@ -135,6 +147,26 @@ def run_patient(patient: VirtualPatient, cfg: TaskConfig) -> dict:
         error_stage=None,
         error=None,
     )
+    return row
+
+
+def error_row(patient: VirtualPatient, stage: str, message: str, worker: str = "") -> dict:
+    """The row of a patient whose task did not return (stage "cluster": e.g. it killed its
+    worker more often than the scheduler's allowed-failures)."""
+    row = _empty_row(patient)
+    row.update(status="error", error_stage=stage, error=message, simulations=0,
+               wall_time_s=0.0, cpu_time_s=0.0, worker=worker)
+    return row
+
+
+def run_patient(patient: VirtualPatient, cfg: TaskConfig) -> dict:
+    """The result row of one patient. Never raises for a failing patient: the row then has
+    status "error", the failing stage and kafo's message (what was computed before stays)."""
+    started = time.perf_counter()
+    # CPU time of the kafo processes (waited-for children of this worker process; one task
+    # runs at a time per single-threaded worker): a load-independent cost per patient.
+    cpu0 = os.times()
+    row = _empty_row(patient)
     simulations = 0
     try:
         with tempfile.TemporaryDirectory(prefix="kafo-patient-") as tmp:

@@ -238,24 +238,79 @@ def test_failing_patients_become_error_rows(tmp_path):
     assert high["kp"] > 0 and high["simulations"] == high["tune_simulations"]
     assert "Errors (1" in (out / "summary.md").read_text()
 
-    # 2. A crash inside one patient's tuning (a kafo that dies of SIGSEGV for patient 1) is
-    #    that patient's error row; the worker and the other patients carry on.
-    wrapper = tmp_path / "crashing-kafo"
-    wrapper.write_text(
-        "#!/bin/sh\n"
-        "for a in \"$@\"; do case \"$a\" in *.json) grep -q '\"s%d-p1 (fair)\"' \"$a\" && kill -SEGV $$;; esac; done\n"
-        "exec %s \"$@\"\n" % (SEED, KAFO)
+
+
+def fake_kafo(path, actions):
+    """A kafo that misbehaves for chosen patients of cohort SEED (index → "crash": dies of
+    SIGSEGV, "kill-worker": SIGKILLs the Dask worker that started it, "hang": sleeps,
+    "garbage": prints no JSON) and is the real binary otherwise."""
+    cases = "".join(
+        f"        *'\"s{SEED}-p{i}\"'*|*'\"s{SEED}-p{i} ('*) {ACTIONS[a]};;\n" for i, a in actions.items()
     )
-    wrapper.chmod(0o755)
-    out = tmp_path / "crash"
-    p = subprocess.run([PY, "-m", "kafo_population", "run", "--patients", "2", "--seed", str(SEED), "--grid",
-                        GRID, "--workers", "1", "--out", str(out), "--kafo", str(wrapper), "--fmu", str(FMU),
-                        "--no-progress"], capture_output=True, text=True)
-    assert p.returncode == 0, p.stderr
+    path.write_text(
+        "#!/bin/sh\n"
+        "for a in \"$@\"; do case \"$a\" in *.json)\n"
+        "    case \"$(cat \"$a\")\" in\n" + cases + "    esac;; esac; done\n"
+        f"exec {KAFO} \"$@\"\n"
+    )
+    path.chmod(0o755)
+    return path
+
+
+ACTIONS = {
+    "crash": "kill -SEGV $$",
+    "kill-worker": "kill -KILL $PPID; sleep 30",
+    "hang": "exec sleep 60",
+    "garbage": "echo 'Segmentation fault (core dumped)'; exit 0",
+}
+
+
+def test_failing_tasks_become_error_rows_and_are_retried(reference, tmp_path):
+    """Each failure kind is one patient's error row and the cohort completes: a kafo crash
+    (SIGSEGV), a hang (--timeout), output that is no JSON, and a task that kills its Dask
+    worker every time (KilledWorker after the scheduler's allowed failures, 1 here). A
+    resume with --retry-errors runs exactly those four again (with a kafo that works) and
+    keeps the ok row."""
+    kafo = fake_kafo(tmp_path / "kafo", {1: "kill-worker", 2: "hang", 3: "garbage", 4: "crash"})
+    out = tmp_path / "faults"
+    env = dict(os.environ, DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES="1",
+               # One task on a worker at a time: only the task that kills it is suspected.
+               DASK_DISTRIBUTED__SCHEDULER__WORKER_SATURATION="1.0")
+    # One worker with a nanny (LocalCluster), which restarts it after each kill.
+    p = subprocess.run([PY, "-m", "kafo_population", *cohort_args(out, "--workers", "1", "--timeout", "20"),
+                        "--kafo", str(kafo), "--fmu", str(FMU), "--no-progress"],
+                       capture_output=True, text=True, env=env, timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "5 patients (5 computed, 0 resumed, 4 errors)" in p.stdout, p.stdout
     rows = pq.read_table(out / "patients.parquet").to_pylist()
-    assert [r["status"] for r in rows] == ["ok", "error"]
-    assert rows[1]["error_stage"] == "tune" and "SIGSEGV" in rows[1]["error"], rows[1]
-    assert rows[1]["kp"] is None and rows[1]["simulations"] == 0
+    assert [r["status"] for r in rows] == ["ok", "error", "error", "error", "error"]
+    assert deterministic(pq.read_table(out / "patients.parquet")).slice(0, 1).equals(
+        deterministic(reference).slice(0, 1))
+    stage = {r["index"]: (r["error_stage"], r["error"]) for r in rows[1:]}
+    assert stage[1][0] == "cluster" and "KilledWorker" in stage[1][1], stage[1]
+    assert stage[2] == ("tune", "kafo tune timed out after 20 s"), stage[2]
+    assert stage[3][0] == "tune" and "printed no JSON object" in stage[3][1], stage[3]
+    assert stage[4][0] == "tune" and "killed by signal SIGSEGV" in stage[4][1], stage[4]
+    for r in rows[1:]:
+        assert r["kp"] is None and r["final_time"] is None and r["simulations"] == 0, r
+    first = rows[0]
+
+    # Resuming without --retry-errors keeps the error rows and runs nothing.
+    p = kafo_population(*cohort_args(out, "--serial"))
+    assert "resuming: 5 of 5 patients" in p.stdout, p.stdout
+    assert sum(pq.read_table(b).num_rows for b in batches(out)) == N
+    # With it, the four error rows (and only they) run again.
+    p = kafo_population(*cohort_args(out, "--workers", "1", "--retry-errors"))
+    assert "resuming: 1 of 5 patients already in" in p.stdout and "4 to run (4 error rows again)" in p.stdout, p.stdout
+    table = pq.read_table(out / "patients.parquet")
+    assert table.column("index").to_pylist() == list(range(N))
+    assert deterministic(table).equals(deterministic(reference))
+    assert table.to_pylist()[0] == first, "the ok row was kept, not run again"
+    idx = sorted(r["index"] for b in batches(out) for r in pq.read_table(b).to_pylist())
+    assert idx == [0, 1, 1, 2, 2, 3, 3, 4, 4], idx
+    # A second retry has nothing to do.
+    p = kafo_population(*cohort_args(out, "--serial", "--retry-errors"))
+    assert "resuming: 5 of 5 patients" in p.stdout and "0 to run" in p.stdout, p.stdout
 
 
 def test_bad_arguments_fail_with_a_message(tmp_path):
