@@ -2,8 +2,11 @@
 //! pytest suite against this build's `kafo` binary and a KafoOrthosis.fmu packaged from this
 //! build's FMU library. The suite runs small cohorts serially, on a LocalCluster and on a
 //! scheduler with two worker processes it starts on 127.0.0.1; it checks determinism,
-//! resumption, a killed worker, error rows, bad arguments and the Parquet schema (≈ 2.5 min
-//! on a loaded 2-core machine).
+//! resumption, a killed worker, error rows (crash, hang, bad output, a task that kills its
+//! worker) and `--retry-errors`, bad arguments and the Parquet schema (≈ 4 min on a loaded
+//! 2-core machine). `cohort_across_network_namespaces` runs python/tests/netns: scheduler,
+//! two workers and client in network namespaces of their own, one worker's namespace killed
+//! mid-run (≈ 1 min; needs root and iproute2).
 //!
 //! Needs the project's Python ($KAFO_PYTHON, else .venv) with dask[distributed], pyarrow,
 //! tqdm, matplotlib and pytest (tests/run-all.sh installs them), hence ignored by default;
@@ -24,6 +27,17 @@ fn python() -> PathBuf {
 #[test]
 #[ignore = "needs dask[distributed], pyarrow, tqdm, matplotlib, pytest in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn population_suite() {
+    pytest(&["python/tests", "--ignore=python/tests/netns"]);
+}
+
+#[test]
+#[ignore = "needs root and ip netns, and the Python of population_suite"]
+fn cohort_across_network_namespaces() {
+    pytest(&["python/tests/netns"]);
+}
+
+/// Runs pytest on `args` with the project's Python, this build's kafo and FMU.
+fn pytest(args: &[&str]) {
     let root = common::workspace_root();
     let python = python();
     // The package from this checkout even where `pip install -e python/` was not run.
@@ -59,12 +73,12 @@ fn population_suite() {
         .args([
             "-m",
             "pytest",
-            "python/tests",
             "-q",
             "-p",
             "no:cacheprovider",
             "--durations=5",
         ])
+        .args(args)
         .current_dir(&root)
         .env("PYTHONPATH", &pythonpath)
         .env("KAFO_BIN", env!("CARGO_BIN_EXE_kafo"))
@@ -75,7 +89,7 @@ fn population_suite() {
     eprintln!("{stdout}");
     assert!(
         out.status.success(),
-        "python/tests failed:\n{stdout}\n{}",
+        "pytest {args:?} failed:\n{stdout}\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
 }
