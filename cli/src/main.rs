@@ -320,6 +320,11 @@ struct TuneArgs {
     /// Cycle duration t_f [s] (default: the --trial's stride duration, else 0.987).
     #[arg(long, value_name = "S", value_parser = finite)]
     duration: Option<f64>,
+    /// Simulate every grid point fully (by default the grid is searched branch-and-bound
+    /// with the loop-only tracking term as the bound: the same gains and J, fewer
+    /// simulations)
+    #[arg(long)]
+    exhaustive_grid: bool,
     #[command(flatten)]
     study: StudyArgs,
 }
@@ -642,7 +647,10 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
         patient.beta = b;
     }
     patient.validate()?;
-    let mut opts = TuneOptions::default();
+    let mut opts = TuneOptions {
+        bounded_grid: !a.exhaustive_grid,
+        ..TuneOptions::default()
+    };
     if let Some(n) = a.grid {
         opts.grid = (n, n);
     }
@@ -691,6 +699,8 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
             "simulations": r.simulations,
             "evaluations": r.evaluations,
             "grid_simulations": r.grid_simulations,
+            "bound_simulations": r.bound_simulations,
+            "grid_skipped": r.grid_skipped,
             "infeasible": r.infeasible,
             "duration": opts.duration,
             "body_mass": patient.body_mass,
@@ -721,12 +731,14 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
             r.cost, r.cost_muscle, r.cost_tracking, r.mise
         );
         println!(
-            "{} simulations for {} evaluations of J ({} grid {}×{}, {} local; {} evaluations discarded by the FMU as infeasible)",
+            "{} simulations for {} evaluations of J ({} grid {}×{} with {} loop-only bounds and {} points skipped, {} local; {} evaluations discarded by the FMU as infeasible)",
             r.simulations,
             r.evaluations,
             r.grid_simulations,
             opts.grid.0,
             opts.grid.1,
+            r.bound_simulations,
+            r.grid_skipped,
             r.simulations - r.grid_simulations,
             r.infeasible
         );

@@ -516,3 +516,138 @@ fn height_and_segments_reach_the_fmu_parameters() {
         "{tall_cost} vs {base}"
     );
 }
+
+/// `kafo tune`'s branch-and-bound grid (`bounded_grid`) gives the exhaustive 13 × 13 grid's
+/// tuning: the same gains and J bit for bit, the same `starts` best grid points, for the
+/// paper's three patients and five cohort patients (kafo_population seeds 11 and 1: AIS B,
+/// C and D, other body sizes and knee limits). A skipped point's bound is its exact tracking
+/// term and MISE, and it is worse than the best `starts` points.
+#[test]
+fn bounded_grid_gives_the_exhaustive_grids_tuning() {
+    let fmu = fmu();
+    let cohort = |name: &str, beta, weakness, body_mass, height, knee| StudyPatient {
+        name: name.to_string(),
+        beta,
+        weakness,
+        body_mass,
+        orthosis_max_torque: [100.0, knee, 100.0],
+        height: Some(height),
+        segments: [None; 6],
+    };
+    let mut patients: Vec<StudyPatient> = PRESETS.iter().map(StudyPatient::from_preset).collect();
+    patients.extend([
+        cohort(
+            "s11-p3",
+            0.665,
+            [0.6616, 0.0774, 1.0, 0.0458, 0.0593, 0.04, 0.0532, 0.0557],
+            76.2,
+            1.823,
+            100.0,
+        ),
+        cohort(
+            "s11-p4",
+            0.555,
+            [1.0, 0.2583, 0.6304, 0.1862, 0.3556, 0.184, 0.2455, 0.2172],
+            63.0,
+            1.787,
+            80.0,
+        ),
+        cohort(
+            "s11-p5",
+            0.12,
+            [
+                0.9693, 0.6782, 0.9861, 0.8447, 0.3759, 0.772, 0.4535, 0.4715,
+            ],
+            62.4,
+            1.768,
+            100.0,
+        ),
+        cohort(
+            "s1-p7",
+            0.48,
+            [
+                0.7083, 0.1276, 0.9237, 0.1575, 0.2185, 0.1478, 0.1221, 0.1889,
+            ],
+            62.4,
+            1.634,
+            80.0,
+        ),
+        cohort(
+            "s1-p12",
+            0.382,
+            [0.9227, 0.3345, 1.0, 0.2508, 0.2435, 0.3162, 0.2005, 0.2209],
+            80.7,
+            1.773,
+            100.0,
+        ),
+    ]);
+    let exhaustive = TuneOptions::default();
+    assert_eq!(exhaustive.grid, (13, 13));
+    let bounded = TuneOptions {
+        bounded_grid: true,
+        ..TuneOptions::default()
+    };
+    let (mut full_e, mut full_b) = (0, 0);
+    for p in &patients {
+        let e = study::tune(&fmu, p, &exhaustive).unwrap();
+        let b = study::tune(&fmu, p, &bounded).unwrap();
+        let bits = |r: &study::TuneResult| {
+            [r.kp, r.ki, r.cost, r.cost_muscle, r.cost_tracking, r.mise].map(f64::to_bits)
+        };
+        assert_eq!(bits(&e), bits(&b), "{}: {e:?}\n{b:?}", p.name);
+        assert_eq!(e.paths, b.paths, "{}", p.name);
+        assert_eq!((e.grid_skipped, e.bound_simulations), (0, 0));
+        // The `starts` best grid points (ties by index), the local search's starts.
+        let best = |r: &study::TuneResult| {
+            let score = |k: usize| {
+                let c = r.grid[k].cost;
+                if c.is_finite() {
+                    c
+                } else {
+                    f64::INFINITY
+                }
+            };
+            let mut order: Vec<usize> = (0..r.grid.len()).collect();
+            order.sort_by(|&x, &y| score(x).total_cmp(&score(y)).then(x.cmp(&y)));
+            order.truncate(exhaustive.starts);
+            order
+        };
+        assert_eq!(best(&e), best(&b), "{}", p.name);
+        let kth = e.grid[*best(&e).last().unwrap()].cost;
+        for (g, h) in e.grid.iter().zip(&b.grid) {
+            // (A discarded cycle has NaN terms; its loop-only bound does not.)
+            assert!(
+                g.cost.is_finite() || h.cost.is_nan() || h.cost == g.cost,
+                "{}",
+                p.name
+            );
+            if !g.cost.is_finite() {
+                continue;
+            }
+            assert_eq!(
+                (g.cost_tracking.to_bits(), g.mise.to_bits()),
+                (h.cost_tracking.to_bits(), h.mise.to_bits()),
+                "{}: ({}, {})",
+                p.name,
+                g.kp,
+                g.ki
+            );
+            if h.cost.is_nan() {
+                assert!(h.cost_tracking > kth && g.cost > kth, "{}", p.name);
+            } else {
+                assert_eq!(g.cost.to_bits(), h.cost.to_bits(), "{}", p.name);
+            }
+        }
+        full_e += e.simulations;
+        full_b += b.simulations - b.bound_simulations;
+        eprintln!(
+            "{}: exhaustive {} simulations; bounded {} full + {} loop-only, {} of 169 grid points skipped",
+            p.name,
+            e.simulations,
+            b.simulations - b.bound_simulations,
+            b.bound_simulations,
+            b.grid_skipped
+        );
+    }
+    assert!(full_b < full_e, "the bound skipped no full simulation");
+}

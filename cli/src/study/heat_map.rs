@@ -320,6 +320,8 @@ mod tests {
             mise: 1e-3,
             simulations: n * n + 10,
             grid_simulations: n * n,
+            bound_simulations: 0,
+            grid_skipped: 0,
             evaluations: n * n + 10,
             infeasible: 0,
             grid,

@@ -9,7 +9,18 @@
 //!   near k_i = 0 (so k_i = 0 is reachable), logarithmic above c.
 //!
 //! Global: a uniform grid in u (default 13 × 13, corners included), all points simulated
-//! in parallel with rayon, each simulation on its own FMU instance. Local: Nelder–Mead in u
+//! in parallel with rayon, each simulation on its own FMU instance. With `bounded_grid`
+//! (what `kafo tune` does) the grid is searched branch-and-bound instead, with the same
+//! result: the tracking term (1 − β)·∫(e/e_ref)² depends on the knee loop only, so a
+//! loop-only simulation (human model off, ≈ 14× cheaper per step) gives it bit for bit,
+//! and J = tracking + muscle ≥ tracking since the muscle term is ≥ 0. Every grid point
+//! gets its loop-only bound; the full simulations then run in the order of increasing
+//! bound (batches of the rayon pool's size) until the next bound is larger than the
+//! `starts`-th best J found, so the `starts` best grid points (ties by index) — the
+//! exhaustive grid's — are known and the local search is the same. The points skipped keep
+//! their exact tracking term and MISE, with J and the muscle term NaN. A full simulation
+//! whose tracking term differs from its bound in any bit makes the search fall back to the
+//! exhaustive grid. Local: Nelder–Mead in u
 //! from the best `starts` grid points (default 3; the starts run in parallel), initial
 //! simplex half a grid cell, trial points projected onto the box (bound handling by
 //! clamping), stopping when every vertex is within `x_tolerance` (default 1e-4 in u,
@@ -71,6 +82,10 @@ pub struct TuneOptions {
     pub model: ModelSettings,
     /// The form of J minimized.
     pub cost_form: CostForm,
+    /// Search the grid branch-and-bound with the loop-only tracking term as the lower bound
+    /// of J (module documentation): the same result with fewer full simulations, but the
+    /// skipped grid points have no J (NaN) for a cost map.
+    pub bounded_grid: bool,
 }
 
 impl Default for TuneOptions {
@@ -87,6 +102,7 @@ impl Default for TuneOptions {
             trial: None,
             model: ModelSettings::default(),
             cost_form: CostForm::Normalized,
+            bounded_grid: false,
         }
     }
 }
@@ -102,14 +118,19 @@ pub struct TuneResult {
     /// MISE at the tuned gains [rad²].
     pub mise: f64,
     /// FMU simulations this tuning ran, in total and for the grid alone (evaluations the
-    /// cache could not answer).
+    /// cache could not answer; the loop-only bounds of `bounded_grid` included).
     pub simulations: usize,
     pub grid_simulations: usize,
+    /// Of those, the loop-only simulations of `bounded_grid` (0 without it).
+    pub bound_simulations: usize,
+    /// Grid points whose full simulation `bounded_grid` skipped (their J is NaN in `grid`).
+    pub grid_skipped: usize,
     /// Evaluations of J the search made (grid and local, cache hits included).
     pub evaluations: usize,
     /// Evaluations the FMU discarded (load sharing infeasible); they count as J = +∞.
     pub infeasible: usize,
-    /// Every grid point, in row-major order (k_p outer).
+    /// Every grid point, in row-major order (k_p outer); with `bounded_grid`, a skipped
+    /// point has its exact `cost_tracking` and `mise` and NaN `cost` and `cost_muscle`.
     pub grid: Vec<CycleMetrics>,
     /// Each local search's path: its start and the best vertex after every iteration that
     /// changed it, as (k_p, k_i).
@@ -240,11 +261,33 @@ pub fn tune_with_cache(
             (0..nki).map(move |j| [i as f64 / (nkp - 1) as f64, j as f64 / (nki - 1) as f64])
         })
         .collect();
-    let grid: Vec<CycleMetrics> = points
-        .par_iter()
-        .map(|&u| eval(u))
-        .collect::<StudyResult<_>>()?;
-    let grid_simulations = runner.simulations();
+    let mut bound_simulations = 0;
+    let mut grid_skipped = 0;
+    let bounded = if opts.bounded_grid {
+        let bound_runner = CycleRunner::new(fmu, patient, opts.periodic_start)?
+            .with_model(opts.model)
+            .with_human(false);
+        let bound_runner = match &opts.trial {
+            Some(f) => bound_runner.with_trial(f)?,
+            None => bound_runner,
+        };
+        let r = bounded_grid(&points, &eval, &bound_runner, patient.beta, cache, opts);
+        bound_simulations = bound_runner.simulations();
+        r?
+    } else {
+        None
+    };
+    let grid: Vec<CycleMetrics> = match bounded {
+        Some((grid, skipped)) => {
+            grid_skipped = skipped;
+            grid
+        }
+        None => points
+            .par_iter()
+            .map(|&u| eval(u))
+            .collect::<StudyResult<_>>()?,
+    };
+    let grid_simulations = runner.simulations() + bound_simulations;
 
     let mut order: Vec<usize> = (0..grid.len()).collect();
     order.sort_by(|&a, &b| score(&grid[a]).total_cmp(&score(&grid[b])).then(a.cmp(&b)));
@@ -279,9 +322,11 @@ pub fn tune_with_cache(
         cost_muscle: best.cost_muscle,
         cost_tracking: best.cost_tracking,
         mise: best.mise,
-        simulations: runner.simulations(),
+        simulations: runner.simulations() + bound_simulations,
         evaluations: evaluations.load(Ordering::Relaxed),
         grid_simulations,
+        bound_simulations,
+        grid_skipped,
         infeasible: infeasible.load(Ordering::Relaxed),
         grid,
         paths: locals
@@ -289,6 +334,73 @@ pub fn tune_with_cache(
             .map(|(_, p)| p.iter().map(|&u| opts.gains(u)).collect())
             .collect(),
     })
+}
+
+/// The grid by branch and bound (module documentation): `Some((grid, skipped))`, or `None`
+/// when a bound turned out not to be the full simulation's tracking term bit for bit (the
+/// caller then evaluates the exhaustive grid).
+fn bounded_grid(
+    points: &[[f64; 2]],
+    eval: &(dyn Fn([f64; 2]) -> StudyResult<CycleMetrics> + Sync),
+    bound_runner: &CycleRunner,
+    beta: f64,
+    cache: &EvaluationCache,
+    opts: &TuneOptions,
+) -> StudyResult<Option<(Vec<CycleMetrics>, usize)>> {
+    // The loop-only evaluations: exact tracking term and MISE; a discarded one (no periodic
+    // orbit) bounds nothing.
+    let bounds: Vec<CycleMetrics> = points
+        .par_iter()
+        .map(|&u| {
+            let (kp, ki) = opts.gains(u);
+            let (e, _) = bound_runner.evaluate(kp, ki, opts.duration, cache)?;
+            let m = e.metrics_for(beta, opts.cost_form);
+            Ok(CycleMetrics {
+                cost: f64::NAN,
+                cost_muscle: f64::NAN,
+                cost_tracking: if e.discarded { 0.0 } else { m.cost_tracking },
+                ..m
+            })
+        })
+        .collect::<StudyResult<_>>()?;
+    let bound = |k: usize| bounds[k].cost_tracking;
+    if (0..points.len()).any(|k| bound(k).is_nan() || bound(k) < 0.0) {
+        return Ok(None);
+    }
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| bound(a).total_cmp(&bound(b)).then(a.cmp(&b)));
+    let mut grid = bounds.clone();
+    let mut full: Vec<usize> = Vec::new();
+    let batch = rayon::current_num_threads().max(1);
+    let mut next = 0;
+    while next < order.len() {
+        // The `starts`-th best J so far (+∞ while fewer are known).
+        let mut scores: Vec<f64> = full.iter().map(|&k| score(&grid[k])).collect();
+        scores.sort_by(f64::total_cmp);
+        let kth = scores
+            .get(opts.starts - 1)
+            .copied()
+            .unwrap_or(f64::INFINITY);
+        if bound(order[next]) > kth {
+            break;
+        }
+        let take: Vec<usize> = order[next..(next + batch).min(order.len())].to_vec();
+        let ms: Vec<CycleMetrics> = take
+            .par_iter()
+            .map(|&k| eval(points[k]))
+            .collect::<StudyResult<_>>()?;
+        for (&k, m) in take.iter().zip(ms) {
+            // Discarded (J = +∞, NaN terms) needs no check; otherwise the bound must be the
+            // tracking term itself.
+            if m.cost.is_finite() && m.cost_tracking.to_bits() != bound(k).to_bits() {
+                return Ok(None);
+            }
+            grid[k] = m;
+            full.push(k);
+        }
+        next += take.len();
+    }
+    Ok(Some((grid, points.len() - full.len())))
 }
 
 /// Nelder–Mead (reflection 1, expansion 2, contraction ½, shrink ½) in unit coordinates,
