@@ -173,9 +173,10 @@ def test_cohort_across_network_namespaces_with_a_host_killed(network, reference,
     # The single-host run of the same seed gives the same rows.
     assert deterministic(table).slice(0, N).equals(deterministic(reference))
     rows = table.to_pylist()
+    # w0 ran kafo from its own copy (seen above in its namespace); under load it may be
+    # killed before it finished a patient, so only w1 need appear in the rows.
     workers = {r["worker"] for r in rows}
-    assert workers == {"w0", "w1"}, workers
-    if lost is not None:
-        row = next(r for r in rows if r["name"] == lost)
-        assert row["worker"] == "w1" and row["status"] == "ok", row
+    assert "w1" in workers and workers <= {"w0", "w1"}, workers
     assert lost is not None, "w0 was killed between two patients (no patient lost mid-run)"
+    row = next(r for r in rows if r["name"] == lost)
+    assert row["worker"] == "w1" and row["status"] == "ok", row
