@@ -64,7 +64,7 @@ if [ "$fuzz_seconds" -gt 0 ]; then
   fuzz_build_start=$(date +%s)
   RUSTC_BOOTSTRAP=1 cargo fuzz build --sanitizer none -O
   echo "fuzz build: $(( $(date +%s) - fuzz_build_start )) s"
-  for target in fmi_calls deserialize_state; do
+  for target in fmi_calls fmi3_calls deserialize_state; do
     echo "fuzzing $target for ${fuzz_seconds} s"
     mkdir -p fuzz/corpus-new/"$target"
     # New inputs go to fuzz/corpus-new (ignored by git); the committed seeds stay as they are.

@@ -64,8 +64,10 @@ pub struct Target {
 /// target/win/x86_64-win7-windows-gnu/release/kafo.exe.
 pub const WINDOWS_CLI: &str = "win/x86_64-win7-windows-gnu/release/kafo.exe";
 
-/// Largest .fmu (SPEC §9: at most 1 MB with both binaries, 10^6 bytes).
+/// Largest FMI 2.0 .fmu (SPEC §9: at most 1 MB with both binaries, 10^6 bytes).
 pub const MAX_FMU_BYTES: u64 = 1_000_000;
+/// Largest FMI 3.0 .fmu, with its three platforms (issue 22: 2 MB).
+pub const MAX_FMI3_FMU_BYTES: u64 = 2_000_000;
 
 fn runs(program: &str, args: &[&str]) -> bool {
     Command::new(program)

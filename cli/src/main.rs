@@ -423,9 +423,15 @@ fn dist(a: &DistArgs) -> Result<(), String> {
             .map_err(|e| format!("{}: {e}", p.display()))?
             .len();
         println!("{} ({len} bytes)", p.display());
-        if p.extension().is_some_and(|e| e == "fmu") && len > kafo::dist::MAX_FMU_BYTES {
+        let fmi3 = p.parent().is_some_and(|d| d.ends_with("fmi3"));
+        let max = if fmi3 {
+            kafo::dist::MAX_FMI3_FMU_BYTES
+        } else {
+            kafo::dist::MAX_FMU_BYTES
+        };
+        if p.extension().is_some_and(|e| e == "fmu") && len > max {
             return Err(format!(
-                "{} is {len} bytes, over the 1 MB of SPEC §9",
+                "{} is {len} bytes, over the limit of {max}",
                 p.display()
             ));
         }

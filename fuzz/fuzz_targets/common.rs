@@ -1,4 +1,5 @@
-//! Shared by the fuzz targets: instantiate an FMU of this binary through the C ABI.
+//! Shared by the fuzz targets: instantiate an FMU of this binary through the C ABI, and
+//! read arguments from the fuzzer's bytes.
 
 use std::ffi::CString;
 use std::ptr;
@@ -37,4 +38,25 @@ pub fn instantiate(which: u8, cb: &fmi2CallbackFunctions) -> fmi2Component {
 
 pub fn valid(status: fmi2Status) -> bool {
     (fmi2OK..=fmi2Pending).contains(&status)
+}
+
+/// The fuzzer's bytes, read as call arguments.
+#[allow(dead_code)]
+pub struct Bytes<'a>(pub &'a [u8]);
+
+#[allow(dead_code)]
+impl Bytes<'_> {
+    pub fn u8(&mut self) -> Option<u8> {
+        let (&b, rest) = self.0.split_first()?;
+        self.0 = rest;
+        Some(b)
+    }
+    pub fn f64(&mut self) -> Option<f64> {
+        if self.0.len() < 8 {
+            return None;
+        }
+        let (head, rest) = self.0.split_at(8);
+        self.0 = rest;
+        Some(f64::from_le_bytes(head.try_into().ok()?))
+    }
 }

@@ -11,23 +11,7 @@ use kafo_fmu::fmi2::types::*;
 #[path = "common.rs"]
 mod common;
 
-struct Bytes<'a>(&'a [u8]);
-
-impl Bytes<'_> {
-    fn u8(&mut self) -> Option<u8> {
-        let (&b, rest) = self.0.split_first()?;
-        self.0 = rest;
-        Some(b)
-    }
-    fn f64(&mut self) -> Option<f64> {
-        if self.0.len() < 8 {
-            return None;
-        }
-        let (head, rest) = self.0.split_at(8);
-        self.0 = rest;
-        Some(f64::from_le_bytes(head.try_into().ok()?))
-    }
-}
+use common::Bytes;
 
 fuzz_target!(|data: &[u8]| {
     let mut b = Bytes(data);

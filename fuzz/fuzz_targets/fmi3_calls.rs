@@ -1,0 +1,179 @@
+//! Bytes → a sequence of FMI 3.0 calls with arguments against one instance (and the FMU
+//! states it hands out), as fmi_calls does for FMI 2.0. Any sequence, however illegal,
+//! must return a defined status and never crash, hang or leak.
+#![no_main]
+
+use std::ffi::CString;
+use std::ptr;
+
+use libfuzzer_sys::fuzz_target;
+
+use kafo_fmu::fmi3::exports::*;
+use kafo_fmu::fmi3::types::*;
+use kafo_fmu::fmu::registry;
+
+#[path = "common.rs"]
+mod common;
+use common::Bytes;
+
+fuzz_target!(|data: &[u8]| {
+    let mut b = Bytes(data);
+    let Some(which) = b.u8() else { return };
+    let models = registry();
+    let entry = &models[usize::from(which) % models.len()];
+    let token = CString::new((entry.token)()).expect("tokens have no NUL");
+    let c = unsafe {
+        fmi3InstantiateCoSimulation(
+            c"fuzz".as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            which & 0x80 != 0,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            None,
+            None,
+        )
+    };
+    assert!(!c.is_null());
+    let mut states: Vec<fmi3FMUState> = Vec::new();
+    let mut t = 0.0f64;
+    for _ in 0..200 {
+        let Some(op) = b.u8() else { break };
+        let vr = [u32::from(b.u8().unwrap_or(0))];
+        let status = unsafe {
+            match op % 20 {
+                0 => {
+                    let (stop, tol) = (b.f64().unwrap_or(1.0), b.f64().unwrap_or(1e-6));
+                    fmi3EnterInitializationMode(c, op & 0x20 != 0, tol, 0.0, op & 0x40 != 0, stop)
+                }
+                1 => fmi3ExitInitializationMode(c),
+                2 => {
+                    // Bounded steps keep a run short; the clock may be off on purpose.
+                    let h = f64::from(b.u8().unwrap_or(1)) * 1e-4;
+                    let skew = if op & 0x40 != 0 {
+                        b.f64().unwrap_or(0.0)
+                    } else {
+                        0.0
+                    };
+                    let (mut e, mut term, mut early, mut last) = (false, false, false, 0.0);
+                    let s = fmi3DoStep(
+                        c,
+                        t + skew,
+                        h,
+                        true,
+                        &mut e,
+                        &mut term,
+                        &mut early,
+                        &mut last,
+                    );
+                    if s == fmi3OK || s == fmi3Warning {
+                        t += h;
+                    }
+                    s
+                }
+                3 => fmi3SetFloat64(c, vr.as_ptr(), 1, [b.f64().unwrap_or(0.0)].as_ptr(), 1),
+                4 => {
+                    // nValues may be wrong on purpose.
+                    let mut v = [0.0; 2];
+                    fmi3GetFloat64(c, vr.as_ptr(), 1, v.as_mut_ptr(), usize::from(op & 1) + 1)
+                }
+                5 => fmi3SetInt32(
+                    c,
+                    vr.as_ptr(),
+                    1,
+                    [i32::from(b.u8().unwrap_or(0)) - 2].as_ptr(),
+                    1,
+                ),
+                6 => {
+                    let v = [b.u8().unwrap_or(0)];
+                    fmi3SetBoolean(c, vr.as_ptr(), 1, v.as_ptr() as *const bool, 1)
+                }
+                7 => {
+                    let mut v = [ptr::null()];
+                    fmi3GetString(c, vr.as_ptr(), 1, v.as_mut_ptr(), 1)
+                }
+                8 => {
+                    let mut v = [0u64];
+                    fmi3GetUInt64(c, vr.as_ptr(), 1, v.as_mut_ptr(), 1)
+                }
+                9 => fmi3Terminate(c),
+                10 => {
+                    t = 0.0;
+                    fmi3Reset(c)
+                }
+                11 => {
+                    let mut s: fmi3FMUState = ptr::null_mut();
+                    let st = fmi3GetFMUState(c, &mut s);
+                    if !s.is_null() {
+                        states.push(s);
+                    }
+                    st
+                }
+                12 => match states.get(usize::from(vr[0] as u8)) {
+                    Some(&s) => fmi3SetFMUState(c, s),
+                    None => fmi3SetFMUState(c, ptr::null_mut()),
+                },
+                13 => {
+                    let Some(&s) = states.last() else { continue };
+                    let mut size = 0usize;
+                    let st = fmi3SerializedFMUStateSize(c, s, &mut size);
+                    if st != fmi3OK || size > 1 << 20 {
+                        st
+                    } else {
+                        let mut buf = vec![0u8; size];
+                        let st = fmi3SerializeFMUState(c, s, buf.as_mut_ptr(), size);
+                        // Corrupt one byte now and then.
+                        if vr[0] & 1 == 1 && size > 0 {
+                            let k = vr[0] as usize % size;
+                            buf[k] = buf[k].wrapping_add(1);
+                        }
+                        let mut d: fmi3FMUState = ptr::null_mut();
+                        let st2 = fmi3DeserializeFMUState(c, buf.as_ptr(), size, &mut d);
+                        if !d.is_null() {
+                            states.push(d);
+                        }
+                        st.max(st2)
+                    }
+                }
+                14 => match states.pop() {
+                    Some(mut s) => fmi3FreeFMUState(c, &mut s),
+                    None => fmi3FreeFMUState(c, ptr::null_mut()),
+                },
+                15 => {
+                    let cat = [c"logAll".as_ptr(), c"nope".as_ptr()];
+                    fmi3SetDebugLogging(c, true, usize::from(vr[0] as u8 % 3), cat.as_ptr())
+                }
+                16 => fmi3EnterEventMode(c),
+                17 => fmi3EnterConfigurationMode(c),
+                18 => {
+                    let (mut e, mut term, mut early) = (false, false, false);
+                    fmi3DoStep(
+                        c,
+                        t,
+                        1e-3,
+                        false,
+                        &mut e,
+                        &mut term,
+                        &mut early,
+                        ptr::null_mut(),
+                    )
+                }
+                _ => fmi3EnterStepMode(c),
+            }
+        };
+        assert!(
+            (fmi3OK..=fmi3Fatal).contains(&status),
+            "status {status} out of range"
+        );
+    }
+    unsafe {
+        for mut s in states.drain(..) {
+            let _ = fmi3FreeFMUState(c, &mut s);
+        }
+        fmi3FreeInstance(c);
+    }
+});
