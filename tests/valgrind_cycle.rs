@@ -1,9 +1,15 @@
-//! A full gait cycle (0.987 s at 1 ms) of both FMUs through the Rust master plus an FMU-state round trip
-//! (get, set, serialize, deserialize, free) and a few refused calls: small enough to run
-//! under valgrind memcheck (tests/run-all.sh does, with leak checking), and a plain test
-//! otherwise.
+//! Every FMU of the binary through the Rust master, as valgrind memcheck sees it
+//! (tests/run-all.sh runs this binary under it, with leak checking): instantiate,
+//! initialize, one full gait cycle (0.987 s) with every Real input set each step to its
+//! start value, an FMU-state round trip (get, set, serialize, deserialize into a second
+//! instance, free) and a few refused calls, then free. A plain test otherwise.
 //!
-//! The FMUs are loaded straight from target/release/libkafo_fmu.so (one library for both, as
+//! Step sizes keep the memcheck run short: 1 ms for the models whose step is a few
+//! arithmetic operations (KneeController, KneeMotor), 5 ms for the three that solve the
+//! load-sharing QP every step (KafoOrthosis, LoadSharing, PatientGait) — the same code per
+//! step as at 1 ms, a fifth of the steps.
+//!
+//! The FMUs are loaded straight from target/release/libkafo_fmu.so (one library for all, as
 //! in the archives) and kept loaded until the process exits: the library's process-wide
 //! tables (variable tables, model descriptions, built once on first use) are then "still
 //! reachable", and every definite or indirect leak valgrind reports is a real one. (A master
@@ -14,10 +20,12 @@ use std::sync::Mutex;
 
 mod common;
 
-use kafo_fmu::fmu::slave::FmuModel;
-use kafo_master::{Causality, Fmu, VarType};
+use kafo_master::{Causality, Fmu, Value, VarType};
 
 static KEEP_LOADED: Mutex<Vec<Fmu>> = Mutex::new(Vec::new());
+
+/// One gait cycle (s).
+const CYCLE: f64 = 0.987;
 
 fn load(xml: &str) -> Fmu {
     let library = common::host_library();
@@ -27,30 +35,54 @@ fn load(xml: &str) -> Fmu {
     fmu
 }
 
-fn cycle(fmu: &Fmu) {
-    let outputs: Vec<u32> = fmu
-        .model_description()
+/// Step size of the memcheck cycle of model `id` (see the module documentation).
+fn step_size(id: &str) -> f64 {
+    match id {
+        "KneeController" | "KneeMotor" => 1e-3,
+        _ => 5e-3,
+    }
+}
+
+fn real_refs(fmu: &Fmu, causality: Causality) -> Vec<(u32, f64)> {
+    fmu.model_description()
         .variables
         .iter()
-        .filter(|v| v.causality == Causality::Output && v.var_type == VarType::Real)
-        .map(|v| v.value_reference)
+        .filter(|v| v.causality == causality && v.var_type == VarType::Real)
+        .map(|v| {
+            let start = match v.start {
+                Some(Value::Real(x)) => x,
+                _ => 0.0,
+            };
+            (v.value_reference, start)
+        })
+        .collect()
+}
+
+fn cycle(fmu: &Fmu, h: f64) {
+    let outputs: Vec<u32> = real_refs(fmu, Causality::Output)
+        .into_iter()
+        .map(|(vr, _)| vr)
         .collect();
+    let (inputs, input_values): (Vec<u32>, Vec<f64>) =
+        real_refs(fmu, Causality::Input).into_iter().unzip();
+    assert!(!outputs.is_empty(), "no Real outputs");
     let mut inst = fmu.instantiate("valgrind", false, true).unwrap();
     inst.set_debug_logging(true, &[]).unwrap();
-    inst.setup_experiment(None, 0.0, Some(1.0)).unwrap();
+    inst.setup_experiment(None, 0.0, Some(2.0)).unwrap();
     inst.enter_initialization_mode().unwrap();
     inst.exit_initialization_mode().unwrap();
-    let h = 1e-3;
     let mut values = vec![0.0; outputs.len()];
-    const CYCLE_STEPS: usize = 987;
-    for k in 0..CYCLE_STEPS {
+    let steps = (CYCLE / h).round() as usize;
+    for k in 0..steps {
+        assert_eq!(inst.raw_set_real(&inputs, &input_values), fmi2OK);
         inst.do_step(k as f64 * h, h, true).unwrap();
         assert_eq!(inst.raw_get_real(&outputs, &mut values), fmi2OK);
+        assert!(values.iter().all(|v| v.is_finite()), "step {k}: {values:?}");
     }
     // FMU state: save, run on, restore, serialize, deserialize into a second instance.
     let saved = inst.get_fmu_state().unwrap();
     let at_save = values.clone();
-    for k in CYCLE_STEPS..CYCLE_STEPS + 10 {
+    for k in steps..steps + 10 {
         inst.do_step(k as f64 * h, h, true).unwrap();
     }
     inst.set_fmu_state(&saved).unwrap();
@@ -63,6 +95,12 @@ fn cycle(fmu: &Fmu) {
     let mut v2 = vec![0.0; outputs.len()];
     assert_eq!(other.raw_get_real(&outputs, &mut v2), fmi2OK);
     assert_eq!(v2, at_save);
+    // The restored instance steps on as the original does.
+    inst.do_step(steps as f64 * h, h, true).unwrap();
+    other.do_step(steps as f64 * h, h, true).unwrap();
+    assert_eq!(inst.raw_get_real(&outputs, &mut values), fmi2OK);
+    assert_eq!(other.raw_get_real(&outputs, &mut v2), fmi2OK);
+    assert_eq!(v2, values);
     // Corrupted bytes are refused; a state left unfreed is freed with its instance.
     let mut bad = bytes.clone();
     bad[bytes.len() / 2] ^= 0xff;
@@ -82,9 +120,27 @@ fn cycle(fmu: &Fmu) {
 }
 
 #[test]
-fn valgrind_full_cycle_of_both_fmus() {
-    use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
-    use kafo_fmu::fmu::load_sharing::LoadSharing;
-    cycle(&load(&KafoOrthosis::model_description().0));
-    cycle(&load(&LoadSharing::model_description().0));
+fn valgrind_full_cycle_of_every_fmu() {
+    let registry = kafo_fmu::fmu::registry();
+    let ids: Vec<&str> = registry.iter().map(|e| e.model_identifier).collect();
+    for id in [
+        "KafoOrthosis",
+        "LoadSharing",
+        "KneeController",
+        "KneeMotor",
+        "PatientGait",
+    ] {
+        assert!(ids.contains(&id), "{id} is not in the registry: {ids:?}");
+    }
+    for entry in &registry {
+        let h = step_size(entry.model_identifier);
+        let start = std::time::Instant::now();
+        cycle(&load((entry.model_description)()), h);
+        println!(
+            "{}: {} steps of {h} s in {:.2} s",
+            entry.model_identifier,
+            (CYCLE / h).round(),
+            start.elapsed().as_secs_f64()
+        );
+    }
 }
