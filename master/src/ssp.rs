@@ -369,18 +369,39 @@ fn ssp_err(m: impl Into<String>) -> MasterError {
     MasterError::Archive(m.into())
 }
 
-/// Reads a file of the package.
+/// Largest file [`read_entry`] reads (bytes). The .ssd and .ssv files are a few KB; the
+/// bound keeps an entry that inflates to gigabytes (a zip bomb: 200 MB from 200 KB) out of
+/// memory, whatever size the archive declares for it.
+pub const MAX_ENTRY_BYTES: u64 = 16 << 20;
+
+/// Reads a file of the package (a system description or parameter set: at most
+/// [`MAX_ENTRY_BYTES`]).
 pub fn read_entry(ssp: &Path, name: &str) -> Result<Vec<u8>> {
     let f = File::open(ssp)
         .map_err(|e| MasterError::io(format!("cannot open {}", ssp.display()), e))?;
     let mut z = ZipArchive::new(f).map_err(|e| ssp_err(format!("{}: {e}", ssp.display())))?;
-    let mut entry = z
+    let entry = z
         .by_name(name)
         .map_err(|e| ssp_err(format!("{}: no {name}: {e}", ssp.display())))?;
+    let too_large = || {
+        ssp_err(format!(
+            "{}: {name} is larger than {} MiB (a system description or parameter set is a \
+             few KB)",
+            ssp.display(),
+            MAX_ENTRY_BYTES >> 20
+        ))
+    };
+    if entry.size() > MAX_ENTRY_BYTES {
+        return Err(too_large());
+    }
     let mut out = Vec::new();
     entry
+        .take(MAX_ENTRY_BYTES + 1)
         .read_to_end(&mut out)
         .map_err(|e| MasterError::io(format!("cannot read {name} in {}", ssp.display()), e))?;
+    if out.len() as u64 > MAX_ENTRY_BYTES {
+        return Err(too_large());
+    }
     Ok(out)
 }
 
@@ -628,4 +649,44 @@ pub fn read_ssv(xml: &str) -> Result<ParameterSet> {
         return Err(ssp_err("no <ssv:ParameterSet> root"));
     }
     Ok(set)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An archive of `files` (name, bytes), deflated.
+    fn archive(files: &[(&str, Vec<u8>)]) -> tempfile::NamedTempFile {
+        let tmp = tempfile::NamedTempFile::new().unwrap();
+        let mut z = ZipWriter::new(tmp.reopen().unwrap());
+        let opts = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+        for (name, bytes) in files {
+            z.start_file(*name, opts).unwrap();
+            z.write_all(bytes).unwrap();
+        }
+        z.finish().unwrap();
+        tmp
+    }
+
+    #[test]
+    fn an_entry_that_inflates_beyond_the_bound_is_refused() {
+        // 16 MiB + 1 of spaces after an XML declaration: about 16 KB deflated.
+        let mut bomb = b"<?xml version=\"1.0\"?>".to_vec();
+        bomb.resize(MAX_ENTRY_BYTES as usize + 1, b' ');
+        let small = b"<?xml version=\"1.0\"?>\n".to_vec();
+        let tmp = archive(&[("SystemStructure.ssd", bomb), ("small.ssv", small.clone())]);
+        assert!(std::fs::metadata(tmp.path()).unwrap().len() < 100_000);
+        let e = read_entry(tmp.path(), "SystemStructure.ssd").unwrap_err();
+        assert!(e.to_string().contains("larger than 16 MiB"), "{e}");
+        assert_eq!(read_entry(tmp.path(), "small.ssv").unwrap(), small);
+        let e = crate::system::SspPackage::variants(tmp.path()).unwrap_err();
+        assert!(e.to_string().contains("larger than 16 MiB"), "{e}");
+    }
+
+    #[test]
+    fn an_entry_of_exactly_the_bound_is_read() {
+        let text = vec![b' '; MAX_ENTRY_BYTES as usize];
+        let tmp = archive(&[("a.ssv", text.clone())]);
+        assert_eq!(read_entry(tmp.path(), "a.ssv").unwrap(), text);
+    }
 }
