@@ -421,6 +421,11 @@ fn attributes(e: &BytesStart<'_>) -> Result<Attrs> {
     Ok(map)
 }
 
+/// Deepest element nesting [`read_ssd`] and [`read_ssv`] accept. The files nest 7 deep;
+/// the bound leaves room for annotations and keeps the per-element path copy from making a
+/// deeply nested document quadratic (16 MiB of `<a>` would take hours).
+pub const MAX_XML_DEPTH: usize = 100;
+
 /// Walks the document: `visit(path of local names, attributes)` for every element.
 fn walk(xml: &str, mut visit: impl FnMut(&[String], &Attrs) -> Result<()>) -> Result<()> {
     let mut reader = Reader::from_str(xml);
@@ -432,14 +437,20 @@ fn walk(xml: &str, mut visit: impl FnMut(&[String], &Attrs) -> Result<()>) -> Re
                 reader.error_position()
             ))
         })?;
-        match event {
-            Event::Start(e) => {
-                path.push(e.local_name().as_ref().to_string());
-                visit(&path, &attributes(&e)?)?;
+        let mut enter = |path: &mut Vec<String>, e: &BytesStart<'_>| {
+            if path.len() == MAX_XML_DEPTH {
+                return Err(ssp_err(format!(
+                    "XML error at byte {}: elements nested deeper than {MAX_XML_DEPTH}",
+                    reader.buffer_position()
+                )));
             }
+            path.push(e.local_name().as_ref().to_string());
+            visit(path, &attributes(e)?)
+        };
+        match event {
+            Event::Start(e) => enter(&mut path, &e)?,
             Event::Empty(e) => {
-                path.push(e.local_name().as_ref().to_string());
-                visit(&path, &attributes(&e)?)?;
+                enter(&mut path, &e)?;
                 path.pop();
             }
             Event::End(_) => {
@@ -681,6 +692,24 @@ mod tests {
         assert_eq!(read_entry(tmp.path(), "small.ssv").unwrap(), small);
         let e = crate::system::SspPackage::variants(tmp.path()).unwrap_err();
         assert!(e.to_string().contains("larger than 16 MiB"), "{e}");
+    }
+
+    #[test]
+    fn xml_nested_deeper_than_the_bound_is_refused() {
+        let ssd = |depth: usize| {
+            format!(
+                "<ssd:SystemStructureDescription name=\"S\" version=\"1.0\"><ssd:Annotations>{}{}\
+                 </ssd:Annotations></ssd:SystemStructureDescription>",
+                "<a>".repeat(depth - 2),
+                "</a>".repeat(depth - 2)
+            )
+        };
+        assert_eq!(read_ssd(&ssd(MAX_XML_DEPTH)).unwrap().name, "S");
+        let e = read_ssd(&ssd(MAX_XML_DEPTH + 1)).unwrap_err();
+        assert!(e.to_string().contains("nested deeper than 100"), "{e}");
+        let ssv = format!("<ssv:ParameterSet name=\"P\">{}", "<a>".repeat(200_000));
+        let e = read_ssv(&ssv).unwrap_err();
+        assert!(e.to_string().contains("nested deeper than 100"), "{e}");
     }
 
     #[test]
