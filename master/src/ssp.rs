@@ -695,6 +695,23 @@ mod tests {
     }
 
     #[test]
+    fn an_entry_that_inflates_beyond_its_declared_size_is_refused() {
+        // The bomb with both headers declaring 1 KB: refused (zip stops at the declared
+        // size; read_entry's own bound is the second line of defence).
+        let mut bomb = vec![b' '; MAX_ENTRY_BYTES as usize + 1];
+        bomb[0] = b'<';
+        let tmp = archive(&[("SystemStructure.ssd", bomb)]);
+        let mut bytes = std::fs::read(tmp.path()).unwrap();
+        let lie = 1024u32.to_le_bytes();
+        bytes[22..26].copy_from_slice(&lie);
+        let cd = bytes.windows(4).position(|w| w == b"PK\x01\x02").unwrap();
+        bytes[cd + 24..cd + 28].copy_from_slice(&lie);
+        std::fs::write(tmp.path(), &bytes).unwrap();
+        let e = read_entry(tmp.path(), "SystemStructure.ssd").unwrap_err();
+        assert!(e.to_string().contains("larger than"), "{e}");
+    }
+
+    #[test]
     fn xml_nested_deeper_than_the_bound_is_refused() {
         let ssd = |depth: usize| {
             format!(
