@@ -44,8 +44,9 @@ cargo run --release -- dist --install-tools --windows-cli
 cargo build --release --workspace --all-targets
 cargo test --release --workspace --all-targets -- --include-ignored
 
-# valgrind memcheck: a full cycle of both FMUs through the master plus an FMU-state round
-# trip (tests/valgrind_cycle.rs, ~15 s); fails on any invalid access or definite/indirect leak.
+# valgrind memcheck: a full cycle of every FMU through the master plus an FMU-state round
+# trip (tests/valgrind_cycle.rs, ≈ 60 s on 2 busy cores); fails on any invalid access or
+# definite/indirect leak.
 vg_bin=$(cargo test --release -p kafo-fmu --test valgrind_cycle --no-run --message-format=json 2>/dev/null \
   | grep -o '"executable":"[^"]*valgrind_cycle[^"]*"' | cut -d'"' -f4)
 [ -x "$vg_bin" ] || { echo "valgrind_cycle test binary not found" >&2; exit 1; }
@@ -60,11 +61,13 @@ valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,i
 fuzz_seconds=${KAFO_FUZZ_SECONDS:-60}
 if [ "$fuzz_seconds" -gt 0 ]; then
   command -v cargo-fuzz >/dev/null 2>&1 || cargo install cargo-fuzz --locked --version 0.13.2
-  # The fuzz targets depend on kafo-fmu alone (no master, CLI or report crates).
+  # fmi_calls, deserialize_state: the C ABI; trial_csv: bytes to the trial CSV reader
+  # (load_trial); ssp_reader: bytes to the master's .ssd/.ssv reader, or as an .ssp archive.
+  # They depend on kafo-fmu and kafo-master (no CLI or report crates).
   fuzz_build_start=$(date +%s)
   RUSTC_BOOTSTRAP=1 cargo fuzz build --sanitizer none -O
   echo "fuzz build: $(( $(date +%s) - fuzz_build_start )) s"
-  for target in fmi_calls deserialize_state; do
+  for target in fmi_calls deserialize_state trial_csv ssp_reader; do
     echo "fuzzing $target for ${fuzz_seconds} s"
     mkdir -p fuzz/corpus-new/"$target"
     # New inputs go to fuzz/corpus-new (ignored by git); the committed seeds stay as they are.
