@@ -1,4 +1,5 @@
-//! Every FMU of the binary through the Rust master, as valgrind memcheck sees it
+//! Every FMU of the binary through the Rust master (FMI 2.0) and through the fmi3 exports
+//! (FMI 3.0), as valgrind memcheck sees it
 //! (tests/run-all.sh runs this binary under it, with leak checking): instantiate,
 //! initialize, one full gait cycle (0.987 s) with every Real input set each step to its
 //! start value, an FMU-state round trip (get, set, serialize, deserialize into a second
@@ -138,6 +139,145 @@ fn valgrind_full_cycle_of_every_fmu() {
         cycle(&load((entry.model_description)()), h);
         println!(
             "{}: {} steps of {h} s in {:.2} s",
+            entry.model_identifier,
+            (CYCLE / h).round(),
+            start.elapsed().as_secs_f64()
+        );
+    }
+}
+
+/// The Float64 inputs (with their start values) and outputs of an FMI 3.0 description.
+fn fmi3_float64(xml: &str) -> (Vec<(u32, f64)>, Vec<u32>) {
+    let attr = |line: &str, name: &str| -> Option<String> {
+        let at = line.find(&format!(" {name}=\""))? + name.len() + 3;
+        Some(line[at..].split('"').next()?.to_string())
+    };
+    let (mut inputs, mut outputs) = (Vec::new(), Vec::new());
+    for line in xml
+        .lines()
+        .map(str::trim)
+        .filter(|l| l.starts_with("<Float64 "))
+    {
+        let vr: u32 = attr(line, "valueReference").unwrap().parse().unwrap();
+        match attr(line, "causality").as_deref() {
+            Some("input") => inputs.push((vr, attr(line, "start").unwrap().parse().unwrap())),
+            Some("output") => outputs.push(vr),
+            _ => {}
+        }
+    }
+    (inputs, outputs)
+}
+
+/// The FMI 3.0 cycle of one model through the fmi3 exports: the same steps, state round
+/// trip and refused calls as [`cycle`].
+fn cycle3(entry: &kafo_fmu::fmu::Entry, h: f64) {
+    use kafo_fmu::fmi3::exports::*;
+    use kafo_fmu::fmi3::types::*;
+    use std::ptr;
+    let (inputs, outputs) = fmi3_float64((entry.model_description3)());
+    let (in_vr, in_v): (Vec<u32>, Vec<f64>) = inputs.into_iter().unzip();
+    let token = std::ffi::CString::new((entry.token)()).unwrap();
+    let new = |name: &std::ffi::CStr| unsafe {
+        let c = fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            true,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            None,
+            None,
+        );
+        assert!(!c.is_null());
+        c
+    };
+    let step = |c: fmi3Instance, t: f64| unsafe {
+        let (mut e, mut term, mut early, mut last) = (false, false, false, 0.0);
+        fmi3DoStep(c, t, h, true, &mut e, &mut term, &mut early, &mut last)
+    };
+    unsafe {
+        let c = new(c"valgrind3");
+        assert_eq!(
+            fmi3EnterInitializationMode(c, false, 0.0, 0.0, true, 2.0),
+            fmi3OK
+        );
+        assert_eq!(fmi3ExitInitializationMode(c), fmi3OK);
+        let mut values = vec![0.0; outputs.len()];
+        let n = outputs.len();
+        let steps = (CYCLE / h).round() as usize;
+        for k in 0..steps {
+            let nin = in_vr.len();
+            assert_eq!(
+                fmi3SetFloat64(c, in_vr.as_ptr(), nin, in_v.as_ptr(), nin),
+                fmi3OK
+            );
+            assert_eq!(step(c, k as f64 * h), fmi3OK);
+            assert_eq!(
+                fmi3GetFloat64(c, outputs.as_ptr(), n, values.as_mut_ptr(), n),
+                fmi3OK
+            );
+            assert!(values.iter().all(|v| v.is_finite()), "step {k}: {values:?}");
+        }
+        let mut saved: fmi3FMUState = ptr::null_mut();
+        assert_eq!(fmi3GetFMUState(c, &mut saved), fmi3OK);
+        let mut size = 0;
+        assert_eq!(fmi3SerializedFMUStateSize(c, saved, &mut size), fmi3OK);
+        let mut bytes = vec![0u8; size];
+        assert_eq!(
+            fmi3SerializeFMUState(c, saved, bytes.as_mut_ptr(), size),
+            fmi3OK
+        );
+        let other = new(c"valgrind3b");
+        let mut restored: fmi3FMUState = ptr::null_mut();
+        assert_eq!(
+            fmi3DeserializeFMUState(other, bytes.as_ptr(), size, &mut restored),
+            fmi3OK
+        );
+        assert_eq!(fmi3SetFMUState(other, restored), fmi3OK);
+        assert_eq!(step(c, steps as f64 * h), fmi3OK);
+        assert_eq!(step(other, steps as f64 * h), fmi3OK);
+        let mut v2 = vec![0.0; n];
+        assert_eq!(
+            fmi3GetFloat64(c, outputs.as_ptr(), n, values.as_mut_ptr(), n),
+            fmi3OK
+        );
+        assert_eq!(
+            fmi3GetFloat64(other, outputs.as_ptr(), n, v2.as_mut_ptr(), n),
+            fmi3OK
+        );
+        assert_eq!(
+            v2, values,
+            "{}: the deserialized state steps on alike",
+            entry.model_identifier
+        );
+        bytes[size / 2] ^= 0xff;
+        let mut bad: fmi3FMUState = ptr::null_mut();
+        assert_eq!(
+            fmi3DeserializeFMUState(other, bytes.as_ptr(), size, &mut bad),
+            fmi3Error
+        );
+        // Strings handed out, a refused call, a state left for fmi3FreeInstance to free.
+        let mut s = [ptr::null()];
+        let _ = fmi3GetString(c, &u32::MAX, 1, s.as_mut_ptr(), 1);
+        assert_eq!(fmi3EnterEventMode(c), fmi3Error);
+        assert_eq!(fmi3Reset(c), fmi3OK);
+        fmi3FreeInstance(c);
+        fmi3FreeInstance(other);
+    }
+}
+
+#[test]
+fn valgrind_full_fmi3_cycle_of_every_fmu() {
+    for entry in &kafo_fmu::fmu::registry() {
+        let h = step_size(entry.model_identifier);
+        let start = std::time::Instant::now();
+        cycle3(entry, h);
+        println!(
+            "{} (FMI 3.0): {} steps of {h} s in {:.2} s",
             entry.model_identifier,
             (CYCLE / h).round(),
             start.elapsed().as_secs_f64()

@@ -1,6 +1,8 @@
 //! Shared by the fuzz targets: instantiate an FMU of this binary through the C ABI, and
 //! read arguments from the fuzzer's bytes.
 
+#![allow(dead_code)]
+
 use std::ffi::CString;
 use std::ptr;
 
@@ -41,10 +43,8 @@ pub fn valid(status: fmi2Status) -> bool {
 }
 
 /// The fuzzer's bytes, read as call arguments.
-#[allow(dead_code)]
 pub struct Bytes<'a>(pub &'a [u8]);
 
-#[allow(dead_code)]
 impl Bytes<'_> {
     pub fn u8(&mut self) -> Option<u8> {
         let (&b, rest) = self.0.split_first()?;

@@ -38,7 +38,7 @@ mod defs {
     pub const SHARING_WEIGHT_ORTHOSIS: Def = param("sharing.weight_orthosis", float("1").min(0.0), "Weight w_o of the orthosis power term of the sharing cost, >= 0 (not both weights 0)");
     pub const PASSIVE_SCALE: Def = param("passive.scale", float("1").min(0.0), "Factor on the passive joint moments (elastic and damping), >= 0 (SCI patients: > 1)");
     pub const MUSCLE_B_R: Def = param("muscle.b_r", float("1/s").min(0.0), "Hill constant B_r of the force-velocity relation, > 0; 5.2 (van Soest & Bobbert 1993, default); the paper prints 0.52");
-    pub const FMI_WARNING_STATUS: Def = param("fmi.warning_status", BOOLEAN, "Return fmi2Warning from the fmi2DoStep that starts an infeasible load-sharing episode (default false: such a step returns fmi2OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on fmi2Warning)");
+    pub const FMI_WARNING_STATUS: Def = param("fmi.warning_status", BOOLEAN, "Return a Warning status (fmi2Warning, fmi3Warning) from the doStep that starts an infeasible load-sharing episode (default false: such a step returns OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on a Warning from a step)");
     pub const GAIT_TRIAL_FILE: Def = param("gait.trial_file", STRING, gait_trial::DESCRIPTION);
 
     pub const COST_BETA: Def = param("cost.beta", float("1").range(0.0, 1.0), "Weight beta of muscle power against tracking error in J");
