@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="KafoOrthosis" guid="{a7a7593d-baa5-2510-ea46-724c63908263}" description="Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="KafoOrthosis" guid="{a7d0c49f-3fb0-a084-9bb1-969bf134816b}" description="Stance-control knee-ankle-foot orthosis: gait reference, PI-controlled knee motor P(s)=K/(s(tau s+1)), tracking metrics (HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="KafoOrthosis" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -395,7 +395,7 @@
       <Real unit="W2.s"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="fmi.warning_status" valueReference="77" description="Return fmi2Warning from the fmi2DoStep that starts an infeasible load-sharing episode (default false: such a step returns fmi2OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on fmi2Warning)" causality="parameter" variability="fixed">
+    <ScalarVariable name="fmi.warning_status" valueReference="77" description="Return a Warning status (fmi2Warning, fmi3Warning) from the doStep that starts an infeasible load-sharing episode (default false: such a step returns OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on a Warning from a step)" causality="parameter" variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 83 -->

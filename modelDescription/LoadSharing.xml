@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LoadSharing" guid="{5b7f8ee2-b6a9-184e-75b4-ea0b9ae52795}" description="Muscle/orthosis load sharing by physiological static optimization: joint kinematics and net torques in, Hill-muscle activations and forces and orthosis torques out (Alonso et al. 2012; HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="LoadSharing" guid="{135614c7-0e97-412d-fa7b-150e3274ba9e}" description="Muscle/orthosis load sharing by physiological static optimization: joint kinematics and net torques in, Hill-muscle activations and forces and orthosis torques out (Alonso et al. 2012; HosseinNia et al., BIODEVICES 2012)" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="LoadSharing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -606,7 +606,7 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 141 -->
-    <ScalarVariable name="fmi.warning_status" valueReference="140" description="Return fmi2Warning from the fmi2DoStep that starts an infeasible load-sharing episode (default false: such a step returns fmi2OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on fmi2Warning)" causality="parameter" variability="fixed">
+    <ScalarVariable name="fmi.warning_status" valueReference="140" description="Return a Warning status (fmi2Warning, fmi3Warning) from the doStep that starts an infeasible load-sharing episode (default false: such a step returns OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on a Warning from a step)" causality="parameter" variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 142 -->

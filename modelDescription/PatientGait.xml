@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PatientGait" guid="{4f7cf4f6-b2a7-5cc8-9bf6-65ae6392fa60}" description="Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PatientGait" guid="{9b08a98f-742a-3161-1468-4648f321c1b4}" description="Patient side of the KAFO loop: gait reference, inverse dynamics at the received knee trajectory, passive moments, muscles, muscle/orthosis load sharing, MISE and J" generationTool="kafo 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PatientGait" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -130,7 +130,7 @@
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="fmi.warning_status" valueReference="20" description="Return fmi2Warning from the fmi2DoStep that starts an infeasible load-sharing episode (default false: such a step returns fmi2OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on fmi2Warning)" causality="parameter" variability="fixed">
+    <ScalarVariable name="fmi.warning_status" valueReference="20" description="Return a Warning status (fmi2Warning, fmi3Warning) from the doStep that starts an infeasible load-sharing episode (default false: such a step returns OK, logs the episode once under logStatusWarning and reports it in sharing.residual; some masters abort on a Warning from a step)" causality="parameter" variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 22 -->
