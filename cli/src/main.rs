@@ -37,9 +37,10 @@ enum Command {
     /// Write DIR/<model>.xml for every model (default DIR: modelDescription).
     #[command(args_override_self = true)]
     ModelDescription(ModelDescriptionArgs),
-    /// Run an FMU through the Rust master and write its outputs; or, with --ssp, an SSP
-    /// system (fmu-out/KafoSystem.ssp) through the Rust system master, writing every
-    /// connector (defaults: the SSD's experiment, parameter set fair, Gauss-Seidel).
+    /// Run an FMU (FMI 2.0 or 3.0, by its modelDescription.xml) through the Rust master and
+    /// write its outputs; or, with --ssp, an SSP system (fmu-out/KafoSystem.ssp) through the
+    /// Rust system master, writing every connector (defaults: the SSD's experiment,
+    /// parameter set fair, Gauss-Seidel).
     #[command(args_override_self = true, allow_negative_numbers = true)]
     Simulate(SimulateArgs),
     /// Fit the gait Fourier series to Winter's raw markers and write the Rust source of the
@@ -138,7 +139,7 @@ struct ModelDescriptionArgs {
 
 #[derive(Args)]
 struct SimulateArgs {
-    /// The .fmu to run.
+    /// The .fmu to run (FMI 2.0 or FMI 3.0 Co-Simulation).
     #[arg(
         long,
         value_name = "PATH",
@@ -539,11 +540,13 @@ fn simulate(a: &SimulateArgs) -> Result<(), String> {
     if stop < start {
         return Err(format!("--stop-time {stop} is before --start-time {start}"));
     }
-    let fmu = Fmu::open(fmu_path).map_err(|e| e.to_string())?;
+    // FMI 2.0 or 3.0, as its modelDescription.xml says; the same run and CSV either way.
+    let fmu = master::AnyFmu::open(fmu_path).map_err(|e| e.to_string())?;
     let mut parameters = Vec::new();
     for s in &a.set {
         let (name, mut value) =
-            master::parse_assignment(s, fmu.model_description()).map_err(|e| e.to_string())?;
+            master::parse_assignment(s, master::CoSimFmu::model_description(&fmu))
+                .map_err(|e| e.to_string())?;
         if name == "gait.trial_file" {
             if let Value::String(v) = &value {
                 let p = std::path::Path::new(v);

@@ -98,4 +98,3 @@ pub fn status_name(status: fmi3Status) -> &'static str {
         _ => "fmi3Status(?)",
     }
 }
-

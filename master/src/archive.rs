@@ -110,6 +110,21 @@ impl ExtractedFmu {
         }
     }
 
+    /// The FMI 3.0 binary for the platform this master runs on, which must exist:
+    /// `binaries/<platform tuple>/<modelIdentifier>.<so|dll|dylib>` ([`fmi3_platform`]).
+    pub fn fmi3_binary_path(&self, model_identifier: &str) -> Result<PathBuf> {
+        let (tuple, ext) = fmi3_platform().ok_or_else(|| {
+            MasterError::Archive("this host has no FMI 3.0 platform tuple".into())
+        })?;
+        let rel = format!("binaries/{tuple}/{model_identifier}.{ext}");
+        let p = self.root().join(&rel);
+        if p.is_file() {
+            Ok(p)
+        } else {
+            Err(MasterError::Archive(format!("no {rel} in the archive")))
+        }
+    }
+
     /// `resources/` (created empty if the archive has none, so that the FMU always
     /// gets a valid resource location).
     pub fn resources_dir(&self) -> Result<PathBuf> {
@@ -118,6 +133,53 @@ impl ExtractedFmu {
             .map_err(|e| MasterError::io(format!("creating {}", p.display()), e))?;
         Ok(p)
     }
+}
+
+/// The FMI 3.0 platform tuple of this host and its shared-library extension
+/// (`x86_64-linux`/`so`, `x86_64-windows`/`dll`, `aarch64-linux`/`so`, ...).
+pub fn fmi3_platform() -> Option<(&'static str, &'static str)> {
+    let arch = if cfg!(target_arch = "x86_64") {
+        "x86_64"
+    } else if cfg!(target_arch = "aarch64") {
+        "aarch64"
+    } else {
+        return None;
+    };
+    let (os, ext) = if cfg!(target_os = "linux") {
+        ("linux", "so")
+    } else if cfg!(windows) {
+        ("windows", "dll")
+    } else if cfg!(target_os = "macos") {
+        ("darwin", "dylib")
+    } else {
+        return None;
+    };
+    Some(match (arch, os) {
+        ("x86_64", "linux") => ("x86_64-linux", ext),
+        ("x86_64", "windows") => ("x86_64-windows", ext),
+        ("x86_64", _) => ("x86_64-darwin", ext),
+        ("aarch64", "linux") => ("aarch64-linux", ext),
+        ("aarch64", "windows") => ("aarch64-windows", ext),
+        _ => ("aarch64-darwin", ext),
+    })
+}
+
+/// FMI 3.0's resourcePath: the directory's absolute native path with a trailing separator.
+pub fn resource_path(dir: &Path) -> Result<std::ffi::CString> {
+    let abs = std::path::absolute(dir)
+        .map_err(|e| MasterError::io(format!("making {} absolute", dir.display()), e))?;
+    #[cfg(unix)]
+    let mut bytes = {
+        use std::os::unix::ffi::OsStrExt;
+        abs.as_os_str().as_bytes().to_vec()
+    };
+    #[cfg(not(unix))]
+    let mut bytes = abs.to_string_lossy().into_owned().into_bytes();
+    if !bytes.ends_with(std::path::MAIN_SEPARATOR_STR.as_bytes()) {
+        bytes.extend_from_slice(std::path::MAIN_SEPARATOR_STR.as_bytes());
+    }
+    std::ffi::CString::new(bytes)
+        .map_err(|_| MasterError::InvalidArgument(format!("{} contains a NUL byte", abs.display())))
 }
 
 /// The `file:///abs/path/` URI of a directory, with a trailing slash, every byte
@@ -272,5 +334,18 @@ mod tests {
             rel.starts_with("file:///") && rel.ends_with("/rel%20dir/"),
             "{rel}"
         );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn fmi3_resource_path_is_native_with_a_trailing_separator() {
+        let p = resource_path(Path::new("/tmp/my fmu/ä/resources")).unwrap();
+        assert_eq!(p.to_str().unwrap(), "/tmp/my fmu/ä/resources/");
+        let p = resource_path(Path::new("/a/b/")).unwrap();
+        assert_eq!(p.to_str().unwrap(), "/a/b/");
+        #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+        assert_eq!(fmi3_platform(), Some(("x86_64-linux", "so")));
+        #[cfg(all(target_arch = "aarch64", target_os = "linux"))]
+        assert_eq!(fmi3_platform(), Some(("aarch64-linux", "so")));
     }
 }

@@ -9,9 +9,9 @@ use std::sync::{Arc, Mutex, MutexGuard};
 
 use kafo_fmi2_types::*;
 
+use super::cosim::CoSimInstance;
 use super::library::{Fmi2Functions, Fmu, Loaded};
-use super::model_description::{ScalarVariable, VarType};
-use super::value::{coerce, Value};
+use super::value::Value;
 use super::{MasterError, Result};
 
 unsafe extern "C" {
@@ -60,26 +60,56 @@ struct LogSink {
 }
 
 #[derive(Default)]
-struct LogCollector {
+pub(crate) struct LogCollector {
     records: Mutex<Vec<LogRecord>>,
     echo: AtomicBool,
 }
 
 impl LogCollector {
+    pub(crate) fn new() -> LogCollector {
+        let log = LogCollector::default();
+        log.echo.store(env_echo(), Ordering::Relaxed);
+        log
+    }
+
+    /// Keep a record (and echo it to stderr if asked to).
+    pub(crate) fn record(&self, record: LogRecord, status_name: fn(c_int) -> &'static str) {
+        if self.echo.load(Ordering::Relaxed) {
+            // Ignore stderr failures: logging must never abort the FMU call.
+            let _ = writeln!(
+                std::io::stderr().lock(),
+                "[{}] {} [{}] {}",
+                record.instance,
+                status_name(record.status),
+                record.category,
+                record.message
+            );
+        }
+        self.lock().push(record);
+    }
+
+    pub(crate) fn set_echo(&self, on: bool) {
+        self.echo.store(on, Ordering::Relaxed);
+    }
+
+    pub(crate) fn take(&self) -> Vec<LogRecord> {
+        std::mem::take(&mut *self.lock())
+    }
+
     fn lock(&self) -> MutexGuard<'_, Vec<LogRecord>> {
         // A poisoned log is still a log: never let it turn into a panic.
         self.records.lock().unwrap_or_else(|e| e.into_inner())
     }
-    fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.lock().len()
     }
-    fn since(&self, mark: usize) -> Vec<LogRecord> {
+    pub(crate) fn since(&self, mark: usize) -> Vec<LogRecord> {
         let records = self.lock();
         records[mark.min(records.len())..].to_vec()
     }
 }
 
-fn lossy(p: *const c_char) -> String {
+pub(crate) fn lossy(p: *const c_char) -> String {
     if p.is_null() {
         String::new()
     } else {
@@ -107,25 +137,14 @@ extern "C" fn collect_log(
         category: lossy(category),
         message: lossy(text),
     };
-    if collector.echo.load(Ordering::Relaxed) {
-        // Ignore stderr failures: logging must never abort the FMU call.
-        let _ = writeln!(
-            std::io::stderr().lock(),
-            "[{}] {} [{}] {}",
-            record.instance,
-            status_name(status),
-            record.category,
-            record.message
-        );
-    }
-    collector.lock().push(record);
+    collector.record(record, status_name);
 }
 
 /// A snapshot of an instance's state made by fmi2GetFMUstate. It belongs to the
 /// instance that made it; free it with [`Instance::free_fmu_state`] (or let
 /// fmi2FreeInstance release it).
 #[derive(Debug)]
-pub struct FmuState(fmi2FMUstate);
+pub struct FmuState(pub(crate) fmi2FMUstate);
 
 // SAFETY: an opaque handle used only through the (Send) instance that owns it.
 unsafe impl Send for FmuState {}
@@ -163,14 +182,14 @@ pub struct Instance {
     _sink: Box<LogSink>,
     log: Arc<LogCollector>,
     // Last: the library stays loaded until everything above is gone.
-    fmu: Arc<Loaded>,
+    pub(crate) fmu: Arc<Loaded>,
 }
 
 // SAFETY: FMI 2.0 lets an instance be used from any thread, one call at a time,
 // which `&mut self` on every call guarantees; the log is behind a Mutex.
 unsafe impl Send for Instance {}
 
-fn c_string(s: &str, what: &str) -> Result<CString> {
+pub(crate) fn c_string(s: &str, what: &str) -> Result<CString> {
     CString::new(s).map_err(|_| MasterError::InvalidArgument(format!("{what} contains a NUL byte")))
 }
 
@@ -217,8 +236,7 @@ impl Fmu {
         let c_res = opt(resource_location, "resource location")?;
         let as_ptr = |c: &Option<CString>| c.as_ref().map_or(ptr::null(), |c| c.as_ptr());
 
-        let log = Arc::new(LogCollector::default());
-        log.echo.store(env_echo(), Ordering::Relaxed);
+        let log = Arc::new(LogCollector::new());
         let mut sink = Box::new(LogSink {
             sink: collect_log,
             user: Arc::as_ptr(&log) as *mut c_void,
@@ -245,7 +263,10 @@ impl Fmu {
             )
         };
         if component.is_null() {
-            return Err(MasterError::Instantiate { log: log.since(0) });
+            return Err(MasterError::Instantiate {
+                function: "fmi2Instantiate",
+                log: log.since(0),
+            });
         }
         Ok(Instance {
             component,
@@ -266,7 +287,7 @@ fn to_fmi_bool(b: bool) -> fmi2Boolean {
     }
 }
 
-fn same_len(a: usize, b: usize, what: &str) -> Result<()> {
+pub(crate) fn same_len(a: usize, b: usize, what: &str) -> Result<()> {
     if a == b {
         Ok(())
     } else {
@@ -499,100 +520,53 @@ impl Instance {
         })
     }
 
-    // ---- by name -------------------------------------------------------------
+    // ---- by name (shared with FMI 3.0: crate::cosim::CoSimInstance) -------------
 
     /// The value reference of the variable called `name`.
     pub fn value_reference(&self, name: &str) -> Result<fmi2ValueReference> {
-        Ok(self.fmu.model_description.require(name)?.value_reference)
-    }
-
-    fn typed_var(&self, name: &str, want: &[VarType]) -> Result<ScalarVariable> {
-        let var = self.fmu.model_description.require(name)?;
-        if !want.contains(&var.var_type) {
-            return Err(MasterError::InvalidArgument(format!(
-                "variable '{name}' is of type {:?}, not {:?}",
-                var.var_type, want[0]
-            )));
-        }
-        Ok(var.clone())
+        CoSimInstance::value_reference(self, name)
     }
 
     pub fn get_real_by_name(&mut self, name: &str) -> Result<f64> {
-        let vr = self.typed_var(name, &[VarType::Real])?.value_reference;
-        let mut v = [0.0];
-        self.get_real(&[vr], &mut v)?;
-        Ok(v[0])
+        CoSimInstance::get_real_by_name(self, name)
     }
 
     pub fn get_integer_by_name(&mut self, name: &str) -> Result<i32> {
-        let vr = self
-            .typed_var(name, &[VarType::Integer, VarType::Enumeration])?
-            .value_reference;
-        let mut v = [0];
-        self.get_integer(&[vr], &mut v)?;
-        Ok(v[0])
+        CoSimInstance::get_integer_by_name(self, name)
     }
 
     pub fn get_boolean_by_name(&mut self, name: &str) -> Result<bool> {
-        let vr = self.typed_var(name, &[VarType::Boolean])?.value_reference;
-        let mut v = [false];
-        self.get_boolean(&[vr], &mut v)?;
-        Ok(v[0])
+        CoSimInstance::get_boolean_by_name(self, name)
     }
 
     pub fn get_string_by_name(&mut self, name: &str) -> Result<String> {
-        let vr = self.typed_var(name, &[VarType::String])?.value_reference;
-        let mut v = [String::new()];
-        self.get_string(&[vr], &mut v)?;
-        let [s] = v;
-        Ok(s)
+        CoSimInstance::get_string_by_name(self, name)
     }
 
     pub fn set_real_by_name(&mut self, name: &str, value: f64) -> Result<Status> {
-        let vr = self.typed_var(name, &[VarType::Real])?.value_reference;
-        self.set_real(&[vr], &[value])
+        CoSimInstance::set_real_by_name(self, name, value)
     }
 
     pub fn set_integer_by_name(&mut self, name: &str, value: i32) -> Result<Status> {
-        let vr = self
-            .typed_var(name, &[VarType::Integer, VarType::Enumeration])?
-            .value_reference;
-        self.set_integer(&[vr], &[value])
+        CoSimInstance::set_integer_by_name(self, name, value)
     }
 
     pub fn set_boolean_by_name(&mut self, name: &str, value: bool) -> Result<Status> {
-        let vr = self.typed_var(name, &[VarType::Boolean])?.value_reference;
-        self.set_boolean(&[vr], &[value])
+        CoSimInstance::set_boolean_by_name(self, name, value)
     }
 
     pub fn set_string_by_name(&mut self, name: &str, value: &str) -> Result<Status> {
-        let vr = self.typed_var(name, &[VarType::String])?.value_reference;
-        self.set_string(&[vr], &[value])
+        CoSimInstance::set_string_by_name(self, name, value)
     }
 
     /// Set a variable from a [`Value`] of its type (an Integer may set a Real).
     pub fn set_value_by_name(&mut self, name: &str, value: &Value) -> Result<Status> {
-        let var = self.fmu.model_description.require(name)?;
-        let vr = var.value_reference;
-        match coerce(value, var)? {
-            Value::Real(v) => self.set_real(&[vr], &[v]),
-            Value::Integer(v) => self.set_integer(&[vr], &[v]),
-            Value::Boolean(v) => self.set_boolean(&[vr], &[v]),
-            Value::String(v) => self.set_string(&[vr], &[&v]),
-        }
+        CoSimInstance::set_value_by_name(self, name, value)
     }
 
     /// Read a variable as a [`Value`] of its declared type.
     pub fn get_value_by_name(&mut self, name: &str) -> Result<Value> {
-        let var_type = self.fmu.model_description.require(name)?.var_type;
-        Ok(match var_type {
-            VarType::Real => Value::Real(self.get_real_by_name(name)?),
-            VarType::Integer | VarType::Enumeration => {
-                Value::Integer(self.get_integer_by_name(name)?)
-            }
-            VarType::Boolean => Value::Boolean(self.get_boolean_by_name(name)?),
-            VarType::String => Value::String(self.get_string_by_name(name)?),
-        })
+        CoSimInstance::get_value_by_name(self, name)
     }
 
     // ---- FMU state -------------------------------------------------------------

@@ -1,9 +1,15 @@
-//! A small FMI 2.0 Co-Simulation importer ("master"): unpack an .fmu, parse its
-//! modelDescription.xml, load the binary, and drive instances through the standard
+//! A small FMI 2.0 and FMI 3.0 Co-Simulation importer ("master"): unpack an .fmu, parse
+//! its modelDescription.xml, load the binary, and drive instances through the standard
 //! call sequence. It exists to test the exported FMUs from Rust (including as a
 //! hostile caller) and to back the CLI's `simulate` command.
+//!
+//! [`Fmu`]/[`Instance`] speak FMI 2.0, [`Fmu3`]/[`Instance3`] FMI 3.0; [`AnyFmu`] opens
+//! either by the description's fmiVersion, and [`simulate`] runs any of them through the
+//! [`CoSimFmu`]/[`CoSimInstance`] traits (cosim.rs), which also hold the by-name helpers.
 
 pub mod archive;
+pub mod cosim;
+pub mod fmi3;
 pub mod instance;
 pub mod library;
 pub mod model_description;
@@ -19,10 +25,12 @@ pub use kafo_fmi2_types as types;
 use kafo_fmi2_types::{fmi2Status, status_name};
 
 pub use archive::{resource_uri, ExtractedFmu};
+pub use cosim::{AnyFmu, AnyInstance, CoSimFmu, CoSimInstance};
+pub use fmi3::{Fmi3Functions, Fmu3, Instance3, StepResult};
 pub use instance::{FmuState, Instance, LogRecord, Status};
 pub use library::{Fmi2Functions, Fmu};
 pub use model_description::{
-    Causality, CoSimulation, DefaultExperiment, Initial, LogCategory, ModelDescription,
+    Causality, CoSimulation, DefaultExperiment, FmiVersion, Initial, LogCategory, ModelDescription,
     ScalarVariable, VarType, Variability,
 };
 pub use simulate::{simulate, SimulationOptions, SimulationResult};
@@ -38,24 +46,30 @@ pub enum MasterError {
     },
     /// The .fmu is not a usable zip archive or contains an unsafe entry.
     Archive(String),
-    /// modelDescription.xml is malformed or violates FMI 2.0.
+    /// modelDescription.xml is malformed or violates FMI 2.0 / 3.0.
     ModelDescription(String),
     /// The shared library could not be loaded.
     Library(String),
-    /// The shared library lacks a required FMI 2.0 function.
+    /// The shared library lacks a required FMI function.
     MissingSymbol {
         symbol: &'static str,
         library: String,
     },
-    /// An FMI function returned something other than fmi2OK / fmi2Warning.
+    /// An FMI function returned something other than OK / Warning.
     Status {
         function: &'static str,
         status: fmi2Status,
         /// What the FMU logged during the failing call.
         log: Vec<LogRecord>,
     },
-    /// fmi2Instantiate returned NULL.
-    Instantiate { log: Vec<LogRecord> },
+    /// fmi2Instantiate or fmi3InstantiateCoSimulation (`function`) returned NULL.
+    Instantiate {
+        function: &'static str,
+        log: Vec<LogRecord>,
+    },
+    /// The FMU answered against the protocol the master asked for (FMI 3.0: an early
+    /// return, event or termination request from fmi3DoStep that was not allowed).
+    Protocol(String),
     /// A variable name that the model description does not declare.
     UnknownVariable(String),
     /// A value that does not fit the variable it is meant for, or a bad argument.
@@ -74,7 +88,7 @@ impl MasterError {
     /// The log records attached to the error (empty for non-FMU errors).
     pub fn log(&self) -> &[LogRecord] {
         match self {
-            MasterError::Status { log, .. } | MasterError::Instantiate { log } => log,
+            MasterError::Status { log, .. } | MasterError::Instantiate { log, .. } => log,
             _ => &[],
         }
     }
@@ -87,12 +101,21 @@ impl MasterError {
     }
 }
 
-fn write_log(f: &mut fmt::Formatter<'_>, log: &[LogRecord]) -> fmt::Result {
+/// The status's name in the standard of `function` (fmi2… or fmi3…).
+fn status_name_of(function: &str, status: fmi2Status) -> &'static str {
+    if function.starts_with("fmi3") {
+        kafo_fmi3_types::status_name(status)
+    } else {
+        status_name(status)
+    }
+}
+
+fn write_log(f: &mut fmt::Formatter<'_>, function: &str, log: &[LogRecord]) -> fmt::Result {
     for r in log {
         write!(
             f,
             "\n  [{}] [{}] {}",
-            status_name(r.status),
+            status_name_of(function, r.status),
             r.category,
             r.message
         )?;
@@ -115,13 +138,18 @@ impl fmt::Display for MasterError {
                 status,
                 log,
             } => {
-                write!(f, "{function} returned {}", status_name(*status))?;
-                write_log(f, log)
+                write!(
+                    f,
+                    "{function} returned {}",
+                    status_name_of(function, *status)
+                )?;
+                write_log(f, function, log)
             }
-            MasterError::Instantiate { log } => {
-                write!(f, "fmi2Instantiate returned NULL")?;
-                write_log(f, log)
+            MasterError::Instantiate { function, log } => {
+                write!(f, "{function} returned NULL")?;
+                write_log(f, function, log)
             }
+            MasterError::Protocol(m) => write!(f, "FMI protocol violation: {m}"),
             MasterError::UnknownVariable(n) => {
                 write!(f, "the model description declares no variable named '{n}'")
             }

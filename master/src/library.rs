@@ -7,7 +7,7 @@ use std::sync::Arc;
 use kafo_fmi2_types::*;
 
 use super::archive::{resource_uri, ExtractedFmu};
-use super::model_description::ModelDescription;
+use super::model_description::{FmiVersion, ModelDescription};
 use super::{MasterError, Result};
 
 // Function pointer types with the exact signatures of fmi2FunctionTypes.h.
@@ -222,9 +222,13 @@ pub struct Fmi2Functions {
     _library: libloading::Library,
 }
 
-fn sym<T: Copy>(lib: &libloading::Library, name: &'static str, path: &Path) -> Result<T> {
+pub(crate) fn sym<T: Copy>(
+    lib: &libloading::Library,
+    name: &'static str,
+    path: &Path,
+) -> Result<T> {
     // SAFETY: T is the standard's signature for `name`; the symbol's lifetime is tied to
-    // `lib`, which Fmi2Functions keeps alive alongside the copied pointer.
+    // `lib`, which the function table keeps alive alongside the copied pointer.
     unsafe { lib.get::<T>(name) }
         .map(|s| *s)
         .map_err(|_| MasterError::MissingSymbol {
@@ -307,6 +311,17 @@ impl std::fmt::Debug for Fmu {
     }
 }
 
+fn require_fmi2(md: &ModelDescription) -> Result<()> {
+    if md.version == FmiVersion::Fmi2 {
+        Ok(())
+    } else {
+        Err(MasterError::ModelDescription(format!(
+            "fmiVersion is '{}', not 2.x: open it as an FMI 3.0 FMU (Fmu3, or AnyFmu)",
+            md.fmi_version
+        )))
+    }
+}
+
 fn c_string_result(p: *const fmi2Char, function: &'static str) -> Result<String> {
     if p.is_null() {
         return Err(MasterError::Library(format!("{function} returned NULL")));
@@ -318,9 +333,16 @@ fn c_string_result(p: *const fmi2Char, function: &'static str) -> Result<String>
 impl Fmu {
     /// Unpack the .fmu at `path`, parse its modelDescription.xml, and load
     /// `binaries/linux64/<modelIdentifier>.so` with every FMI 2.0 CS function.
+    /// An FMI 3.0 archive is refused with a pointer to [`crate::AnyFmu`].
     pub fn open(path: impl AsRef<Path>) -> Result<Fmu> {
         let extracted = ExtractedFmu::extract(path.as_ref())?;
         let md = ModelDescription::from_file(&extracted.model_description_path()?)?;
+        Self::from_extracted(extracted, md)
+    }
+
+    /// Load an unpacked archive whose description is already parsed.
+    pub(crate) fn from_extracted(extracted: ExtractedFmu, md: ModelDescription) -> Result<Fmu> {
+        require_fmi2(&md)?;
         let binary = extracted.binary_path(&md.co_simulation()?.model_identifier)?;
         let resources = extracted.resources_dir()?;
         Self::assemble(&binary, md, &resources, Some(extracted))
@@ -334,6 +356,7 @@ impl Fmu {
         resource_dir: impl AsRef<Path>,
     ) -> Result<Fmu> {
         let md = ModelDescription::parse(model_description_xml)?;
+        require_fmi2(&md)?;
         md.co_simulation()?;
         Self::assemble(library_path.as_ref(), md, resource_dir.as_ref(), None)
     }

@@ -1,4 +1,7 @@
-//! Parser for FMI 2.0 modelDescription.xml (the parts a Co-Simulation master needs).
+//! Parser for FMI 2.0 and FMI 3.0 modelDescription.xml (the parts a Co-Simulation master
+//! needs), into one [`ModelDescription`]. FMI 3.0 scalars map onto the FMI 2.0 types
+//! (Float64 → Real, Int32 → Integer); the other FMI 3.0 types and arrays are refused by
+//! name, since this importer cannot drive them.
 
 use std::collections::HashMap;
 
@@ -9,6 +12,14 @@ use super::value::Value;
 use super::{MasterError, Result};
 
 pub use kafo_fmi2_types::{Causality, Variability};
+
+/// The FMI major version a model description declares.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum FmiVersion {
+    #[default]
+    Fmi2,
+    Fmi3,
+}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Initial {
@@ -58,6 +69,12 @@ pub struct CoSimulation {
     pub can_get_and_set_fmu_state: bool,
     pub can_serialize_fmu_state: bool,
     pub provides_directional_derivative: bool,
+    /// FMI 3.0 only (false for FMI 2.0): the FMU supports the event mode of CS.
+    pub has_event_mode: bool,
+    /// FMI 3.0 only: the FMU calls back intermediate updates.
+    pub provides_intermediate_update: bool,
+    /// FMI 3.0 only: the FMU can return early from fmi3DoStep.
+    pub can_return_early_after_intermediate_update: bool,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -76,8 +93,11 @@ pub struct LogCategory {
 
 #[derive(Debug, Clone, Default)]
 pub struct ModelDescription {
+    /// The fmiVersion attribute as written ("2.0", "3.0").
     pub fmi_version: String,
+    pub version: FmiVersion,
     pub model_name: String,
+    /// FMI 2.0's guid, or FMI 3.0's instantiationToken: what instantiation passes back.
     pub guid: String,
     pub description: Option<String>,
     pub generation_tool: Option<String>,
@@ -85,8 +105,11 @@ pub struct ModelDescription {
     pub default_experiment: Option<DefaultExperiment>,
     pub log_categories: Vec<LogCategory>,
     pub variables: Vec<ScalarVariable>,
-    /// ModelStructure/Outputs, as 1-based indices into `variables` (the XML's form).
+    /// ModelStructure/Outputs, as 1-based indices into `variables` (FMI 2.0's form; FMI
+    /// 3.0's value references are translated).
     pub structure_outputs: Vec<usize>,
+    /// FMI 3.0 ModelStructure/Output value references, translated in `finish`.
+    structure_output_vrs: Vec<u32>,
     by_name: HashMap<String, usize>,
 }
 
@@ -245,16 +268,23 @@ impl Parser {
                         .ok_or_else(|| md_err(format!("<fmiModelDescription> lacks {k}")))
                 };
                 self.md.fmi_version = req("fmiVersion")?;
-                self.md.model_name = req("modelName")?;
-                self.md.guid = req("guid")?;
-                self.md.description = a.get("description").cloned();
-                self.md.generation_tool = a.get("generationTool").cloned();
-                if !self.md.fmi_version.starts_with("2.") {
+                self.md.version = if self.md.fmi_version.starts_with("2.") {
+                    FmiVersion::Fmi2
+                } else if self.md.fmi_version.starts_with("3.") {
+                    FmiVersion::Fmi3
+                } else {
                     return Err(md_err(format!(
-                        "fmiVersion is '{}', this importer reads FMI 2.0 only",
+                        "fmiVersion is '{}', this importer reads FMI 2.0 and 3.0 only",
                         self.md.fmi_version
                     )));
-                }
+                };
+                self.md.model_name = req("modelName")?;
+                self.md.guid = match self.md.version {
+                    FmiVersion::Fmi2 => req("guid")?,
+                    FmiVersion::Fmi3 => req("instantiationToken")?,
+                };
+                self.md.description = a.get("description").cloned();
+                self.md.generation_tool = a.get("generationTool").cloned();
                 self.saw_root = true;
             }
             (None, other) => {
@@ -304,9 +334,18 @@ impl Parser {
                         &a,
                         "canNotUseMemoryManagementFunctions",
                     )?,
-                    can_get_and_set_fmu_state: flag(&a, "canGetAndSetFMUstate")?,
-                    can_serialize_fmu_state: flag(&a, "canSerializeFMUstate")?,
+                    // FMI 3.0 spells these with a capital S.
+                    can_get_and_set_fmu_state: flag(&a, "canGetAndSetFMUstate")?
+                        || flag(&a, "canGetAndSetFMUState")?,
+                    can_serialize_fmu_state: flag(&a, "canSerializeFMUstate")?
+                        || flag(&a, "canSerializeFMUState")?,
                     provides_directional_derivative: flag(&a, "providesDirectionalDerivative")?,
+                    has_event_mode: flag(&a, "hasEventMode")?,
+                    provides_intermediate_update: flag(&a, "providesIntermediateUpdate")?,
+                    can_return_early_after_intermediate_update: flag(
+                        &a,
+                        "canReturnEarlyAfterIntermediateUpdate",
+                    )?,
                 });
             }
             (Some("fmiModelDescription"), "DefaultExperiment") => {
@@ -353,6 +392,57 @@ impl Parser {
                 }
                 self.var_type = Some((vt, attributes(e)?));
             }
+            (Some("ModelVariables"), t) if self.md.version == FmiVersion::Fmi3 => {
+                let a = attributes(e)?;
+                let name = a.get("name").cloned().unwrap_or_else(|| "?".into());
+                let vt = match t {
+                    "Float64" => VarType::Real,
+                    "Int32" => VarType::Integer,
+                    "Boolean" => VarType::Boolean,
+                    "String" => VarType::String,
+                    other => {
+                        return Err(md_err(format!(
+                            "variable '{name}' is of type {other}; this importer drives \
+                             Float64, Int32, Boolean and String variables only"
+                        )))
+                    }
+                };
+                self.var_type = Some((vt, a.clone()));
+                self.var_attrs = Some(a);
+            }
+            (Some("Float64" | "Int32" | "Boolean" | "String"), "Dimension")
+                if self.md.version == FmiVersion::Fmi3 && self.var_attrs.is_some() =>
+            {
+                return Err(md_err(format!(
+                    "variable '{}' is an array; this importer drives scalars only",
+                    self.current_var_name()
+                )));
+            }
+            (Some("String"), "Start")
+                if self.md.version == FmiVersion::Fmi3 && self.var_attrs.is_some() =>
+            {
+                let a = attributes(e)?;
+                let value = a
+                    .get("value")
+                    .cloned()
+                    .ok_or_else(|| md_err("<Start> lacks value"))?;
+                if let Some((_, t)) = self.var_type.as_mut() {
+                    if t.insert("start".into(), value).is_some() {
+                        return Err(md_err(format!(
+                            "String variable '{}' has more than one start value",
+                            self.current_var_name()
+                        )));
+                    }
+                }
+            }
+            (Some("ModelStructure"), "Output") if self.md.version == FmiVersion::Fmi3 => {
+                let a = attributes(e)?;
+                let vr = a
+                    .get("valueReference")
+                    .and_then(|s| s.trim().parse::<u32>().ok())
+                    .ok_or_else(|| md_err("ModelStructure/Output lacks a valid valueReference"))?;
+                self.md.structure_output_vrs.push(vr);
+            }
             (Some("Outputs"), "Unknown")
                 if self.path.len() >= 2 && self.path[self.path.len() - 2] == "ModelStructure" =>
             {
@@ -376,13 +466,18 @@ impl Parser {
     }
 
     fn end(&mut self, name: &str) -> Result<()> {
-        if name == "ScalarVariable" && self.path.len() >= 2 {
-            if self.path[self.path.len() - 2] != "ModelVariables" {
+        let n = self.path.len();
+        let variable = match self.md.version {
+            FmiVersion::Fmi2 => name == "ScalarVariable",
+            FmiVersion::Fmi3 => n >= 2 && self.path[n - 2] == "ModelVariables",
+        };
+        if variable && n >= 2 {
+            if self.path[n - 2] != "ModelVariables" {
                 return Ok(());
             }
             let attrs = self.var_attrs.take().unwrap_or_default();
             let ty = self.var_type.take();
-            let var = build_variable(attrs, ty)?;
+            let var = build_variable(self.md.version, attrs, ty)?;
             let index = self.md.variables.len();
             if self.md.by_name.insert(var.name.clone(), index).is_some() {
                 return Err(md_err(format!(
@@ -395,8 +490,28 @@ impl Parser {
         Ok(())
     }
 
-    fn finish(self) -> Result<ModelDescription> {
+    fn finish(mut self) -> Result<ModelDescription> {
         let n = self.md.variables.len();
+        if !self.md.structure_output_vrs.is_empty() {
+            let index: HashMap<u32, usize> = self
+                .md
+                .variables
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (v.value_reference, i + 1))
+                .collect();
+            if index.len() != n {
+                return Err(md_err("two FMI 3.0 variables share a valueReference"));
+            }
+            for vr in std::mem::take(&mut self.md.structure_output_vrs) {
+                let i = index.get(&vr).ok_or_else(|| {
+                    md_err(format!(
+                        "ModelStructure/Output valueReference {vr} names no variable"
+                    ))
+                })?;
+                self.md.structure_outputs.push(*i);
+            }
+        }
         if let Some(bad) = self.md.structure_outputs.iter().find(|&&i| i == 0 || i > n) {
             return Err(md_err(format!(
                 "ModelStructure/Outputs index {bad} is out of range 1..={n}"
@@ -407,6 +522,7 @@ impl Parser {
 }
 
 fn build_variable(
+    version: FmiVersion,
     a: HashMap<String, String>,
     ty: Option<(VarType, HashMap<String, String>)>,
 ) -> Result<ScalarVariable> {
@@ -428,6 +544,12 @@ fn build_variable(
         }
     };
     let variability = match a.get("variability").map(String::as_str) {
+        // FMI 3.0: only floats default to continuous, everything else to discrete.
+        None if version == FmiVersion::Fmi3
+            && ty.as_ref().is_some_and(|t| t.0 != VarType::Real) =>
+        {
+            Variability::Discrete
+        }
         None => Variability::Continuous,
         Some(o) => Variability::parse(o)
             .ok_or_else(|| md_err(format!("{ctx}: unknown variability '{o}'")))?,
@@ -636,6 +758,114 @@ mod tests {
         assert_eq!(md.structure_outputs, [2, 4]);
     }
 
+    /// An FMI 3.0 description in the form of the project's FMI 3 archives (time at vr
+    /// 1000000, the FMI 2 value references, String start as a <Start> element).
+    const SAMPLE3: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="kafo.Sample3"
+  instantiationToken="{0b7c6a5e-1a2b-4c3d-8e9f-000000000003}" generationTool="hand">
+  <CoSimulation modelIdentifier="sample3" canHandleVariableCommunicationStepSize="true"
+    canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false"
+    providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
+  <UnitDefinitions><Unit name="rad"><BaseUnit rad="1"/></Unit></UnitDefinitions>
+  <LogCategories><Category name="logStatusError"/></LogCategories>
+  <DefaultExperiment startTime="0" stopTime="0.987" stepSize="0.001"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="1000000" causality="independent" variability="continuous"/>
+    <Float64 name="knee.angle" valueReference="1" causality="output" initial="calculated" unit="rad"/>
+    <Float64 name="controller.kp" valueReference="2" causality="parameter" variability="tunable"
+      start="40" min="0"/>
+    <Int32 name="steps" valueReference="3" causality="output"/>
+    <Boolean name="controller.periodic_start" valueReference="4" causality="parameter"
+      variability="fixed" start="true"/>
+    <String name="gait.trial_file" valueReference="5" causality="parameter" variability="fixed">
+      <Start value="a &lt;b&gt;"/>
+    </String>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="1" dependencies="2"/>
+    <Output valueReference="3"/>
+    <InitialUnknown valueReference="1"/>
+  </ModelStructure>
+</fmiModelDescription>
+"#;
+
+    #[test]
+    fn parses_fmi3_cs_description_into_the_same_model() {
+        let md = ModelDescription::parse(SAMPLE3).unwrap();
+        assert_eq!(md.version, FmiVersion::Fmi3);
+        assert_eq!(md.fmi_version, "3.0");
+        assert_eq!(md.guid, "{0b7c6a5e-1a2b-4c3d-8e9f-000000000003}");
+        let cs = md.co_simulation().unwrap();
+        assert_eq!(cs.model_identifier, "sample3");
+        assert!(cs.can_get_and_set_fmu_state && cs.can_serialize_fmu_state);
+        assert!(!cs.has_event_mode && !cs.provides_intermediate_update);
+        assert_eq!(md.default_experiment.unwrap().stop_time, Some(0.987));
+        assert_eq!(md.variables.len(), 6);
+        let time = md.variable("time").unwrap();
+        assert_eq!(
+            (time.value_reference, time.causality, time.var_type),
+            (1_000_000, Causality::Independent, VarType::Real)
+        );
+        let angle = md.variable("knee.angle").unwrap();
+        assert_eq!(angle.var_type, VarType::Real);
+        assert_eq!(angle.variability, Variability::Continuous);
+        assert_eq!(angle.initial, Some(Initial::Calculated));
+        assert_eq!(angle.unit.as_deref(), Some("rad"));
+        let kp = md.variable("controller.kp").unwrap();
+        assert_eq!(kp.start, Some(Value::Real(40.0)));
+        assert_eq!(kp.min, Some(0.0));
+        // FMI 3.0: a non-float variable without variability is discrete.
+        let steps = md.variable("steps").unwrap();
+        assert_eq!(
+            (steps.var_type, steps.variability),
+            (VarType::Integer, Variability::Discrete)
+        );
+        let periodic = md.variable("controller.periodic_start").unwrap();
+        assert_eq!(periodic.start, Some(Value::Boolean(true)));
+        let trial = md.variable("gait.trial_file").unwrap();
+        assert_eq!(trial.var_type, VarType::String);
+        assert_eq!(trial.start, Some(Value::String("a <b>".into())));
+        // Output value references become FMI 2.0-style 1-based indices.
+        assert_eq!(md.structure_outputs, [2, 4]);
+        let outs: Vec<_> = md.outputs().map(|v| v.name.as_str()).collect();
+        assert_eq!(outs, ["knee.angle", "steps"]);
+    }
+
+    #[test]
+    fn refuses_what_the_fmi3_importer_cannot_drive() {
+        let with_vars = |vars: &str, structure: &str| {
+            format!(
+                r#"<fmiModelDescription fmiVersion="3.0" modelName="m" instantiationToken="t">
+                <ModelVariables>{vars}</ModelVariables>
+                <ModelStructure>{structure}</ModelStructure></fmiModelDescription>"#
+            )
+        };
+        assert!(
+            err_of(&with_vars(r#"<Float32 name="x" valueReference="1"/>"#, ""))
+                .contains("'x' is of type Float32")
+        );
+        assert!(err_of(&with_vars(
+            r#"<Float64 name="x" valueReference="1"><Dimension start="3"/></Float64>"#,
+            ""
+        ))
+        .contains("'x' is an array"));
+        assert!(err_of(&with_vars(
+            r#"<Float64 name="x" valueReference="1"/>"#,
+            r#"<Output valueReference="7"/>"#
+        ))
+        .contains("valueReference 7 names no variable"));
+        assert!(err_of(&with_vars(
+            r#"<Float64 name="x" valueReference="1"/><Float64 name="y" valueReference="1"/>"#,
+            r#"<Output valueReference="1"/>"#
+        ))
+        .contains("share a valueReference"));
+        // FMI 3.0 has instantiationToken, not guid.
+        assert!(
+            err_of(r#"<fmiModelDescription fmiVersion="3.0" modelName="m" guid="g"/>"#)
+                .contains("lacks instantiationToken")
+        );
+    }
+
     fn err_of(xml: &str) -> String {
         match ModelDescription::parse(xml) {
             Ok(_) => panic!("expected an error for {xml}"),
@@ -647,8 +877,8 @@ mod tests {
     fn rejects_bad_descriptions_with_clear_messages() {
         assert!(err_of("<notFmi/>").contains("expected <fmiModelDescription>"));
         assert!(
-            err_of(r#"<fmiModelDescription fmiVersion="3.0" modelName="m" guid="g"/>"#)
-                .contains("FMI 2.0 only")
+            err_of(r#"<fmiModelDescription fmiVersion="1.0" modelName="m" guid="g"/>"#)
+                .contains("FMI 2.0 and 3.0 only")
         );
         assert!(
             err_of(r#"<fmiModelDescription fmiVersion="2.0" modelName="m"/>"#)

@@ -3,8 +3,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use super::instance::Instance;
-use super::library::Fmu;
+use super::cosim::{CoSimFmu, CoSimInstance};
 use super::model_description::VarType;
 use super::value::{check_settable, coerce, Value};
 use super::{MasterError, Result};
@@ -18,13 +17,18 @@ pub struct SimulationOptions {
     pub parameters: Vec<(String, Value)>,
     /// Variables to record; empty means every causality="output" variable.
     pub outputs: Vec<String>,
-    /// Passed to fmi2Instantiate.
+    /// Passed to fmi2Instantiate / fmi3InstantiateCoSimulation.
     pub logging_on: bool,
 }
 
 impl SimulationOptions {
     /// Start/stop/step from the DefaultExperiment, with the given fallbacks.
-    pub fn from_default_experiment(fmu: &Fmu, start: f64, stop: f64, step: f64) -> Self {
+    pub fn from_default_experiment<F: CoSimFmu + ?Sized>(
+        fmu: &F,
+        start: f64,
+        stop: f64,
+        step: f64,
+    ) -> Self {
         let de = fmu
             .model_description()
             .default_experiment
@@ -101,7 +105,7 @@ struct Recorder {
 }
 
 impl Recorder {
-    fn sample(&self, inst: &mut Instance, columns: &mut [Vec<f64>]) -> Result<()> {
+    fn sample(&self, inst: &mut impl CoSimInstance, columns: &mut [Vec<f64>]) -> Result<()> {
         if !self.real.0.is_empty() {
             let mut v = vec![0.0; self.real.0.len()];
             inst.get_real(&self.real.0, &mut v)?;
@@ -156,8 +160,12 @@ fn step_count(start: f64, stop: f64, h: f64) -> Result<u64> {
 }
 
 /// Instantiate, initialise with `opts.parameters`, step from start to stop at
-/// t_k = start + k*h, record outputs at t_0 and after every step, terminate, free.
-pub fn simulate(fmu: &Fmu, opts: &SimulationOptions) -> Result<SimulationResult> {
+/// t_k = start + k*h, record outputs at t_0 and after every step, terminate, free. The
+/// same calls in both FMI versions (an [`crate::AnyFmu`] runs the one it declares).
+pub fn simulate<F: CoSimFmu + ?Sized>(
+    fmu: &F,
+    opts: &SimulationOptions,
+) -> Result<SimulationResult> {
     let md = fmu.model_description();
     let h = opts.step_size;
     let n = step_count(opts.start_time, opts.stop_time, h)?;
@@ -199,10 +207,9 @@ pub fn simulate(fmu: &Fmu, opts: &SimulationOptions) -> Result<SimulationResult>
     let mut time = Vec::with_capacity(samples);
     let mut columns = vec![Vec::with_capacity(samples); names.len()];
 
-    let mut inst = fmu.instantiate(&md.model_name, false, opts.logging_on)?;
+    let mut inst = fmu.instantiate_cs(&md.model_name, false, opts.logging_on)?;
     let tolerance = md.default_experiment.and_then(|d| d.tolerance);
-    inst.setup_experiment(tolerance, opts.start_time, Some(opts.stop_time))?;
-    inst.enter_initialization_mode()?;
+    inst.initialize(tolerance, opts.start_time, Some(opts.stop_time))?;
     for (name, value) in &params {
         inst.set_value_by_name(name, value)?;
     }
@@ -213,12 +220,12 @@ pub fn simulate(fmu: &Fmu, opts: &SimulationOptions) -> Result<SimulationResult>
     for k in 0..n {
         // From k, not accumulated, so that no rounding drift builds up.
         let t = opts.start_time + k as f64 * h;
-        inst.do_step(t, h, true)?;
+        inst.step(t, h)?;
         time.push(opts.start_time + (k + 1) as f64 * h);
         rec.sample(&mut inst, &mut columns)?;
     }
     inst.terminate()?;
-    inst.free();
+    drop(inst);
     Ok(SimulationResult {
         names,
         time,

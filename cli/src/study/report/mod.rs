@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 use kafo_fmu::model::human::moment_arm_rows;
 use kafo_fmu::model::muscle::params::{MuscleSet, MUSCLE_COUNT};
 use kafo_fmu::model::patient::Patient;
-use kafo_master::{self as master, Fmu, SimulationOptions, SimulationResult, Value};
+use kafo_master::{self as master, CoSimFmu, Fmu, SimulationOptions, SimulationResult, Value};
 
 use super::heat_map::cost_map_svg;
 use super::sensitivity::{sensitivity, Change, Sensitivity, CHANGES};
@@ -124,10 +124,11 @@ pub struct Report {
     pub timings: Vec<(String, f64)>,
 }
 
-/// One cycle of duration `duration` through [`master::simulate`] recording every output,
+/// One cycle of duration `duration` through [`master::simulate`] (an FMU of either FMI
+/// version) recording every output,
 /// communication step duration / round(duration / 1 ms), periodic start.
-pub fn record_cycle(
-    fmu: &Fmu,
+pub fn record_cycle<F: CoSimFmu + ?Sized>(
+    fmu: &F,
     patient: &StudyPatient,
     kp: f64,
     ki: f64,
@@ -138,8 +139,8 @@ pub fn record_cycle(
 
 /// [`record_cycle`] with `controller.periodic_start` = `periodic_start` (`kafo tune` records
 /// its tuned cycle from the same start as the tuning).
-pub fn record_cycle_from(
-    fmu: &Fmu,
+pub fn record_cycle_from<F: CoSimFmu + ?Sized>(
+    fmu: &F,
     patient: &StudyPatient,
     kp: f64,
     ki: f64,
@@ -151,8 +152,8 @@ pub fn record_cycle_from(
 
 /// [`record_cycle_from`] on a gait trial: `trial` is passed as `gait.trial_file` (an
 /// absolute path, e.g. [`super::LoadedTrial::path`]); `None` is Winter's stride.
-pub fn record_cycle_on(
-    fmu: &Fmu,
+pub fn record_cycle_on<F: CoSimFmu + ?Sized>(
+    fmu: &F,
     patient: &StudyPatient,
     kp: f64,
     ki: f64,
