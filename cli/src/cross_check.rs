@@ -9,6 +9,10 @@
 //!     <Model>_out.csv  passed | failed  ReadMe.txt
 //! ```
 //!
+//! and, from the FMI 3.0 archives, the same under `fmus/3.0/cs/linux64/...` and
+//! `results/3.0/cs/linux64/...` ([`Tree::Fmi3`]; the platform directory keeps the
+//! repository's vocabulary, the archive's binary is `binaries/x86_64-linux`).
+//!
 //! CSV rules (appendix B): comma separator, the first line holds the variable names in
 //! double quotes, the first column is the time (monotonically increasing), numbers are
 //! C floating-point literals, no comments, at most 1 MB per file.
@@ -19,7 +23,9 @@ use std::path::{Path, PathBuf};
 use kafo_fmu::model::gait::GaitTrajectory;
 use kafo_fmu::model::mechanics::{self, BodyParameters, BodyState};
 use kafo_master::model_description::{Causality, ModelDescription, VarType};
-use kafo_master::{simulate, Fmu, SimulationOptions, SimulationResult, Value};
+use kafo_master::{
+    simulate, AnyFmu, CoSimFmu, FmiVersion, SimulationOptions, SimulationResult, Value,
+};
 
 /// The exporting and importing tool's name in the tree.
 pub const TOOL: &str = "kafo";
@@ -35,18 +41,79 @@ pub fn version() -> &'static str {
     env!("CARGO_PKG_VERSION")
 }
 
+/// The FMI version a tree is written for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tree {
+    Fmi2,
+    Fmi3,
+}
+
+impl Tree {
+    /// The version directory, `2.0` or `3.0`.
+    pub fn version_dir(self) -> &'static str {
+        match self {
+            Tree::Fmi2 => "2.0",
+            Tree::Fmi3 => "3.0",
+        }
+    }
+
+    fn fmi_version(self) -> FmiVersion {
+        match self {
+            Tree::Fmi2 => FmiVersion::Fmi2,
+            Tree::Fmi3 => FmiVersion::Fmi3,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Tree::Fmi2 => "FMI 2.0",
+            Tree::Fmi3 => "FMI 3.0",
+        }
+    }
+
+    /// The binary directory inside the archive.
+    fn binary_dir(self) -> &'static str {
+        match self {
+            Tree::Fmi2 => "binaries/linux64",
+            Tree::Fmi3 => "binaries/x86_64-linux",
+        }
+    }
+
+    /// The call that receives the tolerance.
+    fn tolerance_call(self) -> &'static str {
+        match self {
+            Tree::Fmi2 => "fmi2SetupExperiment",
+            Tree::Fmi3 => "fmi3EnterInitializationMode",
+        }
+    }
+}
+
 /// `DIR/fmus/2.0/cs/linux64/kafo/<version>/<model>`.
 pub fn fmu_dir(root: &Path, model: &str) -> PathBuf {
-    root.join("fmus/2.0/cs")
+    tree_fmu_dir(root, Tree::Fmi2, model)
+}
+
+/// `DIR/results/2.0/cs/linux64/kafo/<version>/kafo/<version>/<model>`.
+pub fn result_dir(root: &Path, model: &str) -> PathBuf {
+    tree_result_dir(root, Tree::Fmi2, model)
+}
+
+/// `DIR/fmus/<2.0|3.0>/cs/linux64/kafo/<version>/<model>`.
+pub fn tree_fmu_dir(root: &Path, tree: Tree, model: &str) -> PathBuf {
+    root.join("fmus")
+        .join(tree.version_dir())
+        .join("cs")
         .join(PLATFORM)
         .join(TOOL)
         .join(version())
         .join(model)
 }
 
-/// `DIR/results/2.0/cs/linux64/kafo/<version>/kafo/<version>/<model>`.
-pub fn result_dir(root: &Path, model: &str) -> PathBuf {
-    root.join("results/2.0/cs")
+/// `DIR/results/<2.0|3.0>/cs/linux64/kafo/<version>/kafo/<version>/<model>`.
+pub fn tree_result_dir(root: &Path, tree: Tree, model: &str) -> PathBuf {
+    root.join("results")
+        .join(tree.version_dir())
+        .join("cs")
         .join(PLATFORM)
         .join(TOOL)
         .join(version())
@@ -216,7 +283,7 @@ fn write(path: &Path, contents: &[u8]) -> Result<(), String> {
 }
 
 fn run(
-    fmu: &Fmu,
+    fmu: &AnyFmu,
     (start, stop, step): (f64, f64, f64),
     inputs: &[(String, f64)],
     outputs: &[String],
@@ -235,13 +302,26 @@ fn run(
     simulate(fmu, &opts).map_err(|e| format!("{}: {e}", fmu.model_description().model_name))
 }
 
+/// Opens `path`, which must be an FMU of the tree's FMI version.
+fn open(path: &Path, tree: Tree) -> Result<AnyFmu, String> {
+    let fmu = AnyFmu::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+    if fmu.version() != tree.fmi_version() {
+        return Err(format!(
+            "{} is not an {} FMU (fmiVersion {})",
+            path.display(),
+            tree.name(),
+            fmu.model_description().fmi_version
+        ));
+    }
+    Ok(fmu)
+}
+
 /// The exporting side: `fmus/.../<model>/`. Returns the directory.
-fn export(fmu_path: &Path, root: &Path, model: &str) -> Result<PathBuf, String> {
-    let fmu =
-        Fmu::open(fmu_path).map_err(|e| format!("cannot open {}: {e}", fmu_path.display()))?;
+fn export(fmu_path: &Path, root: &Path, tree: Tree, model: &str) -> Result<PathBuf, String> {
+    let fmu = open(fmu_path, tree)?;
     let md = fmu.model_description();
     let (start, stop, step, tol) = experiment(md)?;
-    let dir = fmu_dir(root, model);
+    let dir = tree_fmu_dir(root, tree, model);
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     std::fs::copy(fmu_path, dir.join(format!("{model}.fmu")))
         .map_err(|e| format!("cannot copy {}: {e}", fmu_path.display()))?;
@@ -275,16 +355,19 @@ fn export(fmu_path: &Path, root: &Path, model: &str) -> Result<PathBuf, String> 
     write(&dir.join(format!("{model}_ref.opt")), opt.as_bytes())?;
 
     let mut readme = format!(
-        "{model}.fmu: FMI 2.0 co-simulation FMU exported by kafo {} (linux64 binary).\n\
+        "{model}.fmu: {fmi} co-simulation FMU exported by kafo {} ({} binary).\n\
          {}\n\n\
          {model}_ref.csv: every Real output variable ({} of them), computed by kafo's\n\
-         own FMI 2.0 master (kafo_master::simulate): fixed communication step {step} s\n\
+         own {fmi} master (kafo_master::simulate): fixed communication step {step} s\n\
          from {start} s to {stop} s (the model's DefaultExperiment, tolerance {tol}\n\
-         passed to fmi2SetupExperiment), outputs sampled at every communication point.\n\
+         passed to {}), outputs sampled at every communication point.\n\
          {model}_ref.opt: StartTime, StopTime, StepSize (fixed step) and RelTol of that run.\n",
         version(),
+        tree.binary_dir(),
         md.description.clone().unwrap_or_default(),
         outputs.len(),
+        tree.tolerance_call(),
+        fmi = tree.name(),
     );
     let joint_inputs: Vec<&str> = inputs
         .iter()
@@ -332,8 +415,8 @@ fn export(fmu_path: &Path, root: &Path, model: &str) -> Result<PathBuf, String> 
 /// The importing side: runs `<Model>.fmu` of the fmus tree as the .opt and _in.csv
 /// prescribe, writes `_out.csv` with the reference's variables and `passed` or `failed`
 /// after comparing with `_ref.csv`. Returns whether it passed and a note.
-fn import(root: &Path, model: &str) -> Result<(bool, String), String> {
-    let src = fmu_dir(root, model);
+fn import(root: &Path, tree: Tree, model: &str) -> Result<(bool, String), String> {
+    let src = tree_fmu_dir(root, tree, model);
     let read = |name: String| {
         let p = src.join(name);
         std::fs::read_to_string(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))
@@ -355,11 +438,10 @@ fn import(root: &Path, model: &str) -> Result<(bool, String), String> {
         }
     }
     let fmu_path = src.join(format!("{model}.fmu"));
-    let fmu =
-        Fmu::open(&fmu_path).map_err(|e| format!("cannot open {}: {e}", fmu_path.display()))?;
+    let fmu = open(&fmu_path, tree)?;
     let r = run(&fmu, (start, stop, step), &inputs, &ref_names)?;
 
-    let dir = result_dir(root, model);
+    let dir = tree_result_dir(root, tree, model);
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     write(
         &dir.join(format!("{model}_out.csv")),
@@ -400,8 +482,8 @@ fn import(root: &Path, model: &str) -> Result<(bool, String), String> {
     let _ = std::fs::remove_file(dir.join(other));
     write(&dir.join(marker), b"")?;
     let readme = format!(
-        "{model}.fmu (exported by kafo {v}) imported by kafo {v}'s FMI 2.0 master\n\
-         (kafo_master::simulate, Rust, dlopen of binaries/linux64): StartTime {start},\n\
+        "{model}.fmu (exported by kafo {v}) imported by kafo {v}'s {fmi} master\n\
+         (kafo_master::simulate, Rust, dlopen of {bin}): StartTime {start},\n\
          StopTime {stop}, fixed communication step {step} s from {model}_ref.opt{inputs};\n\
          every variable of {model}_ref.csv recorded at each communication point into\n\
          {model}_out.csv.\n\n\
@@ -411,6 +493,8 @@ fn import(root: &Path, model: &str) -> Result<(bool, String), String> {
          files' consistency), not an independent cross-check. Reproduce with\n\
          `kafo cross-check --out DIR`.\n",
         v = version(),
+        fmi = tree.name(),
+        bin = tree.binary_dir(),
         inputs = if inputs.is_empty() {
             String::new()
         } else {
@@ -424,24 +508,32 @@ fn import(root: &Path, model: &str) -> Result<(bool, String), String> {
     Ok((ok, note))
 }
 
-/// Writes the whole tree under `root` from `fmu_dir/<Model>.fmu` (see the module
+/// Writes the FMI 2.0 tree under `root` from `fmu_dir/<Model>.fmu` (see the module
 /// documentation); returns a summary. Fails if an import did not pass.
 pub fn write_tree(fmu_dir_in: &Path, root: &Path) -> Result<String, String> {
+    write_trees(&[(Tree::Fmi2, fmu_dir_in)], root)
+}
+
+/// Writes the tree of each (version, `<dir>/<Model>.fmu`) under `root`; returns a
+/// summary. Fails if an import did not pass.
+pub fn write_trees(trees: &[(Tree, &Path)], root: &Path) -> Result<String, String> {
     let mut summary = String::new();
     let mut failed = Vec::new();
-    for model in MODELS {
-        let fmu_path = fmu_dir_in.join(format!("{model}.fmu"));
-        let dir = export(&fmu_path, root, model)?;
-        let (ok, note) = import(root, model)?;
-        let _ = writeln!(summary, "{}", dir.display());
-        let _ = writeln!(
-            summary,
-            "{}: {} ({note})",
-            result_dir(root, model).display(),
-            if ok { "passed" } else { "failed" }
-        );
-        if !ok {
-            failed.push(model);
+    for &(tree, fmu_dir_in) in trees {
+        for model in MODELS {
+            let fmu_path = fmu_dir_in.join(format!("{model}.fmu"));
+            let dir = export(&fmu_path, root, tree, model)?;
+            let (ok, note) = import(root, tree, model)?;
+            let _ = writeln!(summary, "{}", dir.display());
+            let _ = writeln!(
+                summary,
+                "{}: {} ({note})",
+                tree_result_dir(root, tree, model).display(),
+                if ok { "passed" } else { "failed" }
+            );
+            if !ok {
+                failed.push(format!("{model} ({})", tree.name()));
+            }
         }
     }
     if failed.is_empty() {

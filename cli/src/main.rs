@@ -77,7 +77,8 @@ enum Command {
     /// (every Real output over the model's DefaultExperiment, through the Rust master),
     /// <Model>_ref.opt, <Model>_in.csv (models with inputs) and ReadMe.txt;
     /// DIR/results/2.0/cs/linux64/kafo/<version>/kafo/<version>/<Model>/ gets
-    /// <Model>_out.csv, passed (or failed) and ReadMe.txt.
+    /// <Model>_out.csv, passed (or failed) and ReadMe.txt. The FMI 3.0 archives (FMU_DIR/fmi3)
+    /// get the same under fmus/3.0/ and results/3.0/.
     #[command(args_override_self = true)]
     CrossCheck(CrossCheckArgs),
     /// Convert an OpenSim trial (scaled .osim, IK .mot, force-plate .mot) into a gait-trial
@@ -348,6 +349,10 @@ struct CrossCheckArgs {
     /// Directory holding KafoOrthosis.fmu and LoadSharing.fmu (from `kafo build`).
     #[arg(long, value_name = "DIR", default_value = "fmu-out")]
     fmu_dir: PathBuf,
+    /// Directory holding their FMI 3.0 archives, for the 3.0 tree (default: FMU_DIR/fmi3
+    /// if it exists; without it only the 2.0 tree is written).
+    #[arg(long, value_name = "DIR")]
+    fmi3_fmu_dir: Option<PathBuf>,
 }
 
 /// A finite f64 (clap names the option in its error).
@@ -886,8 +891,25 @@ fn export_trial(a: &ExportTrialArgs) -> Result<(), String> {
 }
 
 fn cross_check(a: &CrossCheckArgs) -> Result<(), String> {
-    let report = kafo::cross_check::write_tree(&a.fmu_dir, &a.out)?;
+    use kafo::cross_check::{write_trees, Tree};
+    let default3 = a.fmu_dir.join("fmi3");
+    let fmi3 = match &a.fmi3_fmu_dir {
+        Some(d) if !d.is_dir() => {
+            return Err(format!("--fmi3-fmu-dir {}: no such directory", d.display()))
+        }
+        Some(d) => Some(d.as_path()),
+        None => default3.is_dir().then_some(default3.as_path()),
+    };
+    let mut trees = vec![(Tree::Fmi2, a.fmu_dir.as_path())];
+    trees.extend(fmi3.map(|d| (Tree::Fmi3, d)));
+    let report = write_trees(&trees, &a.out)?;
     print!("{report}");
+    if fmi3.is_none() {
+        println!(
+            "no {}: the FMI 3.0 tree was not written",
+            default3.display()
+        );
+    }
     Ok(())
 }
 
