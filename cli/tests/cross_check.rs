@@ -159,3 +159,94 @@ fn cross_check_reports_a_missing_fmu_dir() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
 }
+
+/// fmpy's checker of vendor repositories validates FMI 1.0/2.0 directories only, so its
+/// two per-directory checks run here on the 3.0 tree: `validate_test_fmu` (the archive
+/// against fmpy's FMI 3.0 schema, its fmiVersion against the directory, _ref.opt, the CSVs'
+/// variables) and `validate_cross_check_result` (the _out.csv against _ref.csv).
+const VALIDATE_FMI3: &str = r#"
+import glob, sys
+from fmpy.cross_check.validate_vendor_repo import validate_test_fmu, validate_cross_check_result
+root = sys.argv[1]
+fmus = sorted(glob.glob(root + '/fmus/3.0/cs/linux64/kafo/*/*'))
+results = sorted(glob.glob(root + '/results/3.0/cs/linux64/kafo/*/kafo/*/*'))
+problems = [p for d in fmus for p in validate_test_fmu(d)]
+problems += [p for d in results for p in validate_cross_check_result(d)]
+print('\n'.join(problems))
+print('%d problems in %d FMUs and %d results' % (len(problems), len(fmus), len(results)))
+"#;
+
+#[test]
+#[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
+fn fmi3_cross_check_tree_passes_fmpy_validation() {
+    use kafo::cross_check::{tree_fmu_dir, tree_result_dir, Tree};
+    let root = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("cross-check-fmi3-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
+        .args(["cross-check", "--out"])
+        .arg(&root)
+        .arg("--fmu-dir")
+        .arg(common::fmu_dir())
+        .arg("--fmi3-fmu-dir")
+        .arg(common::fmi3_fmu_dir())
+        .output()
+        .expect("kafo runs");
+    assert!(
+        o.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for model in MODELS {
+        let d = tree_fmu_dir(&root, Tree::Fmi3, model);
+        assert!(
+            d.ends_with(format!(
+                "fmus/3.0/cs/linux64/kafo/{}/{model}",
+                env!("CARGO_PKG_VERSION")
+            )),
+            "{}",
+            d.display()
+        );
+        let r = tree_result_dir(&root, Tree::Fmi3, model);
+        assert!(r.join("passed").is_file() && !r.join("failed").exists());
+        // FMI 3.0 computes the FMI 2.0 reference to the last bit.
+        let reference = format!("{model}_ref.csv");
+        let ref3 = std::fs::read(d.join(&reference)).unwrap();
+        let ref2 = std::fs::read(tree_fmu_dir(&root, Tree::Fmi2, model).join(&reference)).unwrap();
+        assert!(ref3 == ref2, "{model}: the 3.0 and 2.0 references differ");
+        let readme = std::fs::read_to_string(d.join("ReadMe.txt")).unwrap();
+        assert!(readme.contains("FMI 3.0 co-simulation FMU"), "{readme}");
+    }
+    let o = Command::new(common::python())
+        .args(["-W", "ignore", "-c", VALIDATE_FMI3])
+        .arg(&root)
+        .output()
+        .expect("python runs");
+    let out = String::from_utf8_lossy(&o.stdout);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "fmpy validation failed:\n{out}\n{err}");
+    let summary = format!("0 problems in {n} FMUs and {n} results", n = MODELS.len());
+    assert!(out.contains(&summary), "{out}\n{err}");
+
+    // The check has teeth: a 3.0 result off the reference fails it.
+    let out_csv = tree_result_dir(&root, Tree::Fmi3, "LoadSharing").join("LoadSharing_out.csv");
+    let text = std::fs::read_to_string(&out_csv).unwrap();
+    let mut lines = text.lines();
+    let mut tampered = format!("{}\n", lines.next().unwrap());
+    for l in lines {
+        let mut v: Vec<String> = l.split(',').map(str::to_string).collect();
+        let x: f64 = v[1].parse().unwrap();
+        v[1] = format!("{:?}", 1.5 * x + 1.0);
+        tampered.push_str(&v.join(","));
+        tampered.push('\n');
+    }
+    std::fs::write(&out_csv, tampered).unwrap();
+    let o = Command::new(common::python())
+        .args(["-W", "ignore", "-c", VALIDATE_FMI3])
+        .arg(&root)
+        .output()
+        .expect("python runs");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("1 problems in"), "{out}");
+}

@@ -50,6 +50,15 @@ pub fn host_library() -> PathBuf {
 
 /// Packages every FMU of the registry around `library` into `dir`, as `kafo build` does.
 pub fn package_fmus(library: &Path, dir: &Path) {
+    package_fmus_of_version(library, dir, false);
+}
+
+/// The same as FMI 3.0 archives (binaries/x86_64-linux), as `kafo build` writes fmi3/.
+pub fn package_fmus3(library: &Path, dir: &Path) {
+    package_fmus_of_version(library, dir, true);
+}
+
+fn package_fmus_of_version(library: &Path, dir: &Path, fmi3: bool) {
     let binaries = [(
         kafo_master::package::Platform::Linux64,
         library.to_path_buf(),
@@ -57,15 +66,33 @@ pub fn package_fmus(library: &Path, dir: &Path) {
     for entry in kafo_fmu::fmu::registry() {
         let documentation = (entry.documentation)();
         let contents = kafo_master::package::FmuContents {
-            fmi3: false,
+            fmi3,
             model_identifier: entry.model_identifier,
-            model_description: (entry.model_description)(),
+            model_description: if fmi3 {
+                (entry.model_description3)()
+            } else {
+                (entry.model_description)()
+            },
             documentation: &documentation,
             binaries: &binaries,
             resources: &[],
         };
         kafo_master::package::write_fmu(&contents, dir).expect("write FMU");
     }
+}
+
+/// Builds every FMU of the crate as FMI 3.0 once per test binary into a private folder
+/// and returns it (the same binary as [`fmu_dir`]'s).
+pub fn fmi3_fmu_dir() -> PathBuf {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let exe = std::env::current_exe().expect("test executable");
+        let name = exe.file_stem().unwrap().to_string_lossy().into_owned();
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fmus3-{name}"));
+        package_fmus3(&host_library(), &dir);
+        dir
+    })
+    .clone()
 }
 
 /// Builds every FMU of the crate once per test binary into a private folder and returns it.
