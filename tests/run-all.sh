@@ -3,7 +3,8 @@
 # ignored ones too (`--include-ignored`: each says what it needs and fails when that is
 # missing, so this command fails if any test cannot run).
 #   - Debian packages: gcc (header check, master's logger shim), valgrind, python3-venv,
-#     wine64 (the win64 FMU under wine, cli/tests/portable.rs) if missing
+#     wine64 (the win64 FMU under wine, cli/tests/portable.rs), libclang-dev (rust-fmi's
+#     bindgen, master/rust-fmi-check for cli/tests/fmi3.rs) if missing
 #   - a local virtual environment .venv with python/requirements-test.txt (fmpy: validation,
 #     co-simulation and cross-check tests; dask[distributed], pyarrow, tqdm, pytest +
 #     python/: population studies)
@@ -17,6 +18,7 @@ command -v c++ >/dev/null 2>&1 || need+=(g++)   # libFuzzer (cargo-fuzz) is C++
 command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
 [ -x /usr/lib/wine/wine64 ] || need+=(wine64)
+compgen -G '/usr/lib/llvm-*/lib/clang/*/include/stddef.h' >/dev/null || need+=(libclang-dev)
 if [ ${#need[@]} -gt 0 ]; then
   echo "installing Debian packages: ${need[*]}"
   apt-get update -qq
