@@ -133,7 +133,7 @@ struct BuildArgs {
 
 #[derive(Args)]
 struct ModelDescriptionArgs {
-    /// Output directory of the <model>.xml files.
+    /// Output directory of the <model>.xml files (FMI 2.0; FMI 3.0 in DIR/fmi3).
     #[arg(long, value_name = "DIR", default_value = "modelDescription")]
     out_dir: PathBuf,
 }
@@ -322,6 +322,11 @@ struct TuneArgs {
     /// Cycle duration t_f [s] (default: the --trial's stride duration, else 0.987).
     #[arg(long, value_name = "S", value_parser = finite)]
     duration: Option<f64>,
+    /// Simulate every grid point fully (by default the grid is searched branch-and-bound
+    /// with the loop-only tracking term as the bound: the same gains and J, fewer
+    /// simulations)
+    #[arg(long)]
+    exhaustive_grid: bool,
     #[command(flatten)]
     study: StudyArgs,
 }
@@ -424,9 +429,15 @@ fn dist(a: &DistArgs) -> Result<(), String> {
             .map_err(|e| format!("{}: {e}", p.display()))?
             .len();
         println!("{} ({len} bytes)", p.display());
-        if p.extension().is_some_and(|e| e == "fmu") && len > kafo::dist::MAX_FMU_BYTES {
+        let fmi3 = p.parent().is_some_and(|d| d.ends_with("fmi3"));
+        let max = if fmi3 {
+            kafo::dist::MAX_FMI3_FMU_BYTES
+        } else {
+            kafo::dist::MAX_FMU_BYTES
+        };
+        if p.extension().is_some_and(|e| e == "fmu") && len > max {
             return Err(format!(
-                "{} is {len} bytes, over the 1 MB of SPEC §9",
+                "{} is {len} bytes, over the limit of {max}",
                 p.display()
             ));
         }
@@ -520,13 +531,21 @@ fn with_packed_trial_start(description: &str) -> Result<String, String> {
 }
 
 fn write_model_descriptions(a: &ModelDescriptionArgs) -> Result<(), String> {
-    let dir = &a.out_dir;
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let dir3 = a.out_dir.join("fmi3");
+    for dir in [&a.out_dir, &dir3] {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
     for entry in fmu::registry() {
-        let path = dir.join(format!("{}.xml", entry.model_identifier));
-        std::fs::write(&path, (entry.model_description)())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        println!("{}", path.display());
+        for (dir, text) in [
+            (&a.out_dir, (entry.model_description)()),
+            (&dir3, (entry.model_description3)()),
+        ] {
+            let path = dir.join(format!("{}.xml", entry.model_identifier));
+            std::fs::write(&path, text)
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            println!("{}", path.display());
+        }
     }
     Ok(())
 }
@@ -663,7 +682,10 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
         patient.beta = b;
     }
     patient.validate()?;
-    let mut opts = TuneOptions::default();
+    let mut opts = TuneOptions {
+        bounded_grid: !a.exhaustive_grid,
+        ..TuneOptions::default()
+    };
     if let Some(n) = a.grid {
         opts.grid = (n, n);
     }
@@ -712,6 +734,8 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
             "simulations": r.simulations,
             "evaluations": r.evaluations,
             "grid_simulations": r.grid_simulations,
+            "bound_simulations": r.bound_simulations,
+            "grid_skipped": r.grid_skipped,
             "infeasible": r.infeasible,
             "duration": opts.duration,
             "body_mass": patient.body_mass,
@@ -742,12 +766,14 @@ fn tune(a: &TuneArgs) -> Result<(), String> {
             r.cost, r.cost_muscle, r.cost_tracking, r.mise
         );
         println!(
-            "{} simulations for {} evaluations of J ({} grid {}×{}, {} local; {} evaluations discarded by the FMU as infeasible)",
+            "{} simulations for {} evaluations of J ({} grid {}×{} with {} loop-only bounds and {} points skipped, {} local; {} evaluations discarded by the FMU as infeasible)",
             r.simulations,
             r.evaluations,
             r.grid_simulations,
             opts.grid.0,
             opts.grid.1,
+            r.bound_simulations,
+            r.grid_skipped,
             r.simulations - r.grid_simulations,
             r.infeasible
         );

@@ -102,11 +102,13 @@ fn cross_check_tree_passes_fmpy_validation() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "fmpy validation failed:\n{out}\n{err}");
     assert!(out.contains("0 problems found"), "{out}\n{err}");
+    // fmu_dir() holds fmi3/ too, so the 3.0 tree is written beside the 2.0 one: fmpy's walk
+    // counts both trees' directories but checks the 2.0 ones only (the 3.0 ones: below).
     assert!(
         out.contains(&format!(
             "Validated {} FMUs and {} results",
-            MODELS.len(),
-            MODELS.len()
+            2 * MODELS.len(),
+            2 * MODELS.len()
         )),
         "{out}"
     );

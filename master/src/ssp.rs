@@ -369,18 +369,39 @@ fn ssp_err(m: impl Into<String>) -> MasterError {
     MasterError::Archive(m.into())
 }
 
-/// Reads a file of the package.
+/// Largest file [`read_entry`] reads (bytes). The .ssd and .ssv files are a few KB; the
+/// bound keeps an entry that inflates to gigabytes (a zip bomb: 200 MB from 200 KB) out of
+/// memory, whatever size the archive declares for it.
+pub const MAX_ENTRY_BYTES: u64 = 16 << 20;
+
+/// Reads a file of the package (a system description or parameter set: at most
+/// [`MAX_ENTRY_BYTES`]).
 pub fn read_entry(ssp: &Path, name: &str) -> Result<Vec<u8>> {
     let f = File::open(ssp)
         .map_err(|e| MasterError::io(format!("cannot open {}", ssp.display()), e))?;
     let mut z = ZipArchive::new(f).map_err(|e| ssp_err(format!("{}: {e}", ssp.display())))?;
-    let mut entry = z
+    let entry = z
         .by_name(name)
         .map_err(|e| ssp_err(format!("{}: no {name}: {e}", ssp.display())))?;
+    let too_large = || {
+        ssp_err(format!(
+            "{}: {name} is larger than {} MiB (a system description or parameter set is a \
+             few KB)",
+            ssp.display(),
+            MAX_ENTRY_BYTES >> 20
+        ))
+    };
+    if entry.size() > MAX_ENTRY_BYTES {
+        return Err(too_large());
+    }
     let mut out = Vec::new();
     entry
+        .take(MAX_ENTRY_BYTES + 1)
         .read_to_end(&mut out)
         .map_err(|e| MasterError::io(format!("cannot read {name} in {}", ssp.display()), e))?;
+    if out.len() as u64 > MAX_ENTRY_BYTES {
+        return Err(too_large());
+    }
     Ok(out)
 }
 
@@ -400,6 +421,11 @@ fn attributes(e: &BytesStart<'_>) -> Result<Attrs> {
     Ok(map)
 }
 
+/// Deepest element nesting [`read_ssd`] and [`read_ssv`] accept. The files nest 7 deep;
+/// the bound leaves room for annotations and keeps the per-element path copy from making a
+/// deeply nested document quadratic (16 MiB of `<a>` would take hours).
+pub const MAX_XML_DEPTH: usize = 100;
+
 /// Walks the document: `visit(path of local names, attributes)` for every element.
 fn walk(xml: &str, mut visit: impl FnMut(&[String], &Attrs) -> Result<()>) -> Result<()> {
     let mut reader = Reader::from_str(xml);
@@ -411,14 +437,20 @@ fn walk(xml: &str, mut visit: impl FnMut(&[String], &Attrs) -> Result<()>) -> Re
                 reader.error_position()
             ))
         })?;
-        match event {
-            Event::Start(e) => {
-                path.push(e.local_name().as_ref().to_string());
-                visit(&path, &attributes(&e)?)?;
+        let mut enter = |path: &mut Vec<String>, e: &BytesStart<'_>| {
+            if path.len() == MAX_XML_DEPTH {
+                return Err(ssp_err(format!(
+                    "XML error at byte {}: elements nested deeper than {MAX_XML_DEPTH}",
+                    reader.buffer_position()
+                )));
             }
+            path.push(e.local_name().as_ref().to_string());
+            visit(path, &attributes(e)?)
+        };
+        match event {
+            Event::Start(e) => enter(&mut path, &e)?,
             Event::Empty(e) => {
-                path.push(e.local_name().as_ref().to_string());
-                visit(&path, &attributes(&e)?)?;
+                enter(&mut path, &e)?;
                 path.pop();
             }
             Event::End(_) => {
@@ -628,4 +660,79 @@ pub fn read_ssv(xml: &str) -> Result<ParameterSet> {
         return Err(ssp_err("no <ssv:ParameterSet> root"));
     }
     Ok(set)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An archive of `files` (name, bytes), deflated.
+    fn archive(files: &[(&str, Vec<u8>)]) -> tempfile::NamedTempFile {
+        let tmp = tempfile::NamedTempFile::new().unwrap();
+        let mut z = ZipWriter::new(tmp.reopen().unwrap());
+        let opts = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+        for (name, bytes) in files {
+            z.start_file(*name, opts).unwrap();
+            z.write_all(bytes).unwrap();
+        }
+        z.finish().unwrap();
+        tmp
+    }
+
+    #[test]
+    fn an_entry_that_inflates_beyond_the_bound_is_refused() {
+        // 16 MiB + 1 of spaces after an XML declaration: about 16 KB deflated.
+        let mut bomb = b"<?xml version=\"1.0\"?>".to_vec();
+        bomb.resize(MAX_ENTRY_BYTES as usize + 1, b' ');
+        let small = b"<?xml version=\"1.0\"?>\n".to_vec();
+        let tmp = archive(&[("SystemStructure.ssd", bomb), ("small.ssv", small.clone())]);
+        assert!(std::fs::metadata(tmp.path()).unwrap().len() < 100_000);
+        let e = read_entry(tmp.path(), "SystemStructure.ssd").unwrap_err();
+        assert!(e.to_string().contains("larger than 16 MiB"), "{e}");
+        assert_eq!(read_entry(tmp.path(), "small.ssv").unwrap(), small);
+        let e = crate::system::SspPackage::variants(tmp.path()).unwrap_err();
+        assert!(e.to_string().contains("larger than 16 MiB"), "{e}");
+    }
+
+    #[test]
+    fn an_entry_that_inflates_beyond_its_declared_size_is_refused() {
+        // The bomb with both headers declaring 1 KB: refused (zip stops at the declared
+        // size; read_entry's own bound is the second line of defence).
+        let mut bomb = vec![b' '; MAX_ENTRY_BYTES as usize + 1];
+        bomb[0] = b'<';
+        let tmp = archive(&[("SystemStructure.ssd", bomb)]);
+        let mut bytes = std::fs::read(tmp.path()).unwrap();
+        let lie = 1024u32.to_le_bytes();
+        bytes[22..26].copy_from_slice(&lie);
+        let cd = bytes.windows(4).position(|w| w == b"PK\x01\x02").unwrap();
+        bytes[cd + 24..cd + 28].copy_from_slice(&lie);
+        std::fs::write(tmp.path(), &bytes).unwrap();
+        let e = read_entry(tmp.path(), "SystemStructure.ssd").unwrap_err();
+        assert!(e.to_string().contains("larger than"), "{e}");
+    }
+
+    #[test]
+    fn xml_nested_deeper_than_the_bound_is_refused() {
+        let ssd = |depth: usize| {
+            format!(
+                "<ssd:SystemStructureDescription name=\"S\" version=\"1.0\"><ssd:Annotations>{}{}\
+                 </ssd:Annotations></ssd:SystemStructureDescription>",
+                "<a>".repeat(depth - 2),
+                "</a>".repeat(depth - 2)
+            )
+        };
+        assert_eq!(read_ssd(&ssd(MAX_XML_DEPTH)).unwrap().name, "S");
+        let e = read_ssd(&ssd(MAX_XML_DEPTH + 1)).unwrap_err();
+        assert!(e.to_string().contains("nested deeper than 100"), "{e}");
+        let ssv = format!("<ssv:ParameterSet name=\"P\">{}", "<a>".repeat(200_000));
+        let e = read_ssv(&ssv).unwrap_err();
+        assert!(e.to_string().contains("nested deeper than 100"), "{e}");
+    }
+
+    #[test]
+    fn an_entry_of_exactly_the_bound_is_read() {
+        let text = vec![b' '; MAX_ENTRY_BYTES as usize];
+        let tmp = archive(&[("a.ssv", text.clone())]);
+        assert_eq!(read_entry(tmp.path(), "a.ssv").unwrap(), text);
+    }
 }
