@@ -37,9 +37,10 @@ enum Command {
     /// Write DIR/<model>.xml for every model (default DIR: modelDescription).
     #[command(args_override_self = true)]
     ModelDescription(ModelDescriptionArgs),
-    /// Run an FMU through the Rust master and write its outputs; or, with --ssp, an SSP
-    /// system (fmu-out/KafoSystem.ssp) through the Rust system master, writing every
-    /// connector (defaults: the SSD's experiment, parameter set fair, Gauss-Seidel).
+    /// Run an FMU (FMI 2.0 or 3.0, by its modelDescription.xml) through the Rust master and
+    /// write its outputs; or, with --ssp, an SSP system (fmu-out/KafoSystem.ssp) through the
+    /// Rust system master, writing every connector (defaults: the SSD's experiment,
+    /// parameter set fair, Gauss-Seidel).
     #[command(args_override_self = true, allow_negative_numbers = true)]
     Simulate(SimulateArgs),
     /// Fit the gait Fourier series to Winter's raw markers and write the Rust source of the
@@ -76,7 +77,8 @@ enum Command {
     /// (every Real output over the model's DefaultExperiment, through the Rust master),
     /// <Model>_ref.opt, <Model>_in.csv (models with inputs) and ReadMe.txt;
     /// DIR/results/2.0/cs/linux64/kafo/<version>/kafo/<version>/<Model>/ gets
-    /// <Model>_out.csv, passed (or failed) and ReadMe.txt.
+    /// <Model>_out.csv, passed (or failed) and ReadMe.txt. The FMI 3.0 archives (FMU_DIR/fmi3)
+    /// get the same under fmus/3.0/ and results/3.0/.
     #[command(args_override_self = true)]
     CrossCheck(CrossCheckArgs),
     /// Convert an OpenSim trial (scaled .osim, IK .mot, force-plate .mot) into a gait-trial
@@ -138,7 +140,7 @@ struct ModelDescriptionArgs {
 
 #[derive(Args)]
 struct SimulateArgs {
-    /// The .fmu to run.
+    /// The .fmu to run (FMI 2.0 or FMI 3.0 Co-Simulation).
     #[arg(
         long,
         value_name = "PATH",
@@ -352,6 +354,10 @@ struct CrossCheckArgs {
     /// Directory holding KafoOrthosis.fmu and LoadSharing.fmu (from `kafo build`).
     #[arg(long, value_name = "DIR", default_value = "fmu-out")]
     fmu_dir: PathBuf,
+    /// Directory holding their FMI 3.0 archives, for the 3.0 tree (default: FMU_DIR/fmi3
+    /// if it exists; without it only the 2.0 tree is written).
+    #[arg(long, value_name = "DIR")]
+    fmi3_fmu_dir: Option<PathBuf>,
 }
 
 /// A finite f64 (clap names the option in its error).
@@ -571,11 +577,13 @@ fn simulate(a: &SimulateArgs) -> Result<(), String> {
     if stop < start {
         return Err(format!("--stop-time {stop} is before --start-time {start}"));
     }
-    let fmu = Fmu::open(fmu_path).map_err(|e| e.to_string())?;
+    // FMI 2.0 or 3.0, as its modelDescription.xml says; the same run and CSV either way.
+    let fmu = master::AnyFmu::open(fmu_path).map_err(|e| e.to_string())?;
     let mut parameters = Vec::new();
     for s in &a.set {
         let (name, mut value) =
-            master::parse_assignment(s, fmu.model_description()).map_err(|e| e.to_string())?;
+            master::parse_assignment(s, master::CoSimFmu::model_description(&fmu))
+                .map_err(|e| e.to_string())?;
         if name == "gait.trial_file" {
             if let Value::String(v) = &value {
                 let p = std::path::Path::new(v);
@@ -922,8 +930,25 @@ fn export_trial(a: &ExportTrialArgs) -> Result<(), String> {
 }
 
 fn cross_check(a: &CrossCheckArgs) -> Result<(), String> {
-    let report = kafo::cross_check::write_tree(&a.fmu_dir, &a.out)?;
+    use kafo::cross_check::{write_trees, Tree};
+    let default3 = a.fmu_dir.join("fmi3");
+    let fmi3 = match &a.fmi3_fmu_dir {
+        Some(d) if !d.is_dir() => {
+            return Err(format!("--fmi3-fmu-dir {}: no such directory", d.display()))
+        }
+        Some(d) => Some(d.as_path()),
+        None => default3.is_dir().then_some(default3.as_path()),
+    };
+    let mut trees = vec![(Tree::Fmi2, a.fmu_dir.as_path())];
+    trees.extend(fmi3.map(|d| (Tree::Fmi3, d)));
+    let report = write_trees(&trees, &a.out)?;
     print!("{report}");
+    if fmi3.is_none() {
+        println!(
+            "no {}: the FMI 3.0 tree was not written",
+            default3.display()
+        );
+    }
     Ok(())
 }
 

@@ -87,6 +87,11 @@ pub fn fmu_dir() -> PathBuf {
     .clone()
 }
 
+/// The FMI 3.0 archives [`fmu_dir`] holds (its `fmi3/`, the same binary).
+pub fn fmi3_fmu_dir() -> PathBuf {
+    fmu_dir().join("fmi3")
+}
+
 pub fn kafo_fmu() -> PathBuf {
     fmu_dir().join("KafoOrthosis.fmu")
 }
