@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use tempfile::TempDir;
 
 use super::{MasterError, Result};
+use crate::package::Platform;
 
 /// Refuse archives that would unpack to more than this (zip-bomb guard).
 const MAX_UNPACKED_BYTES: u64 = 4 << 30;
@@ -95,13 +96,22 @@ impl ExtractedFmu {
     }
 
     /// The binary for the platform this master runs on, which must exist:
-    /// `binaries/linux64/<modelIdentifier>.so` or `binaries/win64/<modelIdentifier>.dll`.
+    /// `binaries/linux64/<modelIdentifier>.so`, `binaries/win64/<modelIdentifier>.dll` or,
+    /// on 64-bit ARM Linux, `binaries/aarch64-linux/<modelIdentifier>.so` — a folder FMI
+    /// 2.0 does not define (FMI 3.0's platform tuple), see [`Platform::Aarch64Linux`].
     pub fn binary_path(&self, model_identifier: &str) -> Result<PathBuf> {
-        let rel = if cfg!(windows) {
-            format!("binaries/win64/{model_identifier}.dll")
-        } else {
-            format!("binaries/linux64/{model_identifier}.so")
-        };
+        let platform = Platform::host().ok_or_else(|| {
+            MasterError::Archive(format!(
+                "no FMI binaries/ folder for this master's platform ({} {})",
+                std::env::consts::OS,
+                std::env::consts::ARCH
+            ))
+        })?;
+        let rel = format!(
+            "binaries/{}/{model_identifier}.{}",
+            platform.folder(),
+            platform.extension()
+        );
         let p = self.root().join(&rel);
         if p.is_file() {
             Ok(p)

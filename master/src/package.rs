@@ -9,11 +9,15 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
-/// A platform folder of the FMI 2.0 standard this project builds for.
+/// A platform this project builds for, named by its binaries/ folder.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Platform {
     Linux64,
     Win64,
+    /// 64-bit ARM Linux. FMI 2.0 defines no folder for it (only win32/win64, linux32/
+    /// linux64, darwin32/darwin64); FMI 3.0 names it `aarch64-linux`, and the FMI 2.0
+    /// archives use that non-standard folder too, only for this project's own master.
+    Aarch64Linux,
 }
 
 impl Platform {
@@ -22,14 +26,34 @@ impl Platform {
         match self {
             Platform::Linux64 => "linux64",
             Platform::Win64 => "win64",
+            Platform::Aarch64Linux => "aarch64-linux",
         }
     }
 
     /// The shared-library file extension of the platform.
     pub fn extension(self) -> &'static str {
         match self {
-            Platform::Linux64 => "so",
+            Platform::Linux64 | Platform::Aarch64Linux => "so",
             Platform::Win64 => "dll",
+        }
+    }
+
+    /// Whether FMI 2.0 itself names the folder (the FMI 2.0 archives `kafo dist` ships
+    /// hold only these).
+    pub fn fmi2_standard(self) -> bool {
+        !matches!(self, Platform::Aarch64Linux)
+    }
+
+    /// The platform of the running master, if it is one of these.
+    pub fn host() -> Option<Platform> {
+        if cfg!(all(windows, target_arch = "x86_64")) {
+            Some(Platform::Win64)
+        } else if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+            Some(Platform::Linux64)
+        } else if cfg!(all(target_os = "linux", target_arch = "aarch64")) {
+            Some(Platform::Aarch64Linux)
+        } else {
+            None
         }
     }
 }
