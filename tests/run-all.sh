@@ -33,10 +33,11 @@ fi
   || .venv/bin/python -m pip install -q --disable-pip-version-check -e python/
 export KAFO_PYTHON="$PWD/.venv/bin/python"
 
-# Portable binaries (cli/tests/portable.rs checks them): linux64 against glibc 2.17 and
-# win64 with kafo.exe for the wine test; `kafo dist` installs its tools (Debian packages,
-# python/requirements-dist.txt into .venv) and writes dist/*.fmu.
-cargo run --release -- dist --install-tools --windows-cli
+# Portable binaries (cli/tests/portable.rs checks them): linux64 against glibc 2.17,
+# win64 with kafo.exe for the wine test and aarch64-linux with its kafo for the qemu test;
+# `kafo dist` installs its tools (Debian packages, python/requirements-dist.txt into .venv)
+# and writes dist/*.fmu.
+cargo run --release -- dist --install-tools --windows-cli --arm-cli
 
 # Release build of the workspace: the FMU binary the tests load is
 # target/release/libkafo_fmu.so. Every test, the ignored ones too (they need ../shared/data,
@@ -92,7 +93,7 @@ if [ "${KAFO_FRESH_CLONE:-1}" != 0 ]; then
     [ -s "$fresh/kafo/fmu-out/$f" ] || { echo "fresh clone: fmu-out/$f missing" >&2; exit 1; }
   done
   # The main job installs nothing (no .venv, no cross tools) and leaves no portable build.
-  for d in .venv dist target/x86_64-unknown-linux-gnu target/win; do
+  for d in .venv dist target/x86_64-unknown-linux-gnu target/aarch64-unknown-linux-gnu target/win; do
     [ ! -e "$fresh/kafo/$d" ] || { echo "fresh clone: the main job made $d" >&2; exit 1; }
   done
   tail -n 5 "$fresh/main-job.log"

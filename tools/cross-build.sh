@@ -2,6 +2,8 @@
 # cross-build.sh — portable release binaries of the FMU cdylib (and optionally a CLI bin):
 #   linux64: glibc-2.17 compatible .so via cargo-zigbuild (zig + cargo-zigbuild in .venv),
 #            std rebuilt by Debian's rustc-web
+#   aarch64: glibc-2.17 compatible aarch64-linux .so (and CLI) via cargo-zigbuild, std
+#            rebuilt by Debian's rustc-web; run in the tests under qemu-aarch64.
 #   win64:   .dll/.exe via Debian's rustc-web/cargo-web + mingw-w64, std rebuilt for
 #            x86_64-win7-windows-gnu (imports ADVAPI32 RNG, not bcryptprimitives!ProcessPrng,
 #            which Wine 8.0 lacks).
@@ -10,6 +12,7 @@
 # workspace root, e.g.
 #   tools/cross-build.sh --package kafo-fmu --lib-name kafo_fmu --bin-package kafo --bin kafo
 # Outputs: <target-dir>/x86_64-unknown-linux-gnu/<profile>/lib<lib>.so
+#          <target-dir>/aarch64-unknown-linux-gnu/<profile>/lib<lib>.so, release/<bin>
 #          <win-target-dir>/<win-triple>/<profile>/<lib>.dll, <bin>.exe
 # The cargo profile is `dist` (Cargo.toml: release + fat LTO, one codegen unit, no symbol
 # table); with `cargo rustc --crate-type cdylib` (so LTO applies) and std rebuilt without
@@ -33,7 +36,7 @@ usage: $0 [options]
   --win-triple T         x86_64-win7-windows-gnu (default) or x86_64-pc-windows-gnu
   --profile P            cargo profile                      (default: $PROFILE)
   --strip S              override the profile's strip: debuginfo | symbols | none
-  --only linux|win       build one platform only
+  --only linux|aarch64|win   build one platform only (default: linux win)
 EOF
 }
 die() { echo "cross-build: ERROR: $*" >&2; exit 1; }
@@ -87,8 +90,9 @@ debian_rust_ok() {
     && [ -f "$(/usr/bin/rustc --print sysroot)/lib/rustlib/src/rust/library/Cargo.lock" ]
 }
 
+# build_linux [TRIPLE]: x86_64-unknown-linux-gnu (default) or aarch64-unknown-linux-gnu.
 build_linux() {
-  local venv=$ROOT/.venv triple=x86_64-unknown-linux-gnu
+  local venv=$ROOT/.venv triple=${1:-x86_64-unknown-linux-gnu}
   need 'objdump --version' "objdump (Debian package binutils)"
   need '[ -x "$venv/bin/cargo-zigbuild" ] && "$venv/bin/python" -c "import ziglang"' \
     "ziglang and cargo-zigbuild in $venv (pip install -r python/requirements-dist.txt)"
@@ -111,8 +115,15 @@ build_linux() {
   local files=("$TARGET_DIR/$triple/$PROFILE/lib$LIB.so")
   if [ -n "$BIN" ]; then
     # The CLI is a test tool, not shipped: the release profile (no LTO) builds it faster.
-    run cargo zigbuild --release --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" \
-      -p "$BIN_PKG" --bin "$BIN" || die "linux bin build failed"
+    # rustup's std serves x86-64; for aarch64 (no rustup std here) std is rebuilt as above.
+    if [ "$triple" = x86_64-unknown-linux-gnu ]; then
+      run cargo zigbuild --release --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" \
+        -p "$BIN_PKG" --bin "$BIN" || die "linux bin build failed"
+    else
+      run env "${envs[@]}" cargo-zigbuild build --release --target "$triple.$GLIBC_MAX" \
+        --target-dir "$TARGET_DIR" -Zbuild-std=std,panic_abort -p "$BIN_PKG" --bin "$BIN" \
+        || die "$triple bin build failed"
+    fi
     files+=("$TARGET_DIR/$triple/release/$BIN")
   fi
   # Check the newest GLIBC_x.y version each file requires.
@@ -170,8 +181,9 @@ build_win() {
 for p in $PLATFORMS; do
   case $p in
     linux) build_linux ;;
+    aarch64) build_linux aarch64-unknown-linux-gnu ;;
     win) build_win ;;
-    *) die "unknown platform $p (linux or win)" ;;
+    *) die "unknown platform $p (linux, aarch64 or win)" ;;
   esac
 done
 say "done"

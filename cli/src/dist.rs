@@ -5,8 +5,8 @@
 //! every need of the chosen targets first and, when one is missing, says exactly which and
 //! how to get it; only with `--install-tools` does it install them (Debian packages with
 //! apt-get, sudo unless root; PyPI packages pinned in python/requirements-dist.txt into the
-//! project's .venv). A new platform (aarch64-linux, or the FMI 3.0 platform tuples) is one
-//! more [`Target`]: its needs, its cross-build.sh call and where its library lands.
+//! project's .venv). A new platform (e.g. the FMI 3.0 darwin tuples) is one more
+//! [`Target`]: its needs, its cross-build.sh call and where its library lands.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -64,6 +64,13 @@ pub struct Target {
 /// target/win/x86_64-win7-windows-gnu/release/kafo.exe.
 pub const WINDOWS_CLI: &str = "win/x86_64-win7-windows-gnu/release/kafo.exe";
 
+/// The aarch64-linux build with `--arm-cli` also builds the CLI (for the tests under
+/// qemu-aarch64): target/aarch64-unknown-linux-gnu/release/kafo.
+pub const ARM_CLI: &str = "aarch64-unknown-linux-gnu/release/kafo";
+
+/// The sysroot of Debian's aarch64 C library (libc6-arm64-cross), for `qemu-aarch64 -L`.
+pub const AARCH64_SYSROOT: &str = "/usr/aarch64-linux-gnu";
+
 /// Largest .fmu (SPEC §9: at most 1 MB with both binaries, 10^6 bytes).
 pub const MAX_FMU_BYTES: u64 = 1_000_000;
 
@@ -108,6 +115,17 @@ fn mingw_gcc(_: &Env) -> bool {
 
 fn mingw_binutils(_: &Env) -> bool {
     runs("x86_64-w64-mingw32-ar", &["--version"])
+}
+
+fn aarch64_libc(_: &Env) -> bool {
+    Path::new(AARCH64_SYSROOT)
+        .join("lib/ld-linux-aarch64.so.1")
+        .exists()
+        && Path::new(AARCH64_SYSROOT).join("lib/libc.so").is_file()
+}
+
+fn qemu_aarch64(_: &Env) -> bool {
+    runs("qemu-aarch64", &["--version"])
 }
 
 fn python_venv(env: &Env) -> bool {
@@ -174,6 +192,27 @@ const LINUX64_NEEDS: [Need; 6] = [
     },
 ];
 
+const AARCH64_LINUX_NEEDS: [Need; 8] = [
+    LINUX64_NEEDS[0],
+    LINUX64_NEEDS[1],
+    LINUX64_NEEDS[2],
+    LINUX64_NEEDS[3],
+    LINUX64_NEEDS[4],
+    LINUX64_NEEDS[5],
+    Need {
+        what: "the aarch64 glibc in /usr/aarch64-linux-gnu",
+        why: "run the aarch64 binaries under qemu-aarch64 -L /usr/aarch64-linux-gnu",
+        source: Source::Debian("libc6-dev-arm64-cross"),
+        present: aarch64_libc,
+    },
+    Need {
+        what: "qemu-aarch64",
+        why: "run the aarch64 master and FMU binary in the tests (cli/tests/portable.rs)",
+        source: Source::Debian("qemu-user"),
+        present: qemu_aarch64,
+    },
+];
+
 const WIN64_NEEDS: [Need; 6] = [
     DEBIAN_RUST[0],
     DEBIAN_RUST[1],
@@ -194,7 +233,7 @@ const WIN64_NEEDS: [Need; 6] = [
 ];
 
 /// Every platform `kafo dist` can build, in packaging order.
-pub const TARGETS: [Target; 2] = [
+pub const TARGETS: [Target; 3] = [
     Target {
         name: "linux64",
         platform: Platform::Linux64,
@@ -202,6 +241,16 @@ pub const TARGETS: [Target; 2] = [
         needs: &LINUX64_NEEDS,
         library: "x86_64-unknown-linux-gnu/dist/libkafo_fmu.so",
         script_platform: "linux",
+    },
+    // Not in the FMI 2.0 archives (FMI 2.0 has no aarch64 folder); for FMI 3.0's
+    // binaries/aarch64-linux/ and the tests under qemu.
+    Target {
+        name: "aarch64-linux",
+        platform: Platform::Aarch64Linux,
+        triple: "aarch64-unknown-linux-gnu",
+        needs: &AARCH64_LINUX_NEEDS,
+        library: "aarch64-unknown-linux-gnu/dist/libkafo_fmu.so",
+        script_platform: "aarch64",
     },
     Target {
         name: "win64",
@@ -220,6 +269,22 @@ pub struct DistOptions {
     pub install_tools: bool,
     /// Also build kafo.exe with the win64 target ([`WINDOWS_CLI`]).
     pub windows_cli: bool,
+    /// Also build the aarch64 kafo with the aarch64-linux target ([`ARM_CLI`]).
+    pub arm_cli: bool,
+}
+
+/// The target of `platform`.
+pub fn target(platform: Platform) -> &'static Target {
+    TARGETS
+        .iter()
+        .find(|t| t.platform == platform)
+        .expect("every Platform has a Target")
+}
+
+/// Where `kafo dist` puts the FMU library of `platform` under cargo's target directory
+/// `target_dir` (e.g. target/aarch64-unknown-linux-gnu/dist/libkafo_fmu.so).
+pub fn library(target_dir: &Path, platform: Platform) -> PathBuf {
+    target_dir.join(target(platform).library)
 }
 
 fn chosen(names: &[String]) -> Result<Vec<&'static Target>, String> {
@@ -393,11 +458,13 @@ pub fn build_binaries(opts: &DistOptions) -> Result<Vec<(Platform, PathBuf)>, St
             .arg("--target-dir")
             .arg(&env.target_dir)
             .current_dir(&env.root);
-        if t.platform == Platform::Win64 && opts.windows_cli {
+        if (t.platform == Platform::Win64 && opts.windows_cli)
+            || (t.platform == Platform::Aarch64Linux && opts.arm_cli)
+        {
             c.args(["--bin-package", "kafo", "--bin", "kafo"]);
         }
         run(c).map_err(|e| format!("building {}: {e}", t.name))?;
-        let lib = env.target_dir.join(t.library);
+        let lib = library(&env.target_dir, t.platform);
         if !lib.is_file() {
             return Err(format!("building {}: {} missing", t.name, lib.display()));
         }
@@ -421,7 +488,12 @@ mod tests {
                 assert!(!how_to_get(n.source).is_empty());
             }
         }
-        assert!(chosen(&["mac".into()]).is_err_and(|e| e.contains("linux64, win64")));
+        assert!(chosen(&["mac".into()]).is_err_and(|e| e.contains("linux64, aarch64-linux, win64")));
         assert_eq!(chosen(&[]).unwrap().len(), TARGETS.len());
+        for p in [Platform::Linux64, Platform::Win64, Platform::Aarch64Linux] {
+            assert_eq!(target(p).platform, p);
+            assert!(library(Path::new("t"), p).ends_with(target(p).library));
+        }
+        assert!(!target(Platform::Aarch64Linux).platform.fmi2_standard());
     }
 }

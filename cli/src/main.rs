@@ -98,7 +98,8 @@ struct DistArgs {
     /// Output directory of the .fmu files and the SSP.
     #[arg(long, value_name = "DIR", default_value = "dist")]
     out_dir: PathBuf,
-    /// Platforms to build (repeatable; default: all): linux64, win64.
+    /// Platforms to build (repeatable; default: all): linux64, aarch64-linux, win64.
+    /// The FMI 2.0 archives hold linux64 and win64 (FMI 2.0 has no aarch64 folder).
     #[arg(long = "platform", value_name = "NAME", action = clap::ArgAction::Append)]
     platforms: Vec<String>,
     /// Install missing tools: Debian packages (apt-get, with sudo unless root) and the
@@ -109,6 +110,10 @@ struct DistArgs {
     /// the tests run under wine.
     #[arg(long)]
     windows_cli: bool,
+    /// With aarch64-linux: also build the aarch64 kafo
+    /// (target/aarch64-unknown-linux-gnu/release/), which the tests run under qemu-aarch64.
+    #[arg(long)]
+    arm_cli: bool,
 }
 
 #[derive(Args)]
@@ -412,8 +417,21 @@ fn dist(a: &DistArgs) -> Result<(), String> {
         platforms: a.platforms.clone(),
         install_tools: a.install_tools,
         windows_cli: a.windows_cli,
+        arm_cli: a.arm_cli,
     })?;
-    for p in package(&binaries, &a.out_dir, None)? {
+    let (fmi2, other): (Vec<_>, Vec<_>) =
+        binaries.into_iter().partition(|(p, _)| p.fmi2_standard());
+    for (platform, lib) in &other {
+        println!(
+            "{} library (not in the FMI 2.0 archives): {}",
+            platform.folder(),
+            lib.display()
+        );
+    }
+    if fmi2.is_empty() {
+        return Ok(());
+    }
+    for p in package(&fmi2, &a.out_dir, None)? {
         let len = std::fs::metadata(&p)
             .map_err(|e| format!("{}: {e}", p.display()))?
             .len();
