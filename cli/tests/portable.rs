@@ -1,8 +1,9 @@
-//! The shipped FMU binaries (SPEC §9): linux64 built against glibc 2.17 and win64
-//! cross-built for x86_64-win7-windows-gnu, run under wine by the project's own master
-//! cross-compiled for Windows. They come from `kafo dist --windows-cli`, which the test
-//! command runs first (docs/platforms.md); the tests are ignored by default and, run
-//! (`--include-ignored`), fail when a binary or wine is missing.
+//! The shipped FMU binaries (SPEC §9): linux64 built against glibc 2.17, win64
+//! cross-built for x86_64-win7-windows-gnu and run under wine, and aarch64-linux (glibc
+//! 2.17) run under qemu-aarch64, each by the project's own master cross-compiled for that
+//! platform. They come from `kafo dist --windows-cli --arm-cli`, which the test command
+//! runs first (docs/platforms.md); the tests are ignored by default and, run
+//! (`--include-ignored`), fail when a binary, wine or qemu is missing.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -23,7 +24,7 @@ fn target_dir() -> PathBuf {
 fn built(path: PathBuf, what: &str) -> PathBuf {
     assert!(
         path.is_file(),
-        "{what} not built ({} missing): run `cargo run --release -- dist --install-tools --windows-cli`",
+        "{what} not built ({} missing): run `cargo run --release -- dist --install-tools --windows-cli --arm-cli`",
         path.display()
     );
     path
@@ -37,6 +38,18 @@ fn objdump(args: &[&str], file: &Path) -> String {
         .expect("objdump (binutils) runs");
     assert!(o.status.success(), "objdump {args:?} {}", file.display());
     String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// The e_machine of a 64-bit little-endian ELF file (62 x86-64, 183 aarch64); the host's
+/// objdump reads an aarch64 ELF only as generic `elf64-little`, architecture unknown.
+fn elf_machine(file: &Path) -> u16 {
+    let bytes = std::fs::read(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    assert!(
+        bytes.len() > 20 && bytes.starts_with(b"\x7fELF") && bytes[4] == 2 && bytes[5] == 1,
+        "{}: not a 64-bit little-endian ELF",
+        file.display()
+    );
+    u16::from_le_bytes([bytes[18], bytes[19]])
 }
 
 /// Highest GLIBC_x.y version a shared object requires, as (x, y).
@@ -236,36 +249,47 @@ fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
     );
     std::fs::copy(&exe, dir.path().join("kafo.exe")).unwrap();
     let prefix = tempfile::tempdir().unwrap();
+    assert_cycles_match_host("win64", dir.path(), |args| {
+        let mut c = Command::new(&wine);
+        c.env("WINEPREFIX", prefix.path())
+            .env("WINEDEBUG", "-all")
+            .env("WINEDLLOVERRIDES", "mscoree,mshtml=")
+            .arg("kafo.exe")
+            .args(args);
+        c
+    });
+}
+
+/// Runs one cycle of KafoOrthosis and of LoadSharing ([`cycle_args`]) in `dir` with the
+/// cross-built master (`foreign`: the command for the given `kafo` arguments) and with this
+/// host's kafo, and asserts that every output agrees within 1e-12 of its largest magnitude
+/// over the cycle; prints how many values are bit-identical and the worst difference.
+fn assert_cycles_match_host(label: &str, dir: &Path, foreign: impl Fn(&[String]) -> Command) {
     let mut worst: f64 = 0.0;
     let mut worst_of_scale: f64 = 0.0;
     let mut identical = 0usize;
     let mut total = 0usize;
     for model in ["KafoOrthosis", "LoadSharing"] {
-        let o = Command::new(&wine)
-            .current_dir(dir.path())
-            .env("WINEPREFIX", prefix.path())
-            .env("WINEDEBUG", "-all")
-            .env("WINEDLLOVERRIDES", "mscoree,mshtml=")
-            .arg("kafo.exe")
-            .args(cycle_args(model))
+        let o = foreign(&cycle_args(model))
+            .current_dir(dir)
             .output()
             .unwrap();
         assert!(
             o.status.success(),
-            "wine kafo.exe: {}\n{}",
+            "{label} kafo: {}\n{}",
             String::from_utf8_lossy(&o.stdout),
             String::from_utf8_lossy(&o.stderr)
         );
-        let w = dir.path().join(format!("{model}-win64.csv"));
-        std::fs::rename(dir.path().join(format!("{model}.csv")), &w).unwrap();
+        let w = dir.join(format!("{model}-{label}.csv"));
+        std::fs::rename(dir.join(format!("{model}.csv")), &w).unwrap();
         let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
-            .current_dir(dir.path())
+            .current_dir(dir)
             .args(cycle_args(model))
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let (hw, rw) = read_csv(&w);
-        let (hl, rl) = read_csv(&dir.path().join(format!("{model}.csv")));
+        let (hl, rl) = read_csv(&dir.join(format!("{model}.csv")));
         assert_eq!(hw, hl);
         assert_eq!(rw.len(), 988, "{model}: one cycle");
         // Relative to each output's largest magnitude over the cycle: the runs first differ
@@ -286,15 +310,72 @@ fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
                 }
                 assert!(
                     (u - v).abs() <= 1e-12 * s,
-                    "{model}: {u} vs {v} (largest magnitude of the output {s})"
+                    "{label} {model}: {u} vs {v} (largest magnitude of the output {s})"
                 );
             }
         }
     }
     eprintln!(
-        "win64 vs linux64: {identical} of {total} values bit-identical, worst difference \
+        "{label} vs linux64: {identical} of {total} values bit-identical, worst difference \
          {worst_of_scale:e} of the output's largest magnitude ({worst:e} of the value itself)"
     );
+}
+
+#[test]
+#[ignore = "needs the portable build (cargo run --release -- dist --install-tools --arm-cli) and qemu-user (Debian package)"]
+fn aarch64_linux_runs_under_qemu_like_linux64() {
+    let aarch64 = target_dir().join("aarch64-unknown-linux-gnu");
+    let so = built(
+        aarch64.join("dist/libkafo_fmu.so"),
+        "the aarch64-linux FMU binary",
+    );
+    let exe = built(aarch64.join("release/kafo"), "the aarch64 kafo");
+    let sysroot = Path::new("/usr/aarch64-linux-gnu");
+    assert!(
+        sysroot.join("lib/ld-linux-aarch64.so.1").exists(),
+        "{} has no aarch64 glibc: apt-get install libc6-dev-arm64-cross",
+        sysroot.display()
+    );
+    for f in [&so, &exe] {
+        assert_eq!(elf_machine(f), 183, "{}: not an aarch64 ELF", f.display());
+        let (major, minor) = highest_glibc(f);
+        eprintln!(
+            "{}: highest GLIBC version required {major}.{minor}",
+            f.display()
+        );
+        assert!(
+            (major, minor) <= (2, 17),
+            "{}: needs GLIBC_{major}.{minor}",
+            f.display()
+        );
+    }
+    let expected = exported_fmi_functions_elf(&common::host_library());
+    assert_eq!(expected.len(), 34, "{expected:?}");
+    assert_eq!(exported_fmi_functions_elf(&so), expected);
+    eprintln!(
+        "aarch64-linux libkafo_fmu.so: {} bytes",
+        std::fs::metadata(&so).unwrap().len()
+    );
+
+    // An FMI 2.0-layout archive with the host's linux64 and the aarch64 binary in
+    // binaries/aarch64-linux/, the folder the aarch64 master looks for (non-standard in
+    // FMI 2.0, FMI 3.0's platform tuple).
+    let dir = tempfile::tempdir().unwrap();
+    package(
+        dir.path(),
+        &[
+            (
+                kafo_master::package::Platform::Linux64,
+                common::host_library(),
+            ),
+            (kafo_master::package::Platform::Aarch64Linux, so),
+        ],
+    );
+    assert_cycles_match_host("aarch64-linux", dir.path(), |args| {
+        let mut c = Command::new("qemu-aarch64");
+        c.arg("-L").arg(sysroot).arg(&exe).args(args);
+        c
+    });
 }
 
 /// SPEC §9: each .fmu with both shipped binaries (linux64 for glibc 2.17, win64) is at
