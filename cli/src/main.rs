@@ -100,7 +100,8 @@ struct DistArgs {
     /// Output directory of the .fmu files and the SSP.
     #[arg(long, value_name = "DIR", default_value = "dist")]
     out_dir: PathBuf,
-    /// Platforms to build (repeatable; default: all): linux64, win64.
+    /// Platforms to build (repeatable; default: all): linux64, aarch64-linux, win64.
+    /// The FMI 2.0 archives hold linux64 and win64 (FMI 2.0 has no aarch64 folder).
     #[arg(long = "platform", value_name = "NAME", action = clap::ArgAction::Append)]
     platforms: Vec<String>,
     /// Install missing tools: Debian packages (apt-get, with sudo unless root) and the
@@ -111,6 +112,10 @@ struct DistArgs {
     /// the tests run under wine.
     #[arg(long)]
     windows_cli: bool,
+    /// With aarch64-linux: also build the aarch64 kafo
+    /// (target/aarch64-unknown-linux-gnu/release/), which the tests run under qemu-aarch64.
+    #[arg(long)]
+    arm_cli: bool,
 }
 
 #[derive(Args)]
@@ -423,7 +428,15 @@ fn dist(a: &DistArgs) -> Result<(), String> {
         platforms: a.platforms.clone(),
         install_tools: a.install_tools,
         windows_cli: a.windows_cli,
+        arm_cli: a.arm_cli,
     })?;
+    for (platform, lib) in binaries.iter().filter(|(p, _)| !p.fmi2_standard()) {
+        println!(
+            "{} library (FMI 3.0 archives only): {}",
+            platform.fmi3_folder(),
+            lib.display()
+        );
+    }
     for p in package(&binaries, &a.out_dir, None)? {
         let len = std::fs::metadata(&p)
             .map_err(|e| format!("{}: {e}", p.display()))?
@@ -473,9 +486,17 @@ fn package(
         .into_iter()
         .flat_map(|v| registry.iter().map(move |e| (v, e)))
         .collect();
+    // FMI 2.0 archives hold the platforms FMI 2.0 names; FMI 3.0 ones every platform.
+    let fmi2_binaries: Vec<(Platform, PathBuf)> = binaries
+        .iter()
+        .filter(|(p, _)| p.fmi2_standard())
+        .cloned()
+        .collect();
     let mut paths = versions
         .par_iter()
+        .filter(|&&(fmi3, _)| fmi3 || !fmi2_binaries.is_empty())
         .map(|&(fmi3, entry)| {
+            let binaries = if fmi3 { binaries } else { &fmi2_binaries[..] };
             let documentation = (entry.documentation)();
             let description = if fmi3 {
                 (entry.model_description3)()
@@ -500,7 +521,9 @@ fn package(
             write_fmu(&contents, if fmi3 { &fmi3_dir } else { out_dir })
         })
         .collect::<Result<Vec<_>, _>>()?;
-    paths.extend(kafo::ssp::write_kafo_system(out_dir)?);
+    if !fmi2_binaries.is_empty() {
+        paths.extend(kafo::ssp::write_kafo_system(out_dir)?);
+    }
     Ok(paths)
 }
 
