@@ -4,7 +4,9 @@
 
 pub mod fmi2;
 pub mod fmu;
-pub mod model;
+/// The physics, its own crate (model/); re-exported so that `kafo_fmu::model::…` and
+/// `crate::model::…` name it as before.
+pub use kafo_model as model;
 
 /// The C header cbindgen generated from the exports at build time.
 pub const GENERATED_HEADER: &str = concat!(env!("OUT_DIR"), "/kafo_fmi2.h");

@@ -27,7 +27,7 @@ fn data_dir() -> Option<PathBuf> {
 }
 
 fn committed_path() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("src/model/gait/coefficients.rs")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("model/src/gait/coefficients.rs")
 }
 
 fn assert_series_close(name: &str, a: &FourierSeries, b: &FourierSeries, tol: f64) {
@@ -73,7 +73,7 @@ fn committed_coefficients_equal_a_fresh_fit() {
     let committed = std::fs::read_to_string(committed_path()).expect("read coefficients.rs");
     assert!(
         committed == src,
-        "src/model/gait/coefficients.rs differs from a fresh `kafo fit-gait`; regenerate it"
+        "model/src/gait/coefficients.rs differs from a fresh `kafo fit-gait`; regenerate it"
     );
 
     let w = GaitTrajectory::winter();
@@ -332,7 +332,7 @@ fn duration_scaling_and_periodicity() {
 /// error (tests/inverse_dynamics.rs `joint_moments_with_winters_forces_and_his_ankle_moment`);
 /// a planar hinge fixed in both segments, fitted by linear least squares, reproduces the
 /// ankle to 3.5 mm RMS per coordinate. (A diagnostic: the model keeps the rigid vector, see
-/// `src/model/gait/knee_marker.rs`.)
+/// `model/src/gait/knee_marker.rs`.)
 #[test]
 #[ignore = "needs ../shared/data (Winter's raw markers) or KAFO_DATA_DIR"]
 fn knee_marker_moves_in_the_leg_frame_with_knee_flexion() {

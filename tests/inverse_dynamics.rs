@@ -1,5 +1,5 @@
 //! Inverse dynamics of Winter's trial (SPEC §4): physical landmarks at 56.7 kg, and the
-//! CLI table. The same checks run as unit tests in `src/model/mechanics`.
+//! CLI table. The same checks run as unit tests in `model/src/mechanics`.
 
 use kafo_fmu::model::gait::GaitTrajectory;
 use kafo_fmu::model::mechanics::{

@@ -1,44 +1,44 @@
-//! ARCHITECTURE.md's layering, held by a test: the physics (src/model) imports nothing from
-//! the FMI layer (src/fmi2), the FMU definitions (src/fmu) or the raw FMI types.
+//! ARCHITECTURE.md's layering: the physics is its own crate, kafo-model (model/), so the
+//! compiler keeps the FMI layer out of it (it cannot name `kafo_fmu` or the raw FMI types
+//! without depending on them). This test holds the other half: its dependency list is
+//! std plus the four crates ARCHITECTURE.md names, and nothing of the FMI side.
 
+use std::collections::BTreeSet;
 use std::path::Path;
 
-fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
-    for entry in std::fs::read_dir(dir).expect("readable source folder") {
-        let p = entry.expect("entry").path();
-        if p.is_dir() {
-            rust_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "rs") {
-            out.push(p);
+/// Names of the packages listed in one `[section]` of a Cargo.toml (`name = …` or
+/// `name.workspace = true` lines).
+fn section_names(manifest: &str, section: &str) -> BTreeSet<String> {
+    let mut names = BTreeSet::new();
+    let mut inside = false;
+    for line in manifest.lines().map(str::trim) {
+        if line.starts_with('[') {
+            inside = line == format!("[{section}]");
+            continue;
+        }
+        if inside && !line.is_empty() && !line.starts_with('#') {
+            let key = line.split('=').next().unwrap_or("").trim();
+            names.insert(key.trim_end_matches(".workspace").to_string());
         }
     }
+    names
 }
 
 #[test]
-fn the_physics_imports_nothing_from_the_fmi_or_fmu_layers() {
-    let mut files = Vec::new();
-    rust_files(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("src/model"),
-        &mut files,
-    );
-    assert!(files.len() > 20, "found {} files", files.len());
-    let mut offending = Vec::new();
-    for f in &files {
-        let text = std::fs::read_to_string(f).expect("UTF-8 source");
-        for (k, line) in text.lines().enumerate() {
-            let code = line.split("//").next().unwrap_or("");
-            if [
-                "crate::fmu",
-                "crate::fmi2",
-                "kafo_fmi2_types",
-                "super::super::fmu",
-            ]
-            .iter()
-            .any(|p| code.contains(p))
-            {
-                offending.push(format!("{}:{}: {}", f.display(), k + 1, line.trim()));
-            }
-        }
+fn the_physics_crate_depends_only_on_nalgebra_clarabel_serde_and_csv() {
+    let manifest =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("model/Cargo.toml"))
+            .expect("model/Cargo.toml");
+    let deps = section_names(&manifest, "dependencies");
+    let allowed: BTreeSet<String> = ["nalgebra", "clarabel", "serde", "csv"]
+        .map(String::from)
+        .into();
+    assert_eq!(deps, allowed, "kafo-model's [dependencies]");
+    for section in ["build-dependencies", "target", "dev-dependencies"] {
+        let extra = section_names(&manifest, section);
+        assert!(
+            extra.iter().all(|d| !d.starts_with("kafo")),
+            "[{section}] of kafo-model names a kafo crate: {extra:?}"
+        );
     }
-    assert!(offending.is_empty(), "{}", offending.join("\n"));
 }

@@ -43,7 +43,7 @@ enum Command {
     #[command(args_override_self = true, allow_negative_numbers = true)]
     Simulate(SimulateArgs),
     /// Fit the gait Fourier series to Winter's raw markers and write the Rust source of the
-    /// coefficients (defaults: ../shared/data, src/model/gait/coefficients.rs).
+    /// coefficients (defaults: ../shared/data, model/src/gait/coefficients.rs).
     #[command(args_override_self = true)]
     FitGait(FitGaitArgs),
     /// Write Winter's embedded stride as a gait-trial CSV (docs/gait-trials.md), the format
@@ -189,7 +189,7 @@ struct FitGaitArgs {
     #[arg(
         long,
         value_name = "FILE",
-        default_value = "src/model/gait/coefficients.rs"
+        default_value = "model/src/gait/coefficients.rs"
     )]
     out: PathBuf,
 }

@@ -18,13 +18,13 @@ fn escape(s: &str) -> String {
 pub struct ModelText {
     /// What the FMU is (an HTML fragment).
     pub summary: &'static str,
-    /// (heading, plain-text equations) blocks from src/model.
+    /// (heading, plain-text equations) blocks from model/src.
     pub equations: &'static [Equations],
     /// FMU-level notes: time stepping, statuses, choices (an HTML fragment).
     pub notes: &'static str,
 }
 
-/// The equation blocks the FMUs' documentation shows: (heading, `EQUATIONS` of src/model).
+/// The equation blocks the FMUs' documentation shows: (heading, `EQUATIONS` of model/src).
 pub type Equations = (&'static str, &'static str);
 pub use equations::*;
 

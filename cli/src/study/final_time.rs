@@ -33,7 +33,7 @@
 //! its periodic orbit, so MISE is that of steady walking at that cadence.
 //!
 //! MISE depends on the knee loop only, which does not depend on the human model (it reads the
-//! loop's state and never feeds back: src/model/kafo.rs, `piece`), so the simulations run
+//! loop's state and never feeds back: model/src/kafo.rs, `piece`), so the simulations run
 //! with `human.enabled = false`: the same MISE bit for bit (cli/tests/studies.rs), about 14×
 //! cheaper per step, and no step is discarded for an infeasible load sharing.
 

@@ -277,7 +277,7 @@ impl StudyPatient {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ModelSettings {
     /// `motor.use_voltage_limit` = true with `motor.voltage_max` = this [V] (clamping
-    /// anti-windup of the controller, src/model/controller.rs).
+    /// anti-windup of the controller, model/src/controller.rs).
     pub voltage_limit: Option<f64>,
     /// `muscle.b_r` [1/s] (default 5.2; the paper prints 0.52).
     pub muscle_b_r: Option<f64>,
@@ -316,7 +316,7 @@ pub struct CycleMetrics {
 /// The β-free result of one simulated cycle: what J, its two terms and MISE are made of.
 ///
 /// The trajectory of a cycle does not depend on β (β only weighs the two integrals the FMU
-/// accumulates: src/model/kafo.rs, `refresh_outputs`), so one evaluation serves every β:
+/// accumulates: model/src/kafo.rs, `refresh_outputs`), so one evaluation serves every β:
 /// J(β) = β·`muscle` + (1 − β)·`tracking` ([`CycleEvaluation::metrics`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CycleEvaluation {

@@ -1,7 +1,7 @@
 //! Where the knee marker sits: a check of the leg chain's rigid ankle → knee-marker vector
 //! against Winter's filtered markers (diagnostic; the model does not use it).
 //!
-//! The kinematic chain ([`crate::model::mechanics::kinematics`]) places the ankle at a
+//! The kinematic chain ([`crate::mechanics::kinematics`]) places the ankle at a
 //! fixed vector from the knee marker in the leg frame (the ankle → fibula-head line):
 //! length L̄ (the mean ankle → knee-marker distance) at the mean angle δ̄ from that line.
 //! But the knee marker is on the lateral femoral epicondyle, a point of the *thigh*, so in
@@ -20,13 +20,13 @@
 //! linear in (c_T, c_L): four unknowns, two equations per frame, solved by least squares.
 //! Its residual is how far a hinge model of the knee would place the ankle from its marker.
 //! Figures on Winter's trial: tests/gait.rs `knee_marker_moves_in_the_leg_frame_with_knee_flexion`;
-//! what they mean for the inverse dynamics: `crate::model::mechanics::ground_reaction`.
+//! what they mean for the inverse dynamics: `crate::mechanics::ground_reaction`.
 
 use nalgebra::{Matrix2x4, Matrix4, Vector2, Vector4};
 
 use super::angles::segment_angle;
 use super::fit::filter_markers;
-use crate::model::mechanics::kinematics::rotation;
+use crate::mechanics::kinematics::rotation;
 
 use super::winter::{parse_marker_table, Marker, NEXT_TOE_OFF_FRAME, TOE_OFF_FRAME};
 

@@ -254,7 +254,7 @@ fn solve_decreasing(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::muscle::params::GAIT2D_MUSCLES;
+    use crate::muscle::params::GAIT2D_MUSCLES;
 
     fn soleus() -> MuscleDynamics {
         MuscleDynamics::new(&GAIT2D_MUSCLES[7], &HillParams::default())

@@ -30,7 +30,7 @@ use super::ground_reaction::{self, CopModel, GroundReaction, HorizontalModel};
 use super::kinematics::{body_kinematics, BodyState, Geometry, LegKinematics, SegmentKinematics};
 use super::measured_grf::MeasuredGrf;
 use super::segments::{BodyParameters, SegmentFractions, FOOT, GRAVITY, LEG, THIGH};
-use crate::model::gait::{CoordinateSample, GaitTrajectory};
+use crate::gait::{CoordinateSample, GaitTrajectory};
 
 /// Net joint torques (N·m, SPEC §2 signs) and the ground reaction used (right leg).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -250,9 +250,9 @@ pub fn stance_ranges(
     let (weight, mass) = (body.mass * GRAVITY, body.mass);
     let smooth = match candidate {
         HorizontalCandidate::SmoothTrunk(n) => {
-            let cut = |f: &crate::model::gait::FourierSeries| {
+            let cut = |f: &crate::gait::FourierSeries| {
                 let n = n.min(f.harmonics());
-                crate::model::gait::FourierSeries {
+                crate::gait::FourierSeries {
                     mean: f.mean,
                     cos: f.cos[..n].to_vec().into(),
                     sin: f.sin[..n].to_vec().into(),
@@ -379,7 +379,7 @@ pub fn inverse_dynamics_csv_for(gait: &GaitTrajectory, body_mass: f64, frames: u
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::mechanics::ground_reaction::{estimate, estimate_with};
+    use crate::mechanics::ground_reaction::{estimate, estimate_with};
 
     const MASS: f64 = 56.7;
 
@@ -419,7 +419,7 @@ mod tests {
         let (gait, _) = winter();
         let hc = gait.heel_contact_phase;
         let rows = stride(2000);
-        let weight = MASS * crate::model::mechanics::GRAVITY;
+        let weight = MASS * crate::mechanics::GRAVITY;
         let peak = rows.iter().map(|r| r.grf[1]).fold(f64::MIN, f64::max) / weight;
         println!("vertical GRF peak {peak:.3} BW");
         // SPEC §4: ≈ 1.1 BW (Winter's force plate 1.09 BW at frame 37); the estimate 1.151.

@@ -417,7 +417,7 @@ impl StructuredSolver {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::sharing::problem::{SharingProblem, SharingWeights};
+    use crate::sharing::problem::{SharingProblem, SharingWeights};
 
     #[test]
     fn orthosis_only_is_exact() {

@@ -211,7 +211,7 @@ fn min_pivot_ok(l: &Matrix3<f64>, scale: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::sharing::problem::{SharingProblem, SharingWeights};
+    use crate::sharing::problem::{SharingProblem, SharingWeights};
 
     fn frame() -> SharingProblem {
         SharingProblem {

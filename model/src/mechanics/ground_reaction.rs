@@ -239,7 +239,7 @@ fn pendulum_force(fy: f64, cop: Vector2<f64>, com: Vector2<f64>) -> Vector2<f64>
 /// when the pendulum aims at `com + (offset, 0)`, and its derivative with respect to
 /// `offset` (the impulse is linear in it): (impulse, d impulse / d offset).
 pub fn pendulum_impulse(
-    gait: &crate::model::gait::GaitTrajectory,
+    gait: &crate::gait::GaitTrajectory,
     body: &BodyParameters,
     samples: usize,
 ) -> (f64, f64) {
@@ -359,7 +359,7 @@ pub struct CopComparison {
 /// Compares the CoP models on `gait` at its own duration, on `samples` phases of the right
 /// single support [½, s_hc + ½].
 pub fn cop_model_comparison(
-    gait: &crate::model::gait::GaitTrajectory,
+    gait: &crate::gait::GaitTrajectory,
     body: &BodyParameters,
     samples: usize,
 ) -> CopComparison {
@@ -394,7 +394,7 @@ pub fn cop_model_comparison(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::gait::GaitTrajectory;
+    use crate::gait::GaitTrajectory;
 
     #[test]
     fn shares_are_smooth_and_complementary() {

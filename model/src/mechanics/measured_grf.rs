@@ -114,7 +114,7 @@ impl MeasuredGrf {
 /// instants of one stride (its own duration), as the `grf_x, grf_y, cop_x` columns of an
 /// exported trial (cop_x in the frame of the exported hip_x). Zero force in swing.
 pub fn estimated_rows(
-    gait: &crate::model::gait::GaitTrajectory,
+    gait: &crate::gait::GaitTrajectory,
     body_mass: f64,
     samples: usize,
 ) -> Vec<[f64; 3]> {

@@ -25,7 +25,7 @@
 //!   not at heel contact;
 //! - *hip height*: with the trial's `hip_y`, the right foot's lowest point (heel or toe, in
 //!   the foot frame, through hip → knee → ankle → foot of
-//!   [`crate::model::mechanics::kinematics`]) over stance (heel contact to toe-off) should
+//!   [`crate::mechanics::kinematics`]) over stance (heel contact to toe-off) should
 //!   touch the floor y = 0; more than 5 cm ([`HIP_HEIGHT_TOLERANCE`]) above or below it
 //!   means the segment lengths or `hip_y` do not belong together.
 
@@ -33,7 +33,7 @@ use std::f64::consts::PI;
 use std::fmt;
 
 use super::{FourierSeries, GaitTrajectory};
-use crate::model::mechanics::kinematics::{body_kinematics, BodyState, Geometry};
+use crate::mechanics::kinematics::{body_kinematics, BodyState, Geometry};
 
 /// Knee angle (rad) below which a sample counts as hyper-extended: −5°.
 pub const NEGATED_KNEE_ANGLE: f64 = -5.0 * PI / 180.0;

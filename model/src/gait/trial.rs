@@ -40,8 +40,8 @@ use super::fit::{
 };
 use super::plausibility::{self, TrialWarning};
 use super::{GaitTrajectory, TrialBody, COORDINATE_NAMES};
-use crate::model::mechanics::kinematics::Geometry;
-use crate::model::mechanics::measured_grf::MeasuredGrf;
+use crate::mechanics::kinematics::Geometry;
+use crate::mechanics::measured_grf::MeasuredGrf;
 
 /// Largest |leg_line_offset| accepted (deg); Winter's markers give 1.18°.
 pub const MAX_LEG_LINE_OFFSET_DEG: f64 = 30.0;
@@ -1140,8 +1140,7 @@ mod plausibility_tests {
     /// the header on line 3, data from line 4.
     fn winter(grf: bool) -> String {
         let w = GaitTrajectory::winter();
-        let rows =
-            grf.then(|| crate::model::mechanics::measured_grf::estimated_rows(&w, 57.75, 200));
+        let rows = grf.then(|| crate::mechanics::measured_grf::estimated_rows(&w, 57.75, 200));
         export_csv(&w, 200, rows.as_ref(), "Winter").expect("export")
     }
 

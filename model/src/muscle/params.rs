@@ -141,7 +141,7 @@ impl MuscleSet {
 
 impl MuscleSet {
     /// The set for a body whose lower limb (thigh + leg) is `s` times Winter's
-    /// ([`crate::model::mechanics::body_dimensions`]): L0, l_ts, l_ce,opt and the moment
+    /// ([`crate::mechanics::body_dimensions`]): L0, l_ts, l_ce,opt and the moment
     /// arms × s; F_max, the widths and the Hill constants kept. The normalized fibre length
     /// l_ce/l_ce,opt at given joint angles is unchanged; s = 1 returns the set bit for bit.
     pub fn scaled(mut self, s: f64) -> Self {
@@ -174,8 +174,8 @@ mod tests {
     /// Winter's; moments d·F scale with s. s = 1 is the table itself.
     #[test]
     fn scaled_muscles_keep_the_normalized_fibre_length() {
-        use crate::model::muscle::contraction::MuscleDynamics;
-        use crate::model::muscle::path::mtu_lengths;
+        use crate::muscle::contraction::MuscleDynamics;
+        use crate::muscle::path::mtu_lengths;
         let w = MuscleSet::gait2d();
         assert_eq!(w.scaled(1.0), w);
         let s = 1.2106;

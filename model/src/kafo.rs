@@ -58,7 +58,7 @@ pub struct KafoParameters {
     /// Body mass [kg] (human model).
     pub body_mass: f64,
     /// Height and segment lengths [m] (0: from the trial, else scaled with the height;
-    /// [`crate::model::mechanics::body_dimensions`]).
+    /// [`crate::mechanics::body_dimensions`]).
     #[serde(default)]
     pub body: BodyDimensions,
     /// Weakness factors p_j ∈ [0, 1] (human model).
@@ -378,7 +378,7 @@ impl KafoModel {
     }
 
     /// The body in use: `patient.*` resolved against the trial.
-    pub fn effective_body(&self) -> crate::model::mechanics::EffectiveBody {
+    pub fn effective_body(&self) -> crate::mechanics::EffectiveBody {
         self.params.body.resolve(&self.trial)
     }
 

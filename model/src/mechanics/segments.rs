@@ -90,7 +90,7 @@ impl SegmentFractions {
 }
 
 /// The human's whole-body parameter (SPEC §4): the body mass. Segment lengths come from
-/// the gait trial ([`crate::model::gait::SegmentLengths`]).
+/// the gait trial ([`crate::gait::SegmentLengths`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BodyParameters {
     /// M (kg).

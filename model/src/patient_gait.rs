@@ -342,7 +342,7 @@ impl PatientGaitModel {
     }
 
     /// The body in use: `patient.*` resolved against the trial.
-    pub fn effective_body(&self) -> crate::model::mechanics::EffectiveBody {
+    pub fn effective_body(&self) -> crate::mechanics::EffectiveBody {
         self.params.body.resolve(&self.trial)
     }
 

@@ -22,7 +22,7 @@ pub mod winter;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::mechanics::measured_grf::MeasuredGrf;
+use crate::mechanics::measured_grf::MeasuredGrf;
 
 pub use fourier::{wrap_phase, FourierSeries};
 
@@ -55,7 +55,7 @@ pub struct SegmentLengths {
 /// `None` where the trial says nothing, and for Winter's embedded stride. Lengths in m
 /// between joint centres, mass in kg. How these become the model's geometry (with the FMU's
 /// `patient.*` parameters, scaled by height where not given) is
-/// [`crate::model::mechanics::kinematics::Geometry`]'s business, not the trial's.
+/// [`crate::mechanics::kinematics::Geometry`]'s business, not the trial's.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TrialBody {
     /// Body height.
@@ -157,7 +157,7 @@ pub struct GaitTrajectory {
     pub body: TrialBody,
     /// The hip path (hip_x, hip_y, stride length) was measured in the trial; otherwise it
     /// is Winter's, scaled with the body
-    /// ([`crate::model::mechanics::body_dimensions::BodyDimensions::apply`]).
+    /// ([`crate::mechanics::body_dimensions::BodyDimensions::apply`]).
     #[serde(default)]
     pub hip_path_measured: bool,
 }

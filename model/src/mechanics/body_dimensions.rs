@@ -43,8 +43,8 @@ use nalgebra::Vector2;
 
 use super::kinematics::{Geometry, LEG_KNEE_LINE_OFFSET};
 use super::segments::HAT_LENGTH_PER_LOWER_LIMB;
-use crate::model::gait::coefficients::WINTER;
-use crate::model::gait::{FootGeometry, GaitTrajectory, SegmentLengths, TrialBody};
+use crate::gait::coefficients::WINTER;
+use crate::gait::{FootGeometry, GaitTrajectory, SegmentLengths, TrialBody};
 
 /// Winter's Fig. 4.1: thigh and leg lengths as fractions of the body height.
 pub const FIG_4_1_THIGH: f64 = 0.245;
@@ -252,7 +252,7 @@ pub fn effective_geometry(gait: &GaitTrajectory, body: &BodyDimensions) -> Geome
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::mechanics::kinematics::{body_kinematics, BodyState};
+    use crate::mechanics::kinematics::{body_kinematics, BodyState};
 
     fn winter() -> GaitTrajectory {
         GaitTrajectory::winter()

@@ -21,7 +21,7 @@
 
 use super::inverse_dynamics::{joint_torques, JointTorques};
 use super::segments::{BodyParameters, GRAVITY, WINTER_BODY_MASS};
-use crate::model::gait::GaitTrajectory;
+use crate::gait::GaitTrajectory;
 
 /// One tabulated frame: (frame, GRF RX N, GRF RY N, M_ankle(foot), M_knee(leg),
 /// M_hip(thigh) N·m), Winter's signs.
