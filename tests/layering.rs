@@ -42,3 +42,40 @@ fn the_physics_crate_depends_only_on_nalgebra_clarabel_serde_and_csv() {
         );
     }
 }
+
+/// Features of kafo-model that cargo resolves for `args` (`cargo tree -i kafo-model`).
+fn model_features(args: &[&str]) -> String {
+    let out = std::process::Command::new(env!("CARGO"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["tree", "--offline", "--prefix", "none", "-i", "kafo-model"])
+        .args(args)
+        .output()
+        .expect("run cargo tree");
+    assert!(
+        out.status.success(),
+        "cargo tree {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8")
+}
+
+/// The test-only diagnostics (`CopModel::MomentBalance`, `winter_reference`,
+/// `knee_marker`) are behind kafo-model's feature `diagnostics`, which only kafo-fmu's
+/// dev-dependencies enable: what builds the shipped binary (`cargo build -p kafo-fmu`, and
+/// `cargo build --lib` over the default members, cli/src/fmu_binary.rs) resolves kafo-model
+/// without it, while the tests do get it.
+#[test]
+fn the_shipped_binary_is_built_without_the_diagnostics() {
+    let feature = "kafo-model feature \"diagnostics\"";
+    let shipped: [&[&str]; 2] = [
+        &["-p", "kafo-fmu", "-e", "normal,build,features"],
+        &["--workspace", "-e", "normal,build,features"],
+    ];
+    for args in shipped {
+        let tree = model_features(args);
+        assert!(tree.contains("kafo-model feature \"default\""), "{tree}");
+        assert!(!tree.contains(feature), "{args:?}:\n{tree}");
+    }
+    let with_tests = model_features(&["-p", "kafo-fmu", "-e", "features"]);
+    assert!(with_tests.contains(feature), "{with_tests}");
+}

@@ -15,6 +15,7 @@ pub mod butterworth;
 pub mod coefficients;
 pub mod fit;
 pub mod fourier;
+#[cfg(any(test, feature = "diagnostics"))]
 pub mod knee_marker;
 pub mod plausibility;
 pub mod trial;

@@ -60,11 +60,14 @@ pub enum CopModel {
     #[default]
     FootRoll,
     /// Whole-body moment balance (noisy; falls back to the foot roll when the foot's
-    /// vertical force is below [`MIN_MOMENT_BALANCE_FORCE`]).
+    /// vertical force is below [`MIN_MOMENT_BALANCE_FORCE`]). A diagnostic for the tests
+    /// (feature `diagnostics`), not in the shipped binary.
+    #[cfg(any(test, feature = "diagnostics"))]
     MomentBalance,
 }
 
 /// Smallest vertical force (N) on the right foot for which the moment-balance CoP is used.
+#[cfg(any(test, feature = "diagnostics"))]
 pub const MIN_MOMENT_BALANCE_FORCE: f64 = 20.0;
 
 /// How the horizontal ground reaction force is estimated (module docs).
@@ -300,6 +303,8 @@ pub fn estimate_with(
     model: CopModel,
     horizontal: HorizontalModel,
 ) -> GroundReactionEstimate {
+    // The whole-body moment feeds only the moment-balance CoP (a diagnostic).
+    #[cfg_attr(not(any(test, feature = "diagnostics")), allow(unused_variables))]
     let (total, moment, com) = force_moment_and_com(kin, body, geometry);
     let share = right_share(phase, heel_contact);
     let right_force = share * total;
@@ -312,11 +317,13 @@ pub fn estimate_with(
     );
     let right_cop = match model {
         CopModel::FootRoll => right_cop,
+        #[cfg(any(test, feature = "diagnostics"))]
         CopModel::MomentBalance if right_force.y > MIN_MOMENT_BALANCE_FORCE => {
             // M = x_R F_R,y + x_L F_L,y (both CoPs on the floor y = 0).
             let x = (moment - left_cop.x * left_force.y) / right_force.y;
             Vector2::new(x, FLOOR_Y)
         }
+        #[cfg(any(test, feature = "diagnostics"))]
         CopModel::MomentBalance => right_cop,
     };
     // The CoPs lie on the floor, so the moment balance above does not involve Fₓ.
@@ -344,6 +351,7 @@ pub fn estimate_with(
 
 /// Difference of the two CoP models over the right foot's single support, where the
 /// moment balance determines the right CoP alone.
+#[cfg(any(test, feature = "diagnostics"))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CopComparison {
     /// RMS of x_moment − x_roll (m).
@@ -358,6 +366,7 @@ pub struct CopComparison {
 
 /// Compares the CoP models on `gait` at its own duration, on `samples` phases of the right
 /// single support [½, s_hc + ½].
+#[cfg(any(test, feature = "diagnostics"))]
 pub fn cop_model_comparison(
     gait: &crate::gait::GaitTrajectory,
     body: &BodyParameters,

@@ -38,7 +38,7 @@ use crate::gait::{CoordinateSample, FourierSeries, GaitTrajectory, SegmentLength
 /// Table A.1, frames 1–106; s.d. 3.1°). The spread is not marker noise: the knee marker is a
 /// point of the thigh, so the angle follows knee flexion (filtered stride: −2.1° … +6.9°,
 /// correlation 0.987 with the knee angle) and this rigid vector puts the ankle up to 2.2 cm
-/// ahead of its marker in mid-to-late stance ([`crate::gait::knee_marker`]; a hinge
+/// ahead of its marker in mid-to-late stance (`gait::knee_marker`, feature `diagnostics`; a hinge
 /// would fix the kinematics but not, with the estimated ground reaction, the published
 /// moments: see the `ground_reaction` module docs).
 pub const LEG_KNEE_LINE_OFFSET: f64 = 1.18 * std::f64::consts::PI / 180.0;

@@ -14,7 +14,7 @@
 //! | segment angles, joint and CoM positions, velocities, accelerations | [`kinematics`] |
 //! | vertical force Σ mᵢ(aᵢ,y + g), double-support split, CoP, horizontal force toward an impulse-balanced point by the CoM (inverted pendulum) | [`ground_reaction`] |
 //! | Newton–Euler foot → leg → thigh, net joint torques | [`inverse_dynamics`] |
-//! | Winter's published moments (Table A.5) and the comparison with them | [`winter_reference`] |
+//! | Winter's published moments (Table A.5) and the comparison with them (feature `diagnostics`) | `winter_reference` |
 
 /// The inverse dynamics as the shipped documentation states them.
 pub const EQUATIONS: &str = "\
@@ -42,6 +42,7 @@ pub mod inverse_dynamics;
 pub mod kinematics;
 pub mod measured_grf;
 pub mod segments;
+#[cfg(any(test, feature = "diagnostics"))]
 pub mod winter_reference;
 
 pub use body_dimensions::{effective_geometry, BodyDimensions, EffectiveBody};
