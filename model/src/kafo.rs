@@ -10,7 +10,8 @@ use super::gait::{wrap_phase, CoordinateSample, GaitTrajectory};
 use super::human::{HumanFrame, HumanModel, HumanParameters, InfeasibleEpisode};
 use super::knee_loop::{KneeLoop, LoopState, Reference};
 use super::mechanics::body_dimensions::BodyDimensions;
-use super::mechanics::inverse_dynamics::joint_torques;
+use super::mechanics::inverse_dynamics::joint_torques_at;
+use super::mechanics::kinematics::Geometry;
 use super::mechanics::segments::BodyParameters;
 use super::metrics::{self, CostWeights};
 use super::motor::Motor;
@@ -262,6 +263,31 @@ pub struct StepReport {
     pub infeasible: Option<String>,
 }
 
+/// The trajectory a model runs on with its geometry ([`Geometry::of`]), computed once
+/// when the trajectory is (re)built: the inverse dynamics need it every frame.
+#[derive(Clone, Debug)]
+pub struct ModelGait {
+    pub trajectory: Arc<GaitTrajectory>,
+    pub geometry: Geometry,
+}
+
+impl ModelGait {
+    pub fn new(trajectory: GaitTrajectory) -> Self {
+        let geometry = Geometry::of(&trajectory);
+        ModelGait {
+            trajectory: Arc::new(trajectory),
+            geometry,
+        }
+    }
+}
+
+impl std::ops::Deref for ModelGait {
+    type Target = GaitTrajectory;
+    fn deref(&self) -> &GaitTrajectory {
+        &self.trajectory
+    }
+}
+
 /// The closed-loop orthosis model.
 #[derive(Clone, Debug)]
 pub struct KafoModel {
@@ -269,7 +295,7 @@ pub struct KafoModel {
     pub inputs: KafoInputs,
     /// The trajectory the model runs on: `trial` under `params.body`
     /// ([`BodyDimensions::apply`], rebuilt at restart when the body changed).
-    gait: Arc<GaitTrajectory>,
+    gait: ModelGait,
     /// The trial as given (Winter's stride or a user trial) and the body `gait` is for.
     trial: Arc<GaitTrajectory>,
     gait_body: BodyDimensions,
@@ -329,7 +355,7 @@ impl PeriodicStartMemo {
     fn answers(&self, model: &KafoModel, numbers: &[u64; 9]) -> bool {
         self.numbers == *numbers
             && self.external_reference == model.params.use_external_reference
-            && (Arc::ptr_eq(&self.gait, &model.gait) || *self.gait == *model.gait)
+            && (Arc::ptr_eq(&self.gait, &model.gait.trajectory) || *self.gait == *model.gait)
     }
 }
 
@@ -347,7 +373,7 @@ impl KafoModel {
             body: BodyParameters::new(params.body_mass),
             params,
             inputs: KafoInputs::default(),
-            gait: Arc::new(BodyDimensions::default().apply(&gait)),
+            gait: ModelGait::new(BodyDimensions::default().apply(&gait)),
             trial: gait,
             gait_body: BodyDimensions::default(),
             time: 0.0,
@@ -385,7 +411,7 @@ impl KafoModel {
     /// Replaces the gait reference (a user trial); [`KafoModel::restart`] or
     /// [`KafoModel::initialize`] then derive the start (periodic orbit, P_ref) from it.
     pub fn set_gait(&mut self, gait: Arc<GaitTrajectory>) {
-        self.gait = Arc::new(self.params.body.apply(&gait));
+        self.gait = ModelGait::new(self.params.body.apply(&gait));
         self.gait_body = self.params.body;
         self.trial = gait;
     }
@@ -438,7 +464,7 @@ impl KafoModel {
     /// [`KafoModel::validate`]); P_ref is set by [`KafoModel::initialize`].
     pub fn restart(&mut self, t0: f64) {
         if self.gait_body != self.params.body {
-            self.gait = Arc::new(self.params.body.apply(&self.trial));
+            self.gait = ModelGait::new(self.params.body.apply(&self.trial));
             self.gait_body = self.params.body;
         }
         self.time = t0;
@@ -464,7 +490,7 @@ impl KafoModel {
                     self.periodic_memo = Some(PeriodicStartMemo {
                         numbers,
                         external_reference: self.params.use_external_reference,
-                        gait: Arc::clone(&self.gait),
+                        gait: Arc::clone(&self.gait.trajectory),
                         orbit: orbit.clone(),
                     });
                     orbit
@@ -554,7 +580,7 @@ impl KafoModel {
                 .knee_loop
                 .periodic_state(t0, self.params.cycle_duration, &r, d);
         }
-        let gait = Arc::clone(&self.gait);
+        let gait = Arc::clone(&self.gait.trajectory);
         let duration = self.params.cycle_duration;
         let f = move |t: f64| gait.knee.value(wrap_phase(t / duration));
         self.knee_loop
@@ -608,7 +634,7 @@ impl KafoModel {
                 self.inputs.voltage_disturbance,
             )?;
         } else {
-            let gait = Arc::clone(&self.gait);
+            let gait = Arc::clone(&self.gait.trajectory);
             let r = move |t: f64| gait.knee.value(wrap_phase(t / duration));
             self.knee_loop.step(
                 a,
@@ -621,7 +647,7 @@ impl KafoModel {
             return Ok(());
         };
         let after = self.knee_loop.state;
-        let gait = &*self.gait;
+        let gait = &self.gait;
         let knee = Hermite::new(
             a,
             b,
@@ -771,7 +797,7 @@ pub fn knee_sample(gait: &GaitTrajectory, duration: f64, t: f64) -> CoordinateSa
 #[allow(clippy::too_many_arguments)]
 fn share_at<'h>(
     human: &'h mut HumanModel,
-    gait: &GaitTrajectory,
+    gait: &ModelGait,
     body: &BodyParameters,
     duration: f64,
     t: f64,
@@ -793,14 +819,14 @@ fn share_at<'h>(
 /// PatientGait).
 pub fn share_frame<'h>(
     human: &'h mut HumanModel,
-    gait: &GaitTrajectory,
+    gait: &ModelGait,
     body: &BodyParameters,
     duration: f64,
     t: f64,
     knee: CoordinateSample,
 ) -> Result<&'h HumanFrame, String> {
     let (hip, ankle) = hip_ankle(gait, duration, t);
-    let tq = joint_torques(gait, body, t, duration, Some(knee));
+    let tq = joint_torques_at(&gait.geometry, gait, body, t, duration, Some(knee));
     human.share(
         [hip.q, knee.q, ankle.q],
         [hip.dq, knee.dq, ankle.dq],
@@ -815,7 +841,7 @@ pub fn share_frame<'h>(
 #[allow(clippy::too_many_arguments)]
 pub fn human_piece(
     human: &mut HumanModel,
-    gait: &GaitTrajectory,
+    gait: &ModelGait,
     body: &BodyParameters,
     duration: f64,
     (a, b): (f64, f64),
@@ -856,7 +882,7 @@ pub fn human_piece(
 /// (SPEC §8's P_ref; KafoOrthosis and PatientGait).
 pub fn reference_muscle_power(
     params: HumanParameters,
-    gait: &GaitTrajectory,
+    gait: &ModelGait,
     body: &BodyParameters,
     duration: f64,
     t0: f64,
@@ -869,7 +895,7 @@ pub fn reference_muscle_power(
     let mut human = HumanModel::new(params, [q0[0].q, q0[1].q, q0[2].q])?;
     let frame = |human: &mut HumanModel, t: f64| -> Result<f64, String> {
         let q = at(t);
-        let tq = joint_torques(gait, body, t, duration, None);
+        let tq = joint_torques_at(&gait.geometry, gait, body, t, duration, None);
         let f = human.share(
             [q[0].q, q[1].q, q[2].q],
             [q[0].dq, q[1].dq, q[2].dq],
@@ -1043,7 +1069,7 @@ impl KafoModel {
         *self = KafoModel {
             params: s.params,
             inputs: s.inputs,
-            gait: Arc::clone(&self.gait),
+            gait: self.gait.clone(),
             trial: Arc::clone(&self.trial),
             gait_body: self.gait_body,
             time: s.time,
@@ -1062,7 +1088,7 @@ impl KafoModel {
         };
         // The saved parameters may describe another body than the trajectory in use.
         if self.gait_body != self.params.body {
-            self.gait = Arc::new(self.params.body.apply(&self.trial));
+            self.gait = ModelGait::new(self.params.body.apply(&self.trial));
             self.gait_body = self.params.body;
         }
     }

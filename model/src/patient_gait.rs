@@ -34,7 +34,7 @@ use super::gait::{wrap_phase, CoordinateSample, GaitTrajectory};
 use super::human::{HumanFrame, HumanModel, InfeasibleEpisode};
 use super::kafo::{
     hip_ankle, human_piece, knee_sample, reference_muscle_power, share_frame, KafoParameters,
-    HUMAN_STEP,
+    ModelGait, HUMAN_STEP,
 };
 use super::mechanics::body_dimensions::BodyDimensions;
 use super::mechanics::segments::BodyParameters;
@@ -82,7 +82,7 @@ pub struct PatientGaitModel {
     pub params: KafoParameters,
     pub inputs: KneeInputs,
     /// The trajectory the model runs on: `trial` under `params.body` (as KafoModel).
-    gait: Arc<GaitTrajectory>,
+    gait: ModelGait,
     trial: Arc<GaitTrajectory>,
     gait_body: BodyDimensions,
     state: PatientState,
@@ -118,7 +118,7 @@ impl Default for PatientGaitModel {
                 acceleration: r.ddq,
             },
             params,
-            gait: Arc::new(BodyDimensions::default().apply(&gait)),
+            gait: ModelGait::new(BodyDimensions::default().apply(&gait)),
             trial: gait,
             gait_body: BodyDimensions::default(),
             state: PatientState {
@@ -157,7 +157,7 @@ impl PatientGaitModel {
     /// reference ankle), the frame at t0 shared.
     pub fn restart(&mut self, t0: f64) {
         if self.gait_body != self.params.body {
-            self.gait = Arc::new(self.params.body.apply(&self.trial));
+            self.gait = ModelGait::new(self.params.body.apply(&self.trial));
             self.gait_body = self.params.body;
         }
         let s = &mut self.state;
@@ -252,7 +252,7 @@ impl PatientGaitModel {
         let duration = self.params.cycle_duration;
         let body = self.body();
         let knee = self.inputs;
-        let gait = &*self.gait;
+        let gait = &self.gait;
         let s = &mut self.state;
         let mut message = None;
         let mut a = s.time;
@@ -331,7 +331,7 @@ impl PatientGaitModel {
     /// Replaces the gait reference (a user trial); [`PatientGaitModel::initialize`] then
     /// starts from it.
     pub fn set_gait(&mut self, gait: Arc<GaitTrajectory>) {
-        self.gait = Arc::new(self.params.body.apply(&gait));
+        self.gait = ModelGait::new(self.params.body.apply(&gait));
         self.gait_body = self.params.body;
         self.trial = gait;
     }
@@ -354,7 +354,7 @@ impl PatientGaitModel {
     pub fn restore(&mut self, saved: (KafoParameters, KneeInputs, PatientState)) {
         (self.params, self.inputs, self.state) = saved;
         if self.gait_body != self.params.body {
-            self.gait = Arc::new(self.params.body.apply(&self.trial));
+            self.gait = ModelGait::new(self.params.body.apply(&self.trial));
             self.gait_body = self.params.body;
         }
     }

@@ -147,12 +147,23 @@ pub fn joint_torques_for_state(
     state: &BodyState,
     cop_model: CopModel,
 ) -> JointTorques {
-    let geometry = Geometry::of(gait);
-    let kin = body_kinematics(state, &geometry);
+    joint_torques_in(&Geometry::of(gait), gait, body, state, cop_model)
+}
+
+/// [`joint_torques_for_state`] with the trajectory's geometry ([`Geometry::of`]) given, so
+/// that a caller on the per-frame path computes it once per trajectory.
+pub fn joint_torques_in(
+    geometry: &Geometry,
+    gait: &GaitTrajectory,
+    body: &BodyParameters,
+    state: &BodyState,
+    cop_model: CopModel,
+) -> JointTorques {
+    let kin = body_kinematics(state, geometry);
     let grf = ground_reaction::estimate(
         &kin,
         body,
-        &geometry,
+        geometry,
         state.phase,
         gait.heel_contact_phase,
         cop_model,
@@ -163,8 +174,7 @@ pub fn joint_torques_for_state(
         _ => grf.right,
     };
     let ground = (grf.right_share > 0.0).then_some(&right);
-    let [hip, knee, ankle] =
-        clinical_torques(&leg_joint_loads(&kin.right, body, &geometry, ground));
+    let [hip, knee, ankle] = clinical_torques(&leg_joint_loads(&kin.right, body, geometry, ground));
     JointTorques {
         hip,
         knee,
@@ -202,11 +212,24 @@ pub fn joint_torques(
     duration: f64,
     knee_override: Option<CoordinateSample>,
 ) -> JointTorques {
+    joint_torques_at(&Geometry::of(gait), gait, body, t, duration, knee_override)
+}
+
+/// [`joint_torques`] with the trajectory's geometry ([`Geometry::of`]) given (the models
+/// keep it beside their trajectory: [`crate::kafo::ModelGait`]).
+pub fn joint_torques_at(
+    geometry: &Geometry,
+    gait: &GaitTrajectory,
+    body: &BodyParameters,
+    t: f64,
+    duration: f64,
+    knee_override: Option<CoordinateSample>,
+) -> JointTorques {
     let mut state = BodyState::from_gait(gait, t, duration);
     if let Some(knee) = knee_override {
         state = state.with_right_knee(knee);
     }
-    joint_torques_for_state(gait, body, &state, CopModel::FootRoll)
+    joint_torques_in(geometry, gait, body, &state, CopModel::FootRoll)
 }
 
 /// A horizontal-force candidate for [`stance_ranges`] (see the [`ground_reaction`] docs).
