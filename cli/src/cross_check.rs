@@ -131,22 +131,28 @@ fn number(x: f64) -> Result<String, String> {
     }
 }
 
-/// CSV in the cross-check format: `"time","name",...` then one row per sample.
+/// CSV in the cross-check format (the `csv` crate): `"time","name",...` (every name
+/// quoted) then one row per sample.
 pub fn csv(time: &[f64], names: &[String], columns: &[Vec<f64>]) -> Result<String, String> {
-    let mut s = String::from("\"time\"");
-    for n in names {
-        let _ = write!(s, ",\"{}\"", n.replace('"', "\"\""));
-    }
-    s.push('\n');
+    let csv_error = |e: csv::Error| format!("writing the CSV: {e}");
+    let mut header = csv::WriterBuilder::new()
+        .quote_style(csv::QuoteStyle::Always)
+        .from_writer(Vec::new());
+    header
+        .write_record(std::iter::once("time").chain(names.iter().map(String::as_str)))
+        .map_err(csv_error)?;
+    let mut rows = csv::Writer::from_writer(header.into_inner().map_err(|e| e.to_string())?);
+    let mut row = Vec::with_capacity(columns.len() + 1);
     for (k, t) in time.iter().enumerate() {
-        s.push_str(&number(*t)?);
+        row.clear();
+        row.push(number(*t)?);
         for c in columns {
-            s.push(',');
-            s.push_str(&number(c[k])?);
+            row.push(number(c[k])?);
         }
-        s.push('\n');
+        rows.write_record(&row).map_err(csv_error)?;
     }
-    Ok(s)
+    let bytes = rows.into_inner().map_err(|e| e.to_string())?;
+    String::from_utf8(bytes).map_err(|e| e.to_string())
 }
 
 /// A parsed cross-check CSV: variable names (without the time), time, one column per name.

@@ -65,31 +65,33 @@ impl SimulationResult {
     }
 
     pub fn write_csv_to(&self, w: &mut impl Write) -> std::io::Result<()> {
-        write!(w, "time")?;
-        for n in &self.names {
-            write!(w, ",{}", csv_field(n))?;
-        }
-        writeln!(w)?;
-        for (k, t) in self.time.iter().enumerate() {
-            write!(w, "{t:?}")?;
-            for c in &self.columns {
-                match c.get(k) {
-                    Some(v) => write!(w, ",{v:?}")?,
-                    None => write!(w, ",")?,
-                }
-            }
-            writeln!(w)?;
-        }
-        Ok(())
+        write_results_csv(w, &self.time, &self.names, &self.columns)
     }
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
+/// The results CSV of a simulation or a system run (the `csv` crate): header
+/// `time,name1,...` (a name quoted only where it needs it), one row per sample, numbers
+/// in Rust's shortest round-trip form, a column without a sample at that row empty.
+pub(crate) fn write_results_csv(
+    w: &mut impl Write,
+    time: &[f64],
+    names: &[String],
+    columns: &[Vec<f64>],
+) -> std::io::Result<()> {
+    let mut out = csv::Writer::from_writer(w);
+    out.write_record(std::iter::once("time").chain(names.iter().map(String::as_str)))?;
+    let mut row = Vec::with_capacity(columns.len() + 1);
+    for (k, t) in time.iter().enumerate() {
+        row.clear();
+        row.push(format!("{t:?}"));
+        row.extend(
+            columns
+                .iter()
+                .map(|c| c.get(k).map_or_else(String::new, |v| format!("{v:?}"))),
+        );
+        out.write_record(&row)?;
     }
+    out.flush()
 }
 
 /// What to read per recorded variable: grouped by type so each sample is one call

@@ -34,7 +34,6 @@
 //!
 //! Every connector is recorded (`<Component>.<connector>`).
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::ssp::{self, ConnectorKind, ParameterSet, ParameterValue, SystemStructure};
@@ -92,21 +91,9 @@ impl SystemResult {
     /// time and every column, full precision (shortest round-trip form).
     pub fn write_csv(&self, path: impl AsRef<Path>) -> Result<()> {
         let path = path.as_ref();
-        let mut out = String::from("time");
-        for n in &self.names {
-            out.push(',');
-            out.push_str(n);
-        }
-        out.push('\n');
-        for (k, t) in self.time.iter().enumerate() {
-            out.push_str(&format!("{t:?}"));
-            for c in &self.columns {
-                out.push_str(&format!(",{:?}", c[k]));
-            }
-            out.push('\n');
-        }
-        std::fs::File::create(path)
-            .and_then(|mut f| f.write_all(out.as_bytes()))
+        let mut out = Vec::new();
+        crate::simulate::write_results_csv(&mut out, &self.time, &self.names, &self.columns)
+            .and_then(|()| std::fs::write(path, out))
             .map_err(|e| MasterError::io(format!("cannot write {}", path.display()), e))
     }
 }

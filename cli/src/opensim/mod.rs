@@ -573,30 +573,44 @@ pub fn import(a: &ImportOpensimArgs) -> Result<Imported, String> {
     }
     // The angles are joint-centre angles: the leg-angle line is the ankle → knee line.
     let _ = writeln!(csv, "# leg_line_offset = 0");
-    csv.push_str("time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg]");
-    csv.push_str(if a.no_grf {
-        "\n"
-    } else {
-        ",grf_x [N],grf_y [N],cop_x [m]\n"
-    });
-    for r in &rows {
-        let _ = write!(
-            csv,
-            "{:.6},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9}",
-            r.time,
-            r.angles[0] * DEG,
-            r.angles[1] * DEG,
-            r.angles[2] * DEG,
-            r.hip_x,
-            r.hip_y,
-            r.hat * DEG
-        );
-        if a.no_grf {
-            csv.push('\n');
-        } else {
-            let _ = writeln!(csv, ",{:.6},{:.6},{:.9}", r.grf[0], r.grf[1], r.grf[2]);
-        }
+    // The comment lines above, then the table through the csv crate.
+    let csv_error = |e: csv::Error| format!("writing the trial CSV: {e}");
+    let mut table = csv::Writer::from_writer(csv.into_bytes());
+    let mut header = vec![
+        "time [s]",
+        "hip [deg]",
+        "knee [deg]",
+        "ankle [deg]",
+        "hip_x [m]",
+        "hip_y [m]",
+        "hat [deg]",
+    ];
+    if !a.no_grf {
+        header.extend(["grf_x [N]", "grf_y [N]", "cop_x [m]"]);
     }
+    table.write_record(&header).map_err(csv_error)?;
+    let f9 = |x: f64| format!("{x:.9}");
+    for r in &rows {
+        let mut row = vec![
+            format!("{:.6}", r.time),
+            f9(r.angles[0] * DEG),
+            f9(r.angles[1] * DEG),
+            f9(r.angles[2] * DEG),
+            f9(r.hip_x),
+            f9(r.hip_y),
+            f9(r.hat * DEG),
+        ];
+        if !a.no_grf {
+            row.extend([
+                format!("{:.6}", r.grf[0]),
+                format!("{:.6}", r.grf[1]),
+                f9(r.grf[2]),
+            ]);
+        }
+        table.write_record(&row).map_err(csv_error)?;
+    }
+    let csv = String::from_utf8(table.into_inner().map_err(|e| e.to_string())?)
+        .map_err(|e| e.to_string())?;
     Ok(Imported {
         csv,
         events,

@@ -952,31 +952,43 @@ pub fn export_csv(
             None => {}
         }
     }
-    out.push_str("time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg]");
+    // The comment lines above, then the table through the csv crate.
+    let mut table = csv::Writer::from_writer(out.into_bytes());
+    let csv_error = |e: csv::Error| format!("writing the trial CSV: {e}");
+    let mut header = vec![
+        "time [s]",
+        "hip [deg]",
+        "knee [deg]",
+        "ankle [deg]",
+        "hip_x [m]",
+        "hip_y [m]",
+        "hat [deg]",
+    ];
     if grf.is_some() {
-        out.push_str(",grf_x [N],grf_y [N],cop_x [m]");
+        header.extend(["grf_x [N]", "grf_y [N]", "cop_x [m]"]);
     }
-    out.push('\n');
+    table.write_record(&header).map_err(csv_error)?;
     for k in 0..=samples {
         let t = d * k as f64 / samples as f64;
         let g = gait.sample(t, d);
-        let _ = write!(
-            out,
-            "{t:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9}",
+        let mut row = vec![
+            t,
             g.hip.q.to_degrees(),
             g.knee.q.to_degrees(),
             g.ankle.q.to_degrees(),
             g.hip_x.q,
             g.hip_y.q,
-            g.hat.q.to_degrees()
-        );
+            g.hat.q.to_degrees(),
+        ];
         if let Some(rows) = grf {
-            let [fx, fy, cx] = rows[k];
-            let _ = write!(out, ",{fx:.9},{fy:.9},{cx:.9}");
+            row.extend(rows[k]);
         }
-        out.push('\n');
+        table
+            .write_record(row.iter().map(|x| format!("{x:.9}")))
+            .map_err(csv_error)?;
     }
-    Ok(out)
+    let bytes = table.into_inner().map_err(|e| e.to_string())?;
+    String::from_utf8(bytes).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

@@ -366,37 +366,51 @@ pub fn inverse_dynamics_csv(body_mass: f64) -> String {
 /// `frames` rows evenly over one stride of `gait` at its own duration, the first at phase
 /// 0 and the last at phase 1 (the same instant of the next stride), SI units.
 pub fn inverse_dynamics_csv_for(gait: &GaitTrajectory, body_mass: f64, frames: usize) -> String {
-    use std::fmt::Write;
     let body = BodyParameters::new(body_mass);
     let duration = gait.stride_duration;
     let frames = frames.max(2);
     let last = (frames - 1) as f64;
-    let mut out = String::from(
-        "frame,time,phase,hip_angle,knee_angle,ankle_angle,grf_x,grf_y,cop_x,\
-         hip_torque,knee_torque,ankle_torque\n",
-    );
+    let geometry = Geometry::of(gait);
+    // Into memory: writing cannot fail, and every record has the header's 12 fields.
+    let mut out = csv::Writer::from_writer(Vec::new());
+    let header = [
+        "frame",
+        "time",
+        "phase",
+        "hip_angle",
+        "knee_angle",
+        "ankle_angle",
+        "grf_x",
+        "grf_y",
+        "cop_x",
+        "hip_torque",
+        "knee_torque",
+        "ankle_torque",
+    ];
+    out.write_record(header).expect("in-memory CSV");
     for k in 0..frames {
         let phase = k as f64 / last;
         let time = phase * duration;
         let state = BodyState::from_gait(gait, time, duration);
-        let tq = joint_torques_for_state(gait, &body, &state, CopModel::FootRoll);
-        // Writing to a String cannot fail.
-        let _ = writeln!(
-            out,
-            "{},{time:.6},{phase:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.5},{:.4},{:.4},{:.4}",
-            k + 1,
-            state.right.hip.q,
-            state.right.knee.q,
-            state.right.ankle.q,
-            tq.grf[0],
-            tq.grf[1],
-            tq.cop_x,
-            tq.hip,
-            tq.knee,
-            tq.ankle,
-        );
+        let tq = joint_torques_in(&geometry, gait, &body, &state, CopModel::FootRoll);
+        let (f6, f4) = (|x: f64| format!("{x:.6}"), |x: f64| format!("{x:.4}"));
+        out.write_record([
+            (k + 1).to_string(),
+            f6(time),
+            f6(phase),
+            f6(state.right.hip.q),
+            f6(state.right.knee.q),
+            f6(state.right.ankle.q),
+            f4(tq.grf[0]),
+            f4(tq.grf[1]),
+            format!("{:.5}", tq.cop_x),
+            f4(tq.hip),
+            f4(tq.knee),
+            f4(tq.ankle),
+        ])
+        .expect("in-memory CSV");
     }
-    out
+    String::from_utf8(out.into_inner().expect("in-memory CSV")).expect("UTF-8 numbers")
 }
 
 #[cfg(test)]
