@@ -29,6 +29,7 @@ use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use kafo_fmu::model::gait::trial;
 use kafo_fmu::model::mechanics::segments::HAT;
 use nalgebra::{Vector2, Vector3};
 
@@ -576,17 +577,9 @@ pub fn import(a: &ImportOpensimArgs) -> Result<Imported, String> {
     // The comment lines above, then the table through the csv crate.
     let csv_error = |e: csv::Error| format!("writing the trial CSV: {e}");
     let mut table = csv::Writer::from_writer(csv.into_bytes());
-    let mut header = vec![
-        "time [s]",
-        "hip [deg]",
-        "knee [deg]",
-        "ankle [deg]",
-        "hip_x [m]",
-        "hip_y [m]",
-        "hat [deg]",
-    ];
+    let mut header = trial::EXPORT_COLUMNS.to_vec();
     if !a.no_grf {
-        header.extend(["grf_x [N]", "grf_y [N]", "cop_x [m]"]);
+        header.extend(trial::EXPORT_GRF_COLUMNS);
     }
     table.write_record(&header).map_err(csv_error)?;
     let f9 = |x: f64| format!("{x:.9}");

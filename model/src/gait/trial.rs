@@ -911,6 +911,20 @@ pub fn load_trial_with(
 /// in the frame of the exported hip_x).
 pub type GrfRows = Vec<[f64; 3]>;
 
+/// The columns of an exported trial table ([`export_csv`], `kafo import-opensim`).
+pub const EXPORT_COLUMNS: [&str; 7] = [
+    "time [s]",
+    "hip [deg]",
+    "knee [deg]",
+    "ankle [deg]",
+    "hip_x [m]",
+    "hip_y [m]",
+    "hat [deg]",
+];
+
+/// The ground-reaction columns that follow [`EXPORT_COLUMNS`] when the export has them.
+pub const EXPORT_GRF_COLUMNS: [&str; 3] = ["grf_x [N]", "grf_y [N]", "cop_x [m]"];
+
 /// Writes one stride of `gait` as a trial CSV of this format: `samples` intervals, the last
 /// row the next toe-off (so no `stride_duration` setting is needed), angles in deg, the hip
 /// position and HAT angle included, and the ground reaction columns when `grf` gives one
@@ -955,17 +969,9 @@ pub fn export_csv(
     // The comment lines above, then the table through the csv crate.
     let mut table = csv::Writer::from_writer(out.into_bytes());
     let csv_error = |e: csv::Error| format!("writing the trial CSV: {e}");
-    let mut header = vec![
-        "time [s]",
-        "hip [deg]",
-        "knee [deg]",
-        "ankle [deg]",
-        "hip_x [m]",
-        "hip_y [m]",
-        "hat [deg]",
-    ];
+    let mut header = EXPORT_COLUMNS.to_vec();
     if grf.is_some() {
-        header.extend(["grf_x [N]", "grf_y [N]", "cop_x [m]"]);
+        header.extend(EXPORT_GRF_COLUMNS);
     }
     table.write_record(&header).map_err(csv_error)?;
     for k in 0..=samples {
