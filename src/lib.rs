@@ -7,7 +7,9 @@ pub mod fmi2;
 pub mod fmi3;
 pub mod fmu;
 pub mod instance;
-pub mod model;
+/// The physics, its own crate (model/); re-exported so that `kafo_fmu::model::…` and
+/// `crate::model::…` name it as before.
+pub use kafo_model as model;
 
 /// The C headers cbindgen generated from the exports at build time (FMI 2.0, FMI 3.0).
 pub const GENERATED_HEADER: &str = concat!(env!("OUT_DIR"), "/kafo_fmi2.h");

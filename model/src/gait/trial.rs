@@ -40,8 +40,8 @@ use super::fit::{
 };
 use super::plausibility::{self, TrialWarning};
 use super::{GaitTrajectory, TrialBody, COORDINATE_NAMES};
-use crate::model::mechanics::kinematics::Geometry;
-use crate::model::mechanics::measured_grf::MeasuredGrf;
+use crate::mechanics::kinematics::Geometry;
+use crate::mechanics::measured_grf::MeasuredGrf;
 
 /// Largest |leg_line_offset| accepted (deg); Winter's markers give 1.18°.
 pub const MAX_LEG_LINE_OFFSET_DEG: f64 = 30.0;
@@ -911,6 +911,20 @@ pub fn load_trial_with(
 /// in the frame of the exported hip_x).
 pub type GrfRows = Vec<[f64; 3]>;
 
+/// The columns of an exported trial table ([`export_csv`], `kafo import-opensim`).
+pub const EXPORT_COLUMNS: [&str; 7] = [
+    "time [s]",
+    "hip [deg]",
+    "knee [deg]",
+    "ankle [deg]",
+    "hip_x [m]",
+    "hip_y [m]",
+    "hat [deg]",
+];
+
+/// The ground-reaction columns that follow [`EXPORT_COLUMNS`] when the export has them.
+pub const EXPORT_GRF_COLUMNS: [&str; 3] = ["grf_x [N]", "grf_y [N]", "cop_x [m]"];
+
 /// Writes one stride of `gait` as a trial CSV of this format: `samples` intervals, the last
 /// row the next toe-off (so no `stride_duration` setting is needed), angles in deg, the hip
 /// position and HAT angle included, and the ground reaction columns when `grf` gives one
@@ -952,31 +966,35 @@ pub fn export_csv(
             None => {}
         }
     }
-    out.push_str("time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg]");
+    // The comment lines above, then the table through the csv crate.
+    let mut table = csv::Writer::from_writer(out.into_bytes());
+    let csv_error = |e: csv::Error| format!("writing the trial CSV: {e}");
+    let mut header = EXPORT_COLUMNS.to_vec();
     if grf.is_some() {
-        out.push_str(",grf_x [N],grf_y [N],cop_x [m]");
+        header.extend(EXPORT_GRF_COLUMNS);
     }
-    out.push('\n');
+    table.write_record(&header).map_err(csv_error)?;
     for k in 0..=samples {
         let t = d * k as f64 / samples as f64;
         let g = gait.sample(t, d);
-        let _ = write!(
-            out,
-            "{t:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9}",
+        let mut row = vec![
+            t,
             g.hip.q.to_degrees(),
             g.knee.q.to_degrees(),
             g.ankle.q.to_degrees(),
             g.hip_x.q,
             g.hip_y.q,
-            g.hat.q.to_degrees()
-        );
+            g.hat.q.to_degrees(),
+        ];
         if let Some(rows) = grf {
-            let [fx, fy, cx] = rows[k];
-            let _ = write!(out, ",{fx:.9},{fy:.9},{cx:.9}");
+            row.extend(rows[k]);
         }
-        out.push('\n');
+        table
+            .write_record(row.iter().map(|x| format!("{x:.9}")))
+            .map_err(csv_error)?;
     }
-    Ok(out)
+    let bytes = table.into_inner().map_err(|e| e.to_string())?;
+    String::from_utf8(bytes).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]
@@ -1140,8 +1158,7 @@ mod plausibility_tests {
     /// the header on line 3, data from line 4.
     fn winter(grf: bool) -> String {
         let w = GaitTrajectory::winter();
-        let rows =
-            grf.then(|| crate::model::mechanics::measured_grf::estimated_rows(&w, 57.75, 200));
+        let rows = grf.then(|| crate::mechanics::measured_grf::estimated_rows(&w, 57.75, 200));
         export_csv(&w, 200, rows.as_ref(), "Winter").expect("export")
     }
 

@@ -30,7 +30,7 @@ use super::ground_reaction::{self, CopModel, GroundReaction, HorizontalModel};
 use super::kinematics::{body_kinematics, BodyState, Geometry, LegKinematics, SegmentKinematics};
 use super::measured_grf::MeasuredGrf;
 use super::segments::{BodyParameters, SegmentFractions, FOOT, GRAVITY, LEG, THIGH};
-use crate::model::gait::{CoordinateSample, GaitTrajectory};
+use crate::gait::{CoordinateSample, GaitTrajectory};
 
 /// Net joint torques (N·m, SPEC §2 signs) and the ground reaction used (right leg).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -147,12 +147,23 @@ pub fn joint_torques_for_state(
     state: &BodyState,
     cop_model: CopModel,
 ) -> JointTorques {
-    let geometry = Geometry::of(gait);
-    let kin = body_kinematics(state, &geometry);
+    joint_torques_in(&Geometry::of(gait), gait, body, state, cop_model)
+}
+
+/// [`joint_torques_for_state`] with the trajectory's geometry ([`Geometry::of`]) given, so
+/// that a caller on the per-frame path computes it once per trajectory.
+pub fn joint_torques_in(
+    geometry: &Geometry,
+    gait: &GaitTrajectory,
+    body: &BodyParameters,
+    state: &BodyState,
+    cop_model: CopModel,
+) -> JointTorques {
+    let kin = body_kinematics(state, geometry);
     let grf = ground_reaction::estimate(
         &kin,
         body,
-        &geometry,
+        geometry,
         state.phase,
         gait.heel_contact_phase,
         cop_model,
@@ -163,8 +174,7 @@ pub fn joint_torques_for_state(
         _ => grf.right,
     };
     let ground = (grf.right_share > 0.0).then_some(&right);
-    let [hip, knee, ankle] =
-        clinical_torques(&leg_joint_loads(&kin.right, body, &geometry, ground));
+    let [hip, knee, ankle] = clinical_torques(&leg_joint_loads(&kin.right, body, geometry, ground));
     JointTorques {
         hip,
         knee,
@@ -202,11 +212,24 @@ pub fn joint_torques(
     duration: f64,
     knee_override: Option<CoordinateSample>,
 ) -> JointTorques {
+    joint_torques_at(&Geometry::of(gait), gait, body, t, duration, knee_override)
+}
+
+/// [`joint_torques`] with the trajectory's geometry ([`Geometry::of`]) given (the models
+/// keep it beside their trajectory: [`crate::kafo::ModelGait`]).
+pub fn joint_torques_at(
+    geometry: &Geometry,
+    gait: &GaitTrajectory,
+    body: &BodyParameters,
+    t: f64,
+    duration: f64,
+    knee_override: Option<CoordinateSample>,
+) -> JointTorques {
     let mut state = BodyState::from_gait(gait, t, duration);
     if let Some(knee) = knee_override {
         state = state.with_right_knee(knee);
     }
-    joint_torques_for_state(gait, body, &state, CopModel::FootRoll)
+    joint_torques_in(geometry, gait, body, &state, CopModel::FootRoll)
 }
 
 /// A horizontal-force candidate for [`stance_ranges`] (see the [`ground_reaction`] docs).
@@ -250,9 +273,9 @@ pub fn stance_ranges(
     let (weight, mass) = (body.mass * GRAVITY, body.mass);
     let smooth = match candidate {
         HorizontalCandidate::SmoothTrunk(n) => {
-            let cut = |f: &crate::model::gait::FourierSeries| {
+            let cut = |f: &crate::gait::FourierSeries| {
                 let n = n.min(f.harmonics());
-                crate::model::gait::FourierSeries {
+                crate::gait::FourierSeries {
                     mean: f.mean,
                     cos: f.cos[..n].to_vec().into(),
                     sin: f.sin[..n].to_vec().into(),
@@ -343,43 +366,57 @@ pub fn inverse_dynamics_csv(body_mass: f64) -> String {
 /// `frames` rows evenly over one stride of `gait` at its own duration, the first at phase
 /// 0 and the last at phase 1 (the same instant of the next stride), SI units.
 pub fn inverse_dynamics_csv_for(gait: &GaitTrajectory, body_mass: f64, frames: usize) -> String {
-    use std::fmt::Write;
     let body = BodyParameters::new(body_mass);
     let duration = gait.stride_duration;
     let frames = frames.max(2);
     let last = (frames - 1) as f64;
-    let mut out = String::from(
-        "frame,time,phase,hip_angle,knee_angle,ankle_angle,grf_x,grf_y,cop_x,\
-         hip_torque,knee_torque,ankle_torque\n",
-    );
+    let geometry = Geometry::of(gait);
+    // Into memory: writing cannot fail, and every record has the header's 12 fields.
+    let mut out = csv::Writer::from_writer(Vec::new());
+    let header = [
+        "frame",
+        "time",
+        "phase",
+        "hip_angle",
+        "knee_angle",
+        "ankle_angle",
+        "grf_x",
+        "grf_y",
+        "cop_x",
+        "hip_torque",
+        "knee_torque",
+        "ankle_torque",
+    ];
+    out.write_record(header).expect("in-memory CSV");
     for k in 0..frames {
         let phase = k as f64 / last;
         let time = phase * duration;
         let state = BodyState::from_gait(gait, time, duration);
-        let tq = joint_torques_for_state(gait, &body, &state, CopModel::FootRoll);
-        // Writing to a String cannot fail.
-        let _ = writeln!(
-            out,
-            "{},{time:.6},{phase:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.5},{:.4},{:.4},{:.4}",
-            k + 1,
-            state.right.hip.q,
-            state.right.knee.q,
-            state.right.ankle.q,
-            tq.grf[0],
-            tq.grf[1],
-            tq.cop_x,
-            tq.hip,
-            tq.knee,
-            tq.ankle,
-        );
+        let tq = joint_torques_in(&geometry, gait, &body, &state, CopModel::FootRoll);
+        let (f6, f4) = (|x: f64| format!("{x:.6}"), |x: f64| format!("{x:.4}"));
+        out.write_record([
+            (k + 1).to_string(),
+            f6(time),
+            f6(phase),
+            f6(state.right.hip.q),
+            f6(state.right.knee.q),
+            f6(state.right.ankle.q),
+            f4(tq.grf[0]),
+            f4(tq.grf[1]),
+            format!("{:.5}", tq.cop_x),
+            f4(tq.hip),
+            f4(tq.knee),
+            f4(tq.ankle),
+        ])
+        .expect("in-memory CSV");
     }
-    out
+    String::from_utf8(out.into_inner().expect("in-memory CSV")).expect("UTF-8 numbers")
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::mechanics::ground_reaction::{estimate, estimate_with};
+    use crate::mechanics::ground_reaction::{estimate, estimate_with};
 
     const MASS: f64 = 56.7;
 
@@ -419,7 +456,7 @@ mod tests {
         let (gait, _) = winter();
         let hc = gait.heel_contact_phase;
         let rows = stride(2000);
-        let weight = MASS * crate::model::mechanics::GRAVITY;
+        let weight = MASS * crate::mechanics::GRAVITY;
         let peak = rows.iter().map(|r| r.grf[1]).fold(f64::MIN, f64::max) / weight;
         println!("vertical GRF peak {peak:.3} BW");
         // SPEC §4: ≈ 1.1 BW (Winter's force plate 1.09 BW at frame 37); the estimate 1.151.
