@@ -5,20 +5,28 @@
 //! [`super::kafo::reference_muscle_power`]); the parameters are [`KafoParameters`]
 //! (the loop's fields — gains, motor, start — are not used here).
 //!
-//! Inside a communication step [t_c, t_c + h] the knee inputs (θ, θ̇, θ̈ at t_c) are
-//! extrapolated as the quadratic θ(t) = θ + θ̇ τ + θ̈ τ²/2, τ = t − t_c; the contraction
-//! dynamics follow it, and frames are shared on the same 1 ms human grid as KafoOrthosis.
-//! When the master sets new knee inputs at a communication point, the frame at that time is
-//! shared again with them, so the outputs there are those of the inputs set there.
-//! ∫e² dt (e = θ_ref − θ) is integrated along the extrapolation by 3-point Gauss–Legendre
-//! per piece.
+//! A step [t_c, t_k] is first integrated along the quadratic extrapolation of the knee
+//! inputs at t_c, θ(t) = θ + θ̇ τ + θ̈ τ²/2 (τ = t − t_c): the contraction dynamics follow
+//! it, frames are shared on the same 1 ms human grid as KafoOrthosis, and ∫e² dt
+//! (e = θ_ref − θ) is taken by 3-point Gauss–Legendre per piece. That step is provisional:
+//! when the master sets the knee inputs at t_k, the step is integrated again from its start
+//! along the cubic Hermite between the knee (θ, θ̇) at t_c and at t_k, and the frame at t_k
+//! is shared with the inputs set there — the path and end frame KafoOrthosis uses, so the
+//! integrals no longer carry the extrapolation's error. The knee at t0 is the one of
+//! initialization (the muscles start in equilibrium there): inputs set at t0 after
+//! initialization change the outputs at t0 but not the integrals, so a master that does
+//! not exchange outputs before the first step (fmpy's simulate_ssp sets them to 0) does
+//! not enter them (docs/ssp.md, "Right from the first step").
 
 /// The PatientGait block (the human side with the knee as input), as its documentation states it.
 pub const EQUATIONS: &str = "\
 reference     theta_ref(t) = q_knee(frac(t/t_f)), hip and ankle q(t) likewise
 knee inside   theta(t) = theta_c + omega_c tau + alpha_c tau^2 / 2,  tau = t - t_c
 a step        (theta_c, omega_c, alpha_c: the inputs knee.angle, knee.velocity,
-              knee.acceleration set at the communication point t_c)
+              knee.acceleration set at the communication point t_c), until the inputs
+              at the step's end t_k are set: then the step is integrated again along the
+              cubic Hermite of (theta, omega) at t_c and at t_k, the frame at t_k with
+              the inputs there (at t0: the knee of initialization)
 frames        every 1 ms of the human grid and at every communication point: inverse
               dynamics (reference hip/ankle, knee as above) -> T_net; T = T_net - M_passive;
               load sharing of T between muscles and orthosis (as KafoOrthosis)
@@ -104,6 +112,30 @@ pub struct PatientState {
     infeasible: InfeasibleEpisode,
     human_error: Option<String>,
     outputs: PatientOutputs,
+    /// The start of the step last taken (or t0 before the first one), from which that
+    /// step is integrated again when the inputs at its end are set; `None` before
+    /// initialization.
+    open: Option<OpenStep>,
+    /// The human model at `open.start` (advancing and sharing state only).
+    open_human: Option<HumanModel>,
+    /// An infeasible episode that started in a step integrated again (reported by the
+    /// next step).
+    pending_message: Option<String>,
+}
+
+/// What a step starts from: enough to integrate it again.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+struct OpenStep {
+    start: f64,
+    /// The knee at `start`: the inputs there (at t0 those of initialization).
+    knee: KneeInputs,
+    squared_error_integral: f64,
+    squared_power_integral: f64,
+    infeasible: InfeasibleEpisode,
+    /// The provisional integration already reported an episode's start.
+    reported: bool,
+    /// (θ, θ̇) at the end of the last integration again (none after the provisional one).
+    end: Option<(f64, f64)>,
 }
 
 impl Default for PatientGaitModel {
@@ -133,6 +165,9 @@ impl Default for PatientGaitModel {
                 infeasible: InfeasibleEpisode::default(),
                 human_error: None,
                 outputs: PatientOutputs::default(),
+                open: None,
+                open_human: None,
+                pending_message: None,
             },
         };
         m.restart(0.0);
@@ -170,6 +205,9 @@ impl PatientGaitModel {
         s.infeasible = InfeasibleEpisode::default();
         s.human = None;
         s.human_error = None;
+        s.open = None;
+        s.open_human = None;
+        s.pending_message = None;
         if self.params.validate().is_ok() {
             let duration = self.params.cycle_duration;
             let (hip, ankle) = hip_ankle(&self.gait, duration, t0);
@@ -207,29 +245,81 @@ impl PatientGaitModel {
             )?
             .max(1e-9)
         };
+        // The first step starts from this state whatever is set at t0 afterwards.
+        let s = &mut self.state;
+        s.open = Some(OpenStep {
+            start: t0,
+            knee: self.inputs,
+            squared_error_integral: 0.0,
+            squared_power_integral: 0.0,
+            infeasible: s.infeasible,
+            reported: false,
+            end: None,
+        });
+        s.open_human = s.human.clone();
         self.refresh_outputs();
         Ok(())
     }
 
     /// New knee inputs at the current communication point: the frame there is shared
-    /// again with them.
+    /// again with them (the outputs). After a step, that step is also integrated again
+    /// from its start along the cubic Hermite between the knee (θ, θ̇) there and here; its
+    /// trapezoid of ∫P_m² dt takes the frames at both ends with the Hermite's own
+    /// acceleration, so a knee acceleration that jumps at the communication point (a
+    /// voltage held over a step) enters with both one-sided values. Before the first step
+    /// the integrals stay those of initialization.
     pub fn set_inputs(&mut self, inputs: KneeInputs) -> Result<(), String> {
         self.inputs = inputs;
         self.state.input_time = self.state.time;
         let duration = self.params.cycle_duration;
         let body = self.body();
-        if let Some(h) = self.state.human.as_mut() {
-            share_frame(
-                h,
-                &self.gait,
-                &body,
-                duration,
-                self.state.time,
-                inputs.at(0.0),
-            )?;
+        let end = inputs.at(0.0);
+        let (gait, s) = (&*self.gait, &mut self.state);
+        let result = match s.open {
+            Some(open) if s.time > open.start && open.end != Some((end.q, end.dq)) => {
+                let t = s.time;
+                s.reopen(open);
+                let path = Hermite::new(open.start, t, open.knee.at(0.0), end);
+                let m = s
+                    .human
+                    .as_mut()
+                    .map_or(Ok(()), |h| {
+                        share_frame(h, gait, &body, duration, open.start, path.at(open.start))
+                            .map(|_| ())
+                    })
+                    .and_then(|()| {
+                        integrate(
+                            s,
+                            gait,
+                            &body,
+                            duration,
+                            (open.start, t),
+                            &|t| path.at(t),
+                            path.at(t),
+                        )
+                    });
+                s.time = t;
+                if let Some(o) = s.open.as_mut() {
+                    o.end = Some((end.q, end.dq));
+                }
+                match m {
+                    Ok(Some(m)) if !open.reported && s.pending_message.is_none() => {
+                        s.pending_message = Some(m);
+                        Ok(())
+                    }
+                    Ok(_) => Ok(()),
+                    Err(e) => Err(e),
+                }
+            }
+            _ => Ok(()),
         }
+        .and_then(|()| {
+            s.human.as_mut().map_or(Ok(()), |h| {
+                share_frame(h, gait, &body, duration, s.time, end).map(|_| ())
+            })
+        });
         self.refresh_outputs();
-        Ok(())
+        result
     }
 
     /// Sets the time without integrating (the FMI layer snaps to the master's clock);
@@ -240,51 +330,54 @@ impl PatientGaitModel {
     }
 
     /// Advances by h on the 1 ms human grid (as KafoOrthosis), the knee on the quadratic
-    /// extrapolation of the inputs. Returns the message of an infeasible episode that
-    /// starts in this step.
+    /// extrapolation of the inputs (provisional until the inputs at the step's end are
+    /// set, [`PatientGaitModel::set_inputs`]). The first step starts from the state of
+    /// initialization. Returns the message of an infeasible episode that starts in this
+    /// step (or started in the previous one when it was integrated again).
     pub fn step(&mut self, h: f64) -> Result<Option<String>, String> {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("step size must be finite and > 0, got {h}"));
         }
         let t_c = self.state.input_time;
-        let t_end = self.state.time + h;
-        let snap = 1e-9 * HUMAN_STEP;
-        let duration = self.params.cycle_duration;
-        let body = self.body();
         let knee = self.inputs;
-        let gait = &*self.gait;
+        let body = self.body();
         let s = &mut self.state;
-        let mut message = None;
-        let mut a = s.time;
-        while t_end - a > snap {
-            let k = ((a - s.start_time) / HUMAN_STEP + 1e-9).floor() + 1.0;
-            let mut b = s.start_time + k * HUMAN_STEP;
-            if b > t_end - snap {
-                b = t_end;
-            }
-            s.squared_error_integral += squared_error(gait, duration, &knee, t_c, a, b);
-            if let Some(human) = s.human.as_mut() {
-                let m = human_piece(
-                    human,
-                    gait,
-                    &body,
-                    duration,
-                    (a, b),
-                    &|t| knee.at(t - t_c).q,
-                    knee.at(b - t_c),
-                    &mut s.squared_power_integral,
-                    None,
-                    &mut s.infeasible,
-                )?;
-                if message.is_none() {
-                    message = m;
+        match s.open {
+            Some(open) if s.time <= open.start => s.reopen(open),
+            _ => {
+                s.open = Some(OpenStep {
+                    start: s.time,
+                    knee: KneeInputs::of(knee.at(s.time - t_c)),
+                    squared_error_integral: s.squared_error_integral,
+                    squared_power_integral: s.squared_power_integral,
+                    infeasible: s.infeasible,
+                    reported: false,
+                    end: None,
+                });
+                match (&s.human, &mut s.open_human) {
+                    (Some(h), Some(snapshot)) => h.copy_step_state_into(snapshot),
+                    (h, snapshot) => *snapshot = h.clone(),
                 }
             }
-            a = b;
         }
-        s.time = t_end;
+        let pending = s.pending_message.take();
+        let (from, to) = (s.time, s.time + h);
+        let end = knee.at(to - t_c);
+        let message = integrate(
+            s,
+            &self.gait,
+            &body,
+            self.params.cycle_duration,
+            (from, to),
+            &|t| knee.at(t - t_c),
+            end,
+        )?;
+        if let Some(open) = s.open.as_mut() {
+            (open.reported, open.end) = (message.is_some(), None);
+        }
+        s.time = to;
         self.refresh_outputs();
-        Ok(message)
+        Ok(pending.or(message))
     }
 
     fn refresh_outputs(&mut self) {
@@ -360,20 +453,128 @@ impl PatientGaitModel {
     }
 }
 
-/// ∫_a^b (θ_ref − θ)² dt along the extrapolated knee, 3-point Gauss–Legendre (exact for
+impl KneeInputs {
+    fn of(c: CoordinateSample) -> Self {
+        KneeInputs {
+            angle: c.q,
+            velocity: c.dq,
+            acceleration: c.ddq,
+        }
+    }
+}
+
+impl PatientState {
+    /// Back to the start of the open step.
+    fn reopen(&mut self, open: OpenStep) {
+        self.time = open.start;
+        self.squared_error_integral = open.squared_error_integral;
+        self.squared_power_integral = open.squared_power_integral;
+        self.infeasible = open.infeasible;
+        if let (Some(snapshot), Some(h)) = (&self.open_human, self.human.as_mut()) {
+            snapshot.copy_step_state_into(h);
+        }
+    }
+}
+
+/// Integrates [from, to] on the 1 ms human grid along `path`: ∫e² dt by Gauss per piece,
+/// the contraction dynamics, the frames at the grid points (`path` there, `end` at `to`)
+/// and ∫P_m² dt. Returns the message of an infeasible episode that starts.
+fn integrate(
+    s: &mut PatientState,
+    gait: &GaitTrajectory,
+    body: &BodyParameters,
+    duration: f64,
+    (from, to): (f64, f64),
+    path: &dyn Fn(f64) -> CoordinateSample,
+    end: CoordinateSample,
+) -> Result<Option<String>, String> {
+    let snap = 1e-9 * HUMAN_STEP;
+    let mut message = None;
+    let mut a = from;
+    while to - a > snap {
+        let k = ((a - s.start_time) / HUMAN_STEP + 1e-9).floor() + 1.0;
+        let mut b = s.start_time + k * HUMAN_STEP;
+        if b > to - snap {
+            b = to;
+        }
+        s.squared_error_integral += squared_error(gait, duration, &|t| path(t).q, a, b);
+        if let Some(human) = s.human.as_mut() {
+            let m = human_piece(
+                human,
+                gait,
+                body,
+                duration,
+                (a, b),
+                &|t| path(t).q,
+                if b == to { end } else { path(b) },
+                &mut s.squared_power_integral,
+                None,
+                &mut s.infeasible,
+            )?;
+            if message.is_none() {
+                message = m;
+            }
+        }
+        a = b;
+    }
+    Ok(message)
+}
+
+/// The cubic Hermite through (θ, θ̇) at both ends of [a, b], with its derivatives.
+struct Hermite {
+    a: f64,
+    h: f64,
+    q0: f64,
+    m0: f64,
+    q1: f64,
+    m1: f64,
+}
+
+impl Hermite {
+    fn new(a: f64, b: f64, start: CoordinateSample, end: CoordinateSample) -> Self {
+        let h = b - a;
+        Hermite {
+            a,
+            h,
+            q0: start.q,
+            m0: start.dq * h,
+            q1: end.q,
+            m1: end.dq * h,
+        }
+    }
+
+    fn at(&self, t: f64) -> CoordinateSample {
+        let u = ((t - self.a) / self.h).clamp(0.0, 1.0);
+        let (u2, u3) = (u * u, u * u * u);
+        let (q0, m0, q1, m1) = (self.q0, self.m0, self.q1, self.m1);
+        CoordinateSample {
+            q: (2.0 * u3 - 3.0 * u2 + 1.0) * q0
+                + (u3 - 2.0 * u2 + u) * m0
+                + (-2.0 * u3 + 3.0 * u2) * q1
+                + (u3 - u2) * m1,
+            dq: ((6.0 * u2 - 6.0 * u) * (q0 - q1)
+                + (3.0 * u2 - 4.0 * u + 1.0) * m0
+                + (3.0 * u2 - 2.0 * u) * m1)
+                / self.h,
+            ddq: ((12.0 * u - 6.0) * (q0 - q1) + (6.0 * u - 4.0) * m0 + (6.0 * u - 2.0) * m1)
+                / (self.h * self.h),
+        }
+    }
+}
+
+/// ∫_a^b (θ_ref − θ)² dt along the knee path θ(t), 3-point Gauss–Legendre (exact for
 /// polynomials of degree 5; the reference is smooth on a 1 ms piece).
 fn squared_error(
     gait: &GaitTrajectory,
     duration: f64,
-    knee: &KneeInputs,
-    t_c: f64,
+    knee: &dyn Fn(f64) -> f64,
     a: f64,
     b: f64,
 ) -> f64 {
     const X: f64 = 0.774_596_669_241_483_4; // sqrt(3/5)
     let (m, r) = (0.5 * (a + b), 0.5 * (b - a));
     let e2 = |t: f64| {
-        let e = gait.knee.value(wrap_phase(t / duration)) - knee.at(t - t_c).q;
+        let e = gait.knee.value(wrap_phase(t / duration)) - knee(t);
         e * e
     };
     r * (5.0 / 9.0 * e2(m - r * X) + 8.0 / 9.0 * e2(m) + 5.0 / 9.0 * e2(m + r * X))
