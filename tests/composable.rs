@@ -99,17 +99,26 @@ fn controller_output_is_kp_e_plus_ki_z() {
     );
     let mut z = z0;
     let mut t = 0.0;
+    // (z, e, h) at the start of the step last taken.
+    let mut last: Option<(f64, f64, f64)> = None;
     for k in 0..200 {
         let r = 0.5 * (0.03 * k as f64).sin();
         let q = 0.1 * (0.05 * k as f64).cos();
         c.set_real_by_name("knee.angle_ref", r).unwrap();
         c.set_real_by_name("knee.angle", q).unwrap();
+        // The inputs at the end of a step: z over it is the trapezoid of e.
+        if let Some((z_start, e_start, h)) = last {
+            z = z_start + 0.5 * (e_start + (r - q)) * h;
+        }
         let v = c.get_real_by_name("motor.voltage").unwrap();
         assert!((v - (kp * (r - q) + ki * z)).abs() < 1e-12, "k {k}: {v}");
+        let got = c.get_real_by_name("controller.integral").unwrap();
+        assert!((got - z).abs() < 1e-15, "k {k}: z {got} vs {z}");
         let h = if k % 3 == 0 { 1e-3 } else { 2.5e-3 };
         c.do_step(t, h, true).unwrap();
         t += h;
-        z += (r - q) * h; // inputs held: z integrates e exactly
+        last = Some((z, r - q, h));
+        z += (r - q) * h; // until then the inputs are held: z integrates e exactly
         let got = c.get_real_by_name("controller.integral").unwrap();
         assert!((got - z).abs() < 1e-15, "k {k}: z {got} vs {z}");
     }
@@ -172,6 +181,69 @@ fn patient_on_the_reference_knee_gives_the_inverse_dynamics_of_the_reference() {
     let mise = p.get_real_by_name("metrics.mise").unwrap();
     assert!(mise < 1e-12, "MISE on the reference {mise}");
     p.free();
+}
+
+/// PatientGait driven by KafoOrthosis's own knee (θ, θ̇, θ̈ at every 1 ms point, set after
+/// each step as a master does) reproduces KafoOrthosis's MISE and J for the three
+/// patients: what is left between the composed system and KafoOrthosis is the knee
+/// trajectory of the composed loop (docs/ssp.md, "Right from the first step").
+#[test]
+fn patient_on_the_monolithic_knee_reproduces_its_mise_and_j() {
+    let fmu = open("PatientGait");
+    let h = 1e-3;
+    for p in &PRESETS {
+        let knee = ["knee.angle", "knee.velocity", "knee.acceleration"];
+        let r = simulate(
+            &open("KafoOrthosis"),
+            &SimulationOptions {
+                start_time: 0.0,
+                stop_time: CYCLE,
+                step_size: h,
+                parameters: p
+                    .fmu_parameters()
+                    .into_iter()
+                    .map(|(n, v)| (n, Value::Real(v)))
+                    .collect(),
+                outputs: knee
+                    .iter()
+                    .chain(&["metrics.mise", "metrics.cost"])
+                    .map(|n| n.to_string())
+                    .collect(),
+                logging_on: false,
+            },
+        )
+        .unwrap();
+        let columns: Vec<&Vec<f64>> = knee.iter().map(|n| r.column(n).unwrap()).collect();
+        let at = |k: usize| -> Vec<(&str, f64)> {
+            knee.iter().zip(&columns).map(|(n, c)| (*n, c[k])).collect()
+        };
+        let named: Vec<(String, f64)> = p
+            .fmu_parameters()
+            .into_iter()
+            .filter(|(n, _)| !n.starts_with("controller."))
+            .collect();
+        let mut reals: Vec<(&str, f64)> = named.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+        reals.extend(at(0));
+        let mut i = start(&fmu, "patient", &reals);
+        for k in 0..r.time.len() {
+            for (n, v) in at(k) {
+                i.set_real_by_name(n, v).unwrap();
+            }
+            if k + 1 < r.time.len() {
+                i.do_step(r.time[k], h, true).unwrap();
+            }
+        }
+        let last = |n: &str| *r.column(n).unwrap().last().unwrap();
+        let rel = |n: &str| (i.get_real_by_name(n).unwrap() - last(n)) / last(n);
+        let (e_mise, e_cost) = (rel("metrics.mise"), rel("metrics.cost"));
+        println!("{}: MISE {e_mise:+.2e}, J {e_cost:+.2e}", p.name);
+        // The knee path is the Hermite KafoOrthosis's muscles follow; the only difference
+        // is the acceleration at the communication points (the mean of the Hermites' one-
+        // sided values against the loop's own): measured 3e-5 of J, 3e-10 of MISE.
+        assert!(e_mise.abs() <= 1e-8, "{}: MISE {e_mise:+e}", p.name);
+        assert!(e_cost.abs() <= 1e-4, "{}: J {e_cost:+e}", p.name);
+        i.free();
+    }
 }
 
 // ------------------------------------------------------------- composed vs monolithic

@@ -403,12 +403,19 @@ fn every_master_runs_the_same_patient_from_each_ssd_and_reproduces_the_preset() 
             *r.column("Patient.metrics.mise").unwrap().last().unwrap(),
             *r.column("Patient.metrics.cost").unwrap().last().unwrap(),
         );
-        println!(
-            "{:<5} no exchange, default input start values: MISE {:+.2e}, J {:+.2e} relative to the bound ones",
-            p.name,
+        let (e_mise, e_cost) = (
             (unbound.0 - jacobi.1) / jacobi.1,
-            (unbound.1 - jacobi.2) / jacobi.2
+            (unbound.1 - jacobi.2) / jacobi.2,
         );
+        println!(
+            "{:<5} no exchange, default input start values: MISE {e_mise:+.2e}, J {e_cost:+.2e} relative to the bound ones",
+            p.name
+        );
+        // PatientGait's knee on the reference at t0 contradicts the motor's at t1: it takes
+        // the knee at t0 back from t1 (docs/ssp.md); the controller and the motor still
+        // start from inputs at 0 (measured ≤ 0.56 % and ≤ 0.96 %).
+        assert!(e_mise.abs() <= 0.01, "{}: MISE {e_mise:+e}", p.name);
+        assert!(e_cost.abs() <= 0.015, "{}: J {e_cost:+e}", p.name);
         // fmpy and libcosim read only SystemStructure.ssd: the patient's own package.
         let own = package_of_or_default(p);
         let (stop, step) = (CYCLE.to_string(), STEP.to_string());
@@ -435,18 +442,31 @@ fn every_master_runs_the_same_patient_from_each_ssd_and_reproduces_the_preset() 
                 "{:<5} {label:<18} MISE {mise:.4e} ({e_mise:+.2e})  J {cost:.4} ({e_cost:+.2e})",
                 p.name
             );
-            // Masters that exchange the outputs before the first step (the Rust master's
-            // Gauss–Seidel and Jacobi, libcosim) reproduce the preset within the coupling
-            // error of a held voltage at 1 ms (docs/ssp.md: MISE ≤ 1.12 %, J ≤ 5.1 %; the
-            // patients' MISE differ by factors 7 to 380, J by 5 to 22).
-            if !label.contains("fmpy") {
-                assert!(
-                    e_mise.abs() <= 0.015,
-                    "{} {label}: MISE {e_mise:+e}",
-                    p.name
-                );
-                assert!(e_cost.abs() <= 0.06, "{} {label}: J {e_cost:+e}", p.name);
-            }
+            // The Rust master (Gauss–Seidel, Jacobi, and Jacobi with no exchange before
+            // the first step) reproduces the preset within 1 % in both. libcosim and fmpy
+            // apply the controller's voltage a step late (their knee is that of a loop with
+            // a 1 ms dead time, fmpy's also starts from inputs at 0): docs/ssp.md, "Right
+            // from the first step", measured MISE ≤ 0.80 % and J ≤ 2.4 % (libcosim), MISE
+            // ≤ 1.74 % and J ≤ 3.2 % (fmpy). The patients' MISE differ by factors 7 to 380,
+            // J by 5 to 22.
+            let (mise_bound, cost_bound) =
+                if label.starts_with("Rust fmpy") || label.starts_with("fmpy") {
+                    (0.02, 0.035)
+                } else if *label == "libcosim" {
+                    (0.01, 0.03)
+                } else {
+                    (0.01, 0.01)
+                };
+            assert!(
+                e_mise.abs() <= mise_bound,
+                "{} {label}: MISE {e_mise:+e}",
+                p.name
+            );
+            assert!(
+                e_cost.abs() <= cost_bound,
+                "{} {label}: J {e_cost:+e}",
+                p.name
+            );
         }
         // fmpy's simulate_ssp and the Rust master's fmpy mode are the same algorithm.
         let (rust, fmpy) = (rows[2], rows[4]);

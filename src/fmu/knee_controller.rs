@@ -1,7 +1,11 @@
 //! `KneeController`: the PI controller of the orthosis knee alone (SPEC §7, §10): knee
 //! reference and measured knee angle in, motor voltage out. The physics is
 //! [`crate::model::controller::PiController`]; the inputs are held over a step and the
-//! integrator follows them exactly ([`PiController::advance_integral`]).
+//! integrator follows them exactly ([`PiController::advance_integral`]). When the master
+//! sets the inputs at the step's end, z over that step is taken again with the trapezoid
+//! of the errors at both ends (second order instead of first: the held rectangle is one
+//! side or the other of ∫e dt depending on whether a master passes the inputs of the
+//! step's start or end).
 
 use serde::{Deserialize, Serialize};
 
@@ -27,6 +31,18 @@ pub struct KneeController {
     pub disturbance: f64,
     /// z = ∫e dt [rad·s].
     pub integral: f64,
+    /// The step last taken: z, e and d at its start and its size, so that z is taken
+    /// again with the trapezoid when the inputs at its end are set.
+    pub open: Option<OpenStep>,
+}
+
+/// The start of the step last taken.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OpenStep {
+    pub integral: f64,
+    pub error: f64,
+    pub disturbance: f64,
+    pub h: f64,
 }
 
 impl KneeController {
@@ -89,12 +105,23 @@ impl FmuModel for KneeController {
             angle: 0.0,
             disturbance: 0.0,
             integral: z0,
+            open: None,
         }
     }
 
     fn after_set(&mut self, _ctx: SetContext, x: &Experiment) {
         if !x.initialized {
             self.integral = self.integral_start;
+            self.open = None;
+        } else if let Some(o) = self.open {
+            // The inputs at the end of the step: z over it by the trapezoid of e (the mean
+            // error held, with the same clamping).
+            self.integral = self.controller().advance_integral(
+                o.integral,
+                0.5 * (o.error + (self.angle_ref - self.angle)),
+                0.5 * (o.disturbance + self.disturbance),
+                o.h,
+            );
         }
     }
 
@@ -107,16 +134,21 @@ impl FmuModel for KneeController {
             ));
         }
         self.integral = self.integral_start;
+        self.open = None;
         Ok(Vec::new())
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> StepOutcome {
-        self.integral = self.controller().advance_integral(
-            self.integral,
-            self.angle_ref - self.angle,
-            self.disturbance,
+        let error = self.angle_ref - self.angle;
+        self.open = Some(OpenStep {
+            integral: self.integral,
+            error,
+            disturbance: self.disturbance,
             h,
-        );
+        });
+        self.integral =
+            self.controller()
+                .advance_integral(self.integral, error, self.disturbance, h);
         StepOutcome::Ok
     }
 

@@ -10,7 +10,8 @@ output           motor.voltage = u, or clamp(u, -V_max, V_max) with motor.use_vo
 integrator       z' = e while |u| < V_max (or without limit), z' = 0 while saturated
                  (clamping anti-windup); z(t0) = controller.integral_start
 step             the inputs are held over [t, t+h]: z(t+h) = z(t) + e h, stopped exactly
-                 where u reaches the limit
+                 where u reaches the limit; when the inputs at t+h are set, the step is
+                 taken again with the mean (e(t) + e(t+h))/2 held (the trapezoid)
 ";
 
 use serde::{Deserialize, Serialize};

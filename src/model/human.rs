@@ -209,6 +209,11 @@ impl HumanModel {
         Ok(&self.frame)
     }
 
+    /// Every muscle back to static equilibrium at `angles` (rad).
+    pub fn reset_to_equilibrium(&mut self, angles: [f64; 3]) {
+        self.tracker.reset_to_equilibrium(angles);
+    }
+
     /// Contraction-dynamics state (l_ce per muscle) for FMU state save/restore.
     pub fn muscle_state(&self) -> [f64; MUSCLE_COUNT] {
         self.tracker.state()

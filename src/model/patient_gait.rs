@@ -121,6 +121,19 @@ pub struct PatientState {
     /// An infeasible episode that started in a step integrated again (reported by the
     /// next step).
     pending_message: Option<String>,
+    /// The end of the step last integrated again, at the current time.
+    node: Option<NodeEnd>,
+}
+
+/// The end of a step integrated again: what its trapezoid of ∫P_m² dt took there.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+struct NodeEnd {
+    /// The knee acceleration at the end, from that step's Hermite (the left limit).
+    acceleration: f64,
+    /// P_m of the frame there.
+    power: f64,
+    /// Its trapezoid weight (half the last piece).
+    weight: f64,
 }
 
 /// What a step starts from: enough to integrate it again.
@@ -136,6 +149,10 @@ struct OpenStep {
     reported: bool,
     /// (θ, θ̇) at the end of the last integration again (none after the provisional one).
     end: Option<(f64, f64)>,
+    /// The end of the previous step as integrated again (none at t0).
+    left: Option<NodeEnd>,
+    /// The first step: the knee angle the muscles are in equilibrium at (initialization).
+    first: Option<f64>,
 }
 
 impl Default for PatientGaitModel {
@@ -168,6 +185,7 @@ impl Default for PatientGaitModel {
                 open: None,
                 open_human: None,
                 pending_message: None,
+                node: None,
             },
         };
         m.restart(0.0);
@@ -208,6 +226,7 @@ impl PatientGaitModel {
         s.open = None;
         s.open_human = None;
         s.pending_message = None;
+        s.node = None;
         if self.params.validate().is_ok() {
             let duration = self.params.cycle_duration;
             let (hip, ankle) = hip_ankle(&self.gait, duration, t0);
@@ -255,6 +274,8 @@ impl PatientGaitModel {
             infeasible: s.infeasible,
             reported: false,
             end: None,
+            left: None,
+            first: Some(self.inputs.angle),
         });
         s.open_human = s.human.clone();
         self.refresh_outputs();
@@ -279,13 +300,37 @@ impl PatientGaitModel {
             Some(open) if s.time > open.start && open.end != Some((end.q, end.dq)) => {
                 let t = s.time;
                 s.reopen(open);
-                let path = Hermite::new(open.start, t, open.knee.at(0.0), end);
+                let knee0 = match open.first {
+                    Some(angle) => {
+                        let k = first_knee(open.knee.at(0.0), end, t - open.start);
+                        if k.q != angle {
+                            if let Some(h) = s.human.as_mut() {
+                                let (hip, ankle) = hip_ankle(gait, duration, open.start);
+                                h.reset_to_equilibrium([hip.q, k.q, ankle.q]);
+                            }
+                        }
+                        k
+                    }
+                    None => open.knee.at(0.0),
+                };
+                let path = Hermite::new(open.start, t, knee0, end);
+                // The start: the mean of the two one-sided accelerations there, and the
+                // previous step's end half-sample taken again with it.
+                let mut start = path.at(open.start);
+                if let Some(left) = open.left {
+                    start.ddq = 0.5 * (start.ddq + left.acceleration);
+                }
                 let m = s
                     .human
                     .as_mut()
                     .map_or(Ok(()), |h| {
-                        share_frame(h, gait, &body, duration, open.start, path.at(open.start))
-                            .map(|_| ())
+                        let p =
+                            share_frame(h, gait, &body, duration, open.start, start)?.muscle_power;
+                        if let Some(left) = open.left {
+                            s.squared_power_integral +=
+                                left.weight * (p * p - left.power * left.power);
+                        }
+                        Ok(())
                     })
                     .and_then(|()| {
                         integrate(
@@ -299,6 +344,15 @@ impl PatientGaitModel {
                         )
                     });
                 s.time = t;
+                s.node = match (&m, &s.human) {
+                    (Ok((_, last)), Some(h)) => Some(NodeEnd {
+                        acceleration: path.at(t).ddq,
+                        power: h.frame().muscle_power,
+                        weight: 0.5 * last,
+                    }),
+                    _ => None,
+                };
+                let m = m.map(|(m, _)| m);
                 if let Some(o) = s.open.as_mut() {
                     o.end = Some((end.q, end.dq));
                 }
@@ -310,6 +364,14 @@ impl PatientGaitModel {
                     Ok(_) => Ok(()),
                     Err(e) => Err(e),
                 }
+            }
+            // Before the first step: the knee at t0 is the one last set.
+            Some(open) if open.first.is_some() && s.time <= open.start => {
+                s.open = Some(OpenStep {
+                    knee: inputs,
+                    ..open
+                });
+                Ok(())
             }
             _ => Ok(()),
         }
@@ -353,6 +415,8 @@ impl PatientGaitModel {
                     infeasible: s.infeasible,
                     reported: false,
                     end: None,
+                    left: s.node.take(),
+                    first: None,
                 });
                 match (&s.human, &mut s.open_human) {
                     (Some(h), Some(snapshot)) => h.copy_step_state_into(snapshot),
@@ -363,7 +427,7 @@ impl PatientGaitModel {
         let pending = s.pending_message.take();
         let (from, to) = (s.time, s.time + h);
         let end = knee.at(to - t_c);
-        let message = integrate(
+        let (message, _) = integrate(
             s,
             &self.gait,
             &body,
@@ -375,6 +439,7 @@ impl PatientGaitModel {
         if let Some(open) = s.open.as_mut() {
             (open.reported, open.end) = (message.is_some(), None);
         }
+        s.node = None;
         s.time = to;
         self.refresh_outputs();
         Ok(pending.or(message))
@@ -478,7 +543,8 @@ impl PatientState {
 
 /// Integrates [from, to] on the 1 ms human grid along `path`: ∫e² dt by Gauss per piece,
 /// the contraction dynamics, the frames at the grid points (`path` there, `end` at `to`)
-/// and ∫P_m² dt. Returns the message of an infeasible episode that starts.
+/// and ∫P_m² dt. Returns the message of an infeasible episode that starts and the length
+/// of the last piece.
 fn integrate(
     s: &mut PatientState,
     gait: &GaitTrajectory,
@@ -487,10 +553,11 @@ fn integrate(
     (from, to): (f64, f64),
     path: &dyn Fn(f64) -> CoordinateSample,
     end: CoordinateSample,
-) -> Result<Option<String>, String> {
+) -> Result<(Option<String>, f64), String> {
     let snap = 1e-9 * HUMAN_STEP;
     let mut message = None;
     let mut a = from;
+    let mut last = 0.0;
     while to - a > snap {
         let k = ((a - s.start_time) / HUMAN_STEP + 1e-9).floor() + 1.0;
         let mut b = s.start_time + k * HUMAN_STEP;
@@ -515,9 +582,28 @@ fn integrate(
                 message = m;
             }
         }
+        last = b - a;
         a = b;
     }
-    Ok(message)
+    Ok((message, last))
+}
+
+/// The knee at t0 for the first step [t0, t0 + h], given the inputs at both ends: those at
+/// t0, unless the step's end contradicts them — the trapezoid of θ̇ explains less than
+/// half of the step's displacement, a jump no smooth knee makes (the master has not set
+/// the knee there: fmpy's zeros, or start values off the motor's) — then the quadratic
+/// back from the end, θ₁ − θ̇₁ h + θ̈₁ h²/2.
+fn first_knee(start: CoordinateSample, end: CoordinateSample, h: f64) -> CoordinateSample {
+    let residual = end.q - start.q - 0.5 * h * (start.dq + end.dq);
+    let motion = (end.q - start.q).abs() + 0.5 * h * (start.dq.abs() + end.dq.abs());
+    if residual.abs() <= 0.5 * motion {
+        return start;
+    }
+    CoordinateSample {
+        q: end.q - end.dq * h + 0.5 * end.ddq * h * h,
+        dq: end.dq - end.ddq * h,
+        ddq: end.ddq,
+    }
 }
 
 /// The cubic Hermite through (θ, θ̇) at both ends of [a, b], with its derivatives.
