@@ -213,7 +213,7 @@ fn patient_on_the_monolithic_knee_reproduces_its_mise_and_j() {
             },
         )
         .unwrap();
-        let columns: Vec<&Vec<f64>> = knee.iter().map(|n| r.column(n).unwrap()).collect();
+        let columns: Vec<&[f64]> = knee.iter().map(|n| r.column(n).unwrap()).collect();
         let at = |k: usize| -> Vec<(&str, f64)> {
             knee.iter().zip(&columns).map(|(n, c)| (*n, c[k])).collect()
         };
@@ -234,7 +234,7 @@ fn patient_on_the_monolithic_knee_reproduces_its_mise_and_j() {
             }
         }
         let last = |n: &str| *r.column(n).unwrap().last().unwrap();
-        let rel = |n: &str| (i.get_real_by_name(n).unwrap() - last(n)) / last(n);
+        let mut rel = |n: &str| (i.get_real_by_name(n).unwrap() - last(n)) / last(n);
         let (e_mise, e_cost) = (rel("metrics.mise"), rel("metrics.cost"));
         println!("{}: MISE {e_mise:+.2e}, J {e_cost:+.2e}", p.name);
         // The knee path is the Hermite KafoOrthosis's muscles follow; the only difference

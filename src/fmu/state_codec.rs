@@ -32,8 +32,10 @@ pub const MAGIC: [u8; 8] = *b"KAFOSTAT";
 /// Version of the layout above and of both models' payloads; bump on any change.
 /// 1: hand-written field codec; 2: serde/postcard payload; 3: KafoOrthosis and PatientGait
 /// carry the applied gait trial, KafoOrthosis the ∫Σ(f_j v_j)² integral and B_r; 4: start,
-/// stop time, clock and initialization flag once, in the experiment, for every model.
-pub const FORMAT_VERSION: u32 = 4;
+/// stop time, clock and initialization flag once, in the experiment, for every model; 5:
+/// PatientGait and KneeController carry the start of the step last taken (taken again
+/// when the inputs at its end are set).
+pub const FORMAT_VERSION: u32 = 5;
 const CHECKSUM_LEN: usize = 32;
 const HEADER_LEN: usize = 8 + 4 + 8;
 

@@ -10,13 +10,14 @@
 //! it, frames are shared on the same 1 ms human grid as KafoOrthosis, and ∫e² dt
 //! (e = θ_ref − θ) is taken by 3-point Gauss–Legendre per piece. That step is provisional:
 //! when the master sets the knee inputs at t_k, the step is integrated again from its start
-//! along the cubic Hermite between the knee (θ, θ̇) at t_c and at t_k, and the frame at t_k
-//! is shared with the inputs set there — the path and end frame KafoOrthosis uses, so the
-//! integrals no longer carry the extrapolation's error. The knee at t0 is the one of
-//! initialization (the muscles start in equilibrium there): inputs set at t0 after
-//! initialization change the outputs at t0 but not the integrals, so a master that does
-//! not exchange outputs before the first step (fmpy's simulate_ssp sets them to 0) does
-//! not enter them (docs/ssp.md, "Right from the first step").
+//! along the cubic Hermite between the knee (θ, θ̇) at t_c and at t_k — the path
+//! KafoOrthosis's muscles follow — and ∫P_m² dt takes the frame at each communication point
+//! with the mean of the two one-sided knee accelerations there (a held voltage makes it
+//! jump; the monolithic loop's is continuous). The outputs at t_k are those of the inputs
+//! set there. The knee at t0 is the inputs last set at t0, unless the first step's end contradicts them (a master that
+//! has not exchanged outputs before the first step: fmpy's simulate_ssp sets them to 0);
+//! then it is extrapolated back from t1 and the muscles start in equilibrium there
+//! (docs/ssp.md, "Right from the first step").
 
 /// The PatientGait block (the human side with the knee as input), as its documentation states it.
 pub const EQUATIONS: &str = "\
@@ -25,8 +26,9 @@ knee inside   theta(t) = theta_c + omega_c tau + alpha_c tau^2 / 2,  tau = t - t
 a step        (theta_c, omega_c, alpha_c: the inputs knee.angle, knee.velocity,
               knee.acceleration set at the communication point t_c), until the inputs
               at the step's end t_k are set: then the step is integrated again along the
-              cubic Hermite of (theta, omega) at t_c and at t_k, the frame at t_k with
-              the inputs there (at t0: the knee of initialization)
+              cubic Hermite of (theta, omega) at t_c and at t_k; the frames for the
+              integral at t_c and t_k with the mean of the one-sided accelerations
+              (at t0: the knee set there, or back from t1 if t1 contradicts it)
 frames        every 1 ms of the human grid and at every communication point: inverse
               dynamics (reference hip/ankle, knee as above) -> T_net; T = T_net - M_passive;
               load sharing of T between muscles and orthosis (as KafoOrthosis)
@@ -284,11 +286,14 @@ impl PatientGaitModel {
 
     /// New knee inputs at the current communication point: the frame there is shared
     /// again with them (the outputs). After a step, that step is also integrated again
-    /// from its start along the cubic Hermite between the knee (θ, θ̇) there and here; its
-    /// trapezoid of ∫P_m² dt takes the frames at both ends with the Hermite's own
-    /// acceleration, so a knee acceleration that jumps at the communication point (a
-    /// voltage held over a step) enters with both one-sided values. Before the first step
-    /// the integrals stay those of initialization.
+    /// from its start along the cubic Hermite between the knee (θ, θ̇) there and here. The
+    /// trapezoid of ∫P_m² dt takes the frame at the start with the mean of the two
+    /// one-sided accelerations there (the previous step's Hermite and this one's; the
+    /// previous half-sample is taken again with it) and the frame at the end with this
+    /// Hermite's, until the next step gives the other side: a knee acceleration that jumps
+    /// at communication points (a voltage held over a step) enters as its mean. The first
+    /// step starts from the knee last set at t0, or from the one back from t1 when that
+    /// contradicts it ([`first_knee`]), with the muscles in equilibrium there.
     pub fn set_inputs(&mut self, inputs: KneeInputs) -> Result<(), String> {
         self.inputs = inputs;
         self.state.input_time = self.state.time;
@@ -300,6 +305,9 @@ impl PatientGaitModel {
             Some(open) if s.time > open.start && open.end != Some((end.q, end.dq)) => {
                 let t = s.time;
                 s.reopen(open);
+                // Only the last integration of this step reports (a master may set the
+                // inputs one by one).
+                s.pending_message = None;
                 let knee0 = match open.first {
                     Some(angle) => {
                         let k = first_knee(open.knee.at(0.0), end, t - open.start);
@@ -357,7 +365,7 @@ impl PatientGaitModel {
                     o.end = Some((end.q, end.dq));
                 }
                 match m {
-                    Ok(Some(m)) if !open.reported && s.pending_message.is_none() => {
+                    Ok(Some(m)) if !open.reported => {
                         s.pending_message = Some(m);
                         Ok(())
                     }
