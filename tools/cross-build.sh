@@ -114,15 +114,15 @@ build_linux() {
     || die "linux cdylib build failed"
   local files=("$TARGET_DIR/$triple/$PROFILE/lib$LIB.so")
   if [ -n "$BIN" ]; then
-    # The CLI is a test tool, not shipped: the release profile (no LTO) builds it faster.
-    # rustup's std serves x86-64; for aarch64 (no rustup std here) std is rebuilt as above.
+    # The CLI is a test tool, not shipped: the release profile (no LTO) builds it faster,
+    # for aarch64 without default features (no PNG rendering). rustup's std serves x86-64; for aarch64 (no rustup std here) std is rebuilt as above.
     if [ "$triple" = x86_64-unknown-linux-gnu ]; then
       run cargo zigbuild --release --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" \
         -p "$BIN_PKG" --bin "$BIN" || die "linux bin build failed"
     else
       run env "${envs[@]}" cargo-zigbuild build --release --target "$triple.$GLIBC_MAX" \
         --target-dir "$TARGET_DIR" -Zbuild-std=std,panic_abort -p "$BIN_PKG" --bin "$BIN" \
-        || die "$triple bin build failed"
+        --no-default-features || die "$triple bin build failed"
     fi
     files+=("$TARGET_DIR/$triple/release/$BIN")
   fi
@@ -170,10 +170,12 @@ build_win() {
     say "WARNING: $LIB.dll imports bcryptprimitives.dll (ProcessPrng): fails under Wine < 9"
   fi
   [ -n "$BIN" ] || return 0
-  # The CLI is a test tool, not shipped: the release profile (no LTO) builds it faster.
+  # The CLI is a test tool, not shipped: the release profile (no LTO) and no default
+  # features (no PNG rendering of the report) build it faster.
   out=$WIN_TARGET_DIR/$t/release
   run env "${envs[@]}" "$cargo" build --release -Zbuild-std=std,panic_abort --target "$t" \
-    --target-dir "$WIN_TARGET_DIR" -p "$BIN_PKG" --bin "$BIN" || die "windows bin build failed"
+    --target-dir "$WIN_TARGET_DIR" -p "$BIN_PKG" --bin "$BIN" --no-default-features \
+    || die "windows bin build failed"
   [ -f "$out/$BIN.exe" ] || die "missing output $out/$BIN.exe"
   say "OK $out/$BIN.exe: $(size_of "$out/$BIN.exe")"
 }

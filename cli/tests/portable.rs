@@ -69,13 +69,13 @@ fn highest_glibc(so: &Path) -> (u32, u32) {
         .expect("GLIBC version references")
 }
 
-/// The fmi2* functions the host build exports (the reference set).
+/// The fmi2* and fmi3* functions the host build exports (the reference set).
 fn exported_fmi_functions_elf(so: &Path) -> Vec<String> {
     let mut v: Vec<String> = objdump(&["-T"], so)
         .lines()
         .filter(|l| l.contains(" .text") || l.contains("DF .text"))
         .filter_map(|l| l.split_whitespace().last())
-        .filter(|n| n.starts_with("fmi2"))
+        .filter(|n| n.starts_with("fmi2") || n.starts_with("fmi3"))
         .map(str::to_string)
         .collect();
     v.sort();
@@ -102,13 +102,23 @@ fn exported_dll(dll: &Path) -> Vec<String> {
 }
 
 fn package(dir: &Path, binaries: &[(kafo_master::package::Platform, PathBuf)]) {
+    package_version(false, dir, binaries)
+}
+
+/// The FMI 2.0 (`fmi3` false) or FMI 3.0 archives of every FMU with `binaries`.
+fn package_version(fmi3: bool, dir: &Path, binaries: &[(kafo_master::package::Platform, PathBuf)]) {
     for entry in kafo_fmu::fmu::registry() {
         let documentation = (entry.documentation)();
+        let description = if fmi3 {
+            (entry.model_description3)()
+        } else {
+            (entry.model_description)()
+        };
         kafo_master::package::write_fmu(
             &kafo_master::package::FmuContents {
-                fmi3: false,
+                fmi3,
                 model_identifier: entry.model_identifier,
-                model_description: (entry.model_description)(),
+                model_description: description,
                 documentation: &documentation,
                 binaries,
                 resources: &[],
@@ -230,7 +240,7 @@ fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
         wine.display()
     );
     let expected = exported_fmi_functions_elf(&common::host_library());
-    assert_eq!(expected.len(), 34, "{expected:?}");
+    assert_eq!(expected.len(), 34 + 75, "{expected:?}");
     assert_eq!(
         exported_dll(&dll),
         expected,
@@ -351,7 +361,7 @@ fn aarch64_linux_runs_under_qemu_like_linux64() {
         );
     }
     let expected = exported_fmi_functions_elf(&common::host_library());
-    assert_eq!(expected.len(), 34, "{expected:?}");
+    assert_eq!(expected.len(), 34 + 75, "{expected:?}");
     assert_eq!(exported_fmi_functions_elf(&so), expected);
     eprintln!(
         "aarch64-linux libkafo_fmu.so: {} bytes",
@@ -411,4 +421,89 @@ fn every_fmu_with_linux64_and_win64_is_at_most_1_mb() {
     for (model, len) in sizes {
         assert!(len <= 1_000_000, "{model}.fmu is {len} bytes, over 1 MB");
     }
+}
+
+/// The FMI 3.0 archives with the three shipped platforms (x86_64-linux for glibc 2.17,
+/// x86_64-windows, aarch64-linux): each at most 2 MB, and the cross-built masters (kafo.exe
+/// under wine, the aarch64 kafo under qemu) load their platform's binary from them and
+/// agree with this host's run of the same archives.
+#[test]
+#[ignore = "needs the portable build (cargo run --release -- dist --install-tools --windows-cli --arm-cli), wine64 and qemu-user (Debian packages)"]
+fn fmi3_archives_with_three_platforms_run_under_wine_and_qemu_like_the_host() {
+    use kafo_master::package::Platform;
+    let t = target_dir();
+    let linux = built(
+        t.join("x86_64-unknown-linux-gnu/dist/libkafo_fmu.so"),
+        "the glibc-2.17 FMU binary",
+    );
+    let dll = built(
+        t.join("win/x86_64-win7-windows-gnu/dist/kafo_fmu.dll"),
+        "the win64 FMU binary",
+    );
+    let arm = built(
+        t.join("aarch64-unknown-linux-gnu/dist/libkafo_fmu.so"),
+        "the aarch64-linux FMU binary",
+    );
+    let exe = built(
+        t.join("win/x86_64-win7-windows-gnu/release/kafo.exe"),
+        "the win64 kafo.exe",
+    );
+    let arm_exe = built(
+        t.join("aarch64-unknown-linux-gnu/release/kafo"),
+        "the aarch64 kafo",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    package_version(
+        true,
+        dir.path(),
+        &[
+            (Platform::Linux64, linux),
+            (Platform::Win64, dll),
+            (Platform::Aarch64Linux, arm),
+        ],
+    );
+    let mut sizes = Vec::new();
+    for entry in kafo_fmu::fmu::registry() {
+        let fmu = dir.path().join(format!("{}.fmu", entry.model_identifier));
+        let archive = kafo_master::ExtractedFmu::extract(&fmu).expect("the archive opens");
+        for folder in ["x86_64-linux", "x86_64-windows", "aarch64-linux"] {
+            let ext = if folder == "x86_64-windows" {
+                "dll"
+            } else {
+                "so"
+            };
+            let bin = archive.root().join(format!(
+                "binaries/{folder}/{}.{ext}",
+                entry.model_identifier
+            ));
+            assert!(bin.is_file(), "{} lacks {}", fmu.display(), bin.display());
+        }
+        let len = std::fs::metadata(&fmu).unwrap().len();
+        sizes.push((entry.model_identifier, len));
+        assert!(
+            len <= 2_000_000,
+            "{}.fmu (FMI 3.0) is {len} bytes, over 2 MB",
+            entry.model_identifier
+        );
+    }
+    eprintln!("FMI 3.0 FMU sizes with three platforms [bytes]: {sizes:?}");
+    std::fs::copy(&exe, dir.path().join("kafo.exe")).unwrap();
+    let prefix = tempfile::tempdir().unwrap();
+    assert_cycles_match_host("x86_64-windows (FMI 3.0)", dir.path(), |args| {
+        let mut c = Command::new("/usr/lib/wine/wine64");
+        c.env("WINEPREFIX", prefix.path())
+            .env("WINEDEBUG", "-all")
+            .env("WINEDLLOVERRIDES", "mscoree,mshtml=")
+            .arg("kafo.exe")
+            .args(args);
+        c
+    });
+    assert_cycles_match_host("aarch64-linux (FMI 3.0)", dir.path(), |args| {
+        let mut c = Command::new("qemu-aarch64");
+        c.arg("-L")
+            .arg(kafo::dist::AARCH64_SYSROOT)
+            .arg(&arm_exe)
+            .args(args);
+        c
+    });
 }
