@@ -109,6 +109,80 @@ fn mise_is_bit_identical_without_the_human_model() {
     }
 }
 
+/// One cycle of a master that sets everything one value at a time in initialization mode
+/// (each set restarts the model): metrics.cost, .cost_tracking, .mise.
+fn textbook_cycle(
+    fmu: &Fmu,
+    patient: &StudyPatient,
+    kp: f64,
+    ki: f64,
+    t: f64,
+    human: bool,
+) -> [f64; 3] {
+    let md = fmu.model_description();
+    let mut inst = fmu.instantiate(&md.model_name, false, false).unwrap();
+    let tolerance = md.default_experiment.and_then(|d| d.tolerance);
+    inst.setup_experiment(tolerance, 0.0, Some(t)).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    for (name, v) in patient.fmu_parameters() {
+        inst.set_real_by_name(&name, v).unwrap();
+    }
+    for (name, v) in [
+        ("controller.kp", kp),
+        ("controller.ki", ki),
+        ("gait.duration", t),
+    ] {
+        inst.set_real_by_name(name, v).unwrap();
+    }
+    inst.set_boolean_by_name("controller.periodic_start", true)
+        .unwrap();
+    inst.set_boolean_by_name("human.enabled", human).unwrap();
+    inst.exit_initialization_mode().unwrap();
+    let n = (t / 1e-3).round();
+    for k in 0..n as u64 {
+        inst.do_step(k as f64 * (t / n), t / n, true).unwrap();
+    }
+    let vr = |n: &str| md.require(n).unwrap().value_reference;
+    let mut m = [0.0; 3];
+    let vrs = [
+        vr("metrics.cost"),
+        vr("metrics.cost_tracking"),
+        vr("metrics.mise"),
+    ];
+    inst.get_real(&vrs, &mut m).unwrap();
+    inst.terminate().unwrap();
+    inst.free();
+    m
+}
+
+/// The runner sets its values in three batches before fmi2SetupExperiment, the periodic
+/// start and human model last (fewer restarts of the model: the orbit once): the cycle is
+/// bit for bit that of a master setting each value on its own in initialization mode.
+#[test]
+fn batched_runner_equals_one_value_per_set_call() {
+    let fmu = fmu();
+    for (patient, kp, ki, t) in [
+        (StudyPatient::ais_c(0.5), 15.0, 20.0, NOMINAL_DURATION),
+        (StudyPatient::from_preset(&PRESETS[0]), 100.0, 0.0, 0.1562),
+        (StudyPatient::from_preset(&PRESETS[2]), 1.0, 6.0, 1.3),
+    ] {
+        for human in [true, false] {
+            let r = CycleRunner::new(&fmu, &patient, true)
+                .unwrap()
+                .with_human(human)
+                .run(kp, ki, t)
+                .unwrap();
+            let m = textbook_cycle(&fmu, &patient, kp, ki, t, human);
+            assert_eq!(
+                [r.cost, r.cost_tracking, r.mise].map(f64::to_bits),
+                m.map(f64::to_bits),
+                "{} kp {kp} ki {ki} t {t} human {human}",
+                patient.name
+            );
+        }
+    }
+}
+
 #[test]
 fn tuning_beats_table1_and_every_grid_point() {
     let fmu = fmu();

@@ -717,32 +717,44 @@ impl<'a> CycleRunner<'a> {
         let h = duration / n;
         let md = self.fmu.model_description();
         let mut inst = self.fmu.instantiate(&md.model_name, false, false)?;
-        let tolerance = md.default_experiment.and_then(|d| d.tolerance);
-        inst.setup_experiment(tolerance, 0.0, Some(duration))?;
-        inst.enter_initialization_mode()?;
-        let (vrs, values): (Vec<u32>, Vec<f64>) = self.parameters.iter().copied().unzip();
-        inst.set_real(&vrs, &values)?;
-        inst.set_real(
-            &[self.vr_beta, self.vr_kp, self.vr_ki, self.vr_duration],
-            &[beta, kp, ki, duration],
-        )?;
+        // Every batch of set calls before initialization restarts the model (periodic
+        // orbit, human model at t = 0), so the values go in few batches and before
+        // fmi2SetupExperiment (FMI 2.0 allows setting them once instantiated): periodic
+        // start and human model off while the reals and the trial go in (no orbit for the default gains,
+        // no human model for the default patient), then the booleans, so the orbit is
+        // computed once and the later restarts reuse it (the same values, bit for bit).
+        inst.set_boolean(&[self.vr_periodic, self.vr_human], &[false, false])?;
+        let (mut vrs, mut values): (Vec<u32>, Vec<f64>) = self.parameters.iter().copied().unzip();
+        vrs.extend([self.vr_beta, self.vr_kp, self.vr_ki, self.vr_duration]);
+        values.extend([beta, kp, ki, duration]);
         if let Some(p) = p_ref {
-            inst.set_real(&[self.vr_p_ref], &[p])?;
+            vrs.push(self.vr_p_ref);
+            values.push(p);
         }
         if let Some(v) = self.model.voltage_limit {
-            inst.set_boolean(&[self.vr_voltage_limit], &[true])?;
-            inst.set_real(&[self.vr_voltage_max], &[v])?;
+            vrs.push(self.vr_voltage_max);
+            values.push(v);
         }
         if let Some(b) = self.model.muscle_b_r {
-            inst.set_real(&[self.vr_b_r], &[b])?;
+            vrs.push(self.vr_b_r);
+            values.push(b);
         }
-        inst.set_boolean(
-            &[self.vr_periodic, self.vr_human],
-            &[self.periodic_start, self.human],
-        )?;
+        inst.set_real(&vrs, &values)?;
         if let Some((file, _)) = &self.trial {
             inst.set_string_by_name("gait.trial_file", file)?;
         }
+        let mut bools = vec![
+            (self.vr_periodic, self.periodic_start),
+            (self.vr_human, self.human),
+        ];
+        if self.model.voltage_limit.is_some() {
+            bools.push((self.vr_voltage_limit, true));
+        }
+        let (bvrs, bvalues): (Vec<u32>, Vec<bool>) = bools.into_iter().unzip();
+        inst.set_boolean(&bvrs, &bvalues)?;
+        let tolerance = md.default_experiment.and_then(|d| d.tolerance);
+        inst.setup_experiment(tolerance, 0.0, Some(duration))?;
+        inst.enter_initialization_mode()?;
         inst.exit_initialization_mode()?;
         if p_ref.is_none() && self.human {
             let mut p = [0.0];
