@@ -235,7 +235,14 @@ pub struct ModelSlave<M: FmuModel> {
     x: Experiment,
     fresh: M,
     table: &'static VariableTable<M>,
+    /// Positions in `table` of the Real outputs, which every step checks for non-finite
+    /// values (found once per process: scanning every variable's causality after each step
+    /// was ≈ 5 % of a loop-only KafoOrthosis cycle).
+    real_outputs: &'static [usize],
 }
+
+/// The cache key of [`ModelSlave::real_outputs`].
+struct RealOutputs;
 
 impl<M: FmuModel> ModelSlave<M> {
     pub fn new(resources: Option<&Path>) -> Result<Self, String> {
@@ -245,6 +252,16 @@ impl<M: FmuModel> ModelSlave<M> {
             model,
             x: Experiment::default(),
             table: M::table(),
+            real_outputs: cached::<(M, RealOutputs), Vec<usize>>(|| {
+                let t = M::table();
+                (0..t.variables.len())
+                    .filter(|&i| {
+                        let v = &t.variables[i];
+                        v.causality == Causality::Output
+                            && matches!(v.access, Access::Float64 { .. })
+                    })
+                    .collect()
+            }),
         })
     }
 
@@ -357,9 +374,9 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
     }
     fn non_finite_output(&self) -> Option<(&'static str, f64)> {
         let t = self.table;
-        t.variables
+        self.real_outputs
             .iter()
-            .filter(|v| v.causality == Causality::Output)
+            .map(|&i| &t.variables[i])
             .find_map(|v| match &v.access {
                 Access::Float64 { get, .. } => {
                     let x = get(&self.model, v.index);
