@@ -11,6 +11,9 @@
 #   - the portable FMU binaries: `kafo dist --install-tools` (docs/platforms.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Each step's wall time, so a slow run says where its time went.
+run_start=$(date +%s); lap_start=$run_start
+lap() { echo "[run-all] $1: $(( $(date +%s) - lap_start )) s (total $(( $(date +%s) - run_start )) s)"; lap_start=$(date +%s); }
 
 need=()
 command -v cc >/dev/null 2>&1 || need+=(gcc)
@@ -34,18 +37,22 @@ fi
 .venv/bin/python -c 'import kafo_population' >/dev/null 2>&1 \
   || .venv/bin/python -m pip install -q --disable-pip-version-check -e python/
 export KAFO_PYTHON="$PWD/.venv/bin/python"
+lap "Debian packages and .venv"
 
 # Portable binaries (cli/tests/portable.rs checks them): linux64 against glibc 2.17,
 # win64 with kafo.exe for the wine test and aarch64-linux with its kafo for the qemu test;
 # `kafo dist` installs its tools (Debian packages, python/requirements-dist.txt into .venv)
 # and writes dist/*.fmu.
 cargo run --release -- dist --install-tools --windows-cli --arm-cli
+lap "kafo dist"
 
 # Release build of the workspace: the FMU binary the tests load is
 # target/release/libkafo_fmu.so. Every test, the ignored ones too (they need ../shared/data,
 # fmpy in .venv, the portable build or wine, all of which are there now).
 cargo build --release --workspace --all-targets
+lap "release build"
 cargo test --release --workspace --all-targets -- --include-ignored
+lap "cargo test"
 
 # valgrind memcheck: a full cycle of every FMU through the master plus an FMU-state round
 # trip (tests/valgrind_cycle.rs, ≈ 60 s on 2 busy cores); fails on any invalid access or
@@ -55,6 +62,7 @@ vg_bin=$(cargo test --release -p kafo-fmu --test valgrind_cycle --no-run --messa
 [ -x "$vg_bin" ] || { echo "valgrind_cycle test binary not found" >&2; exit 1; }
 valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
   --show-leak-kinds=definite,indirect "$vg_bin" --test-threads=1
+lap "valgrind"
 
 # Fuzzing (libFuzzer through cargo-fuzz), bounded: 60 s per target, seeds in fuzz/corpus/.
 # The machine has a stable toolchain only: RUSTC_BOOTSTRAP lets cargo-fuzz pass its
@@ -83,6 +91,7 @@ if [ "$fuzz_seconds" -gt 0 ]; then
       exit 1
     fi
   done
+  lap "fuzzing"
 fi
 # The README's first command on a fresh clone of this commit, with an empty target
 # directory of its own (what a new user does; `cargo run` alone must build the FMU binaries).
@@ -103,5 +112,6 @@ if [ "${KAFO_FRESH_CLONE:-1}" != 0 ]; then
   done
   tail -n 5 "$fresh/main-job.log"
   echo "fresh clone: main job OK"
+  lap "fresh-clone main job"
 fi
 echo "all tests passed"
