@@ -67,20 +67,35 @@ struct Xml {
     w: Writer<Vec<u8>>,
 }
 
+type Attributes<'a> = Vec<(&'a str, String)>;
+
 impl Xml {
-    fn start(&mut self, name: &str, attrs: &[(&str, String)]) {
+    /// A document with its XML declaration, indented by two spaces.
+    fn new() -> Self {
+        let mut x = Xml {
+            w: Writer::new_with_indent(Vec::new(), b' ', 2),
+        };
+        x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+        x
+    }
+    /// The document's text, ending in a newline.
+    fn finish(self) -> String {
+        let mut text = String::from_utf8(self.w.into_inner()).expect("quick-xml writes UTF-8");
+        text.push('\n');
+        text
+    }
+    fn tag<'a>(name: &'a str, attrs: &[(&str, String)]) -> BytesStart<'a> {
         let mut e = BytesStart::new(name);
         for (k, v) in attrs {
             e.push_attribute((*k, v.as_str()));
         }
-        self.event(Event::Start(e));
+        e
+    }
+    fn start(&mut self, name: &str, attrs: &[(&str, String)]) {
+        self.event(Event::Start(Self::tag(name, attrs)));
     }
     fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
-        let mut e = BytesStart::new(name);
-        for (k, v) in attrs {
-            e.push_attribute((*k, v.as_str()));
-        }
-        self.event(Event::Empty(e));
+        self.event(Event::Empty(Self::tag(name, attrs)));
     }
     fn end(&mut self, name: &str) {
         self.event(Event::End(BytesEnd::new(name)));
@@ -194,28 +209,110 @@ fn describe<'a, M>(table: &'a VariableTable<M>, defaults: &M) -> Vec<Described<'
         .collect()
 }
 
-fn render_described(info: &FmuInfo, variables: &[Described], guid: &str) -> String {
-    let mut x = Xml {
-        w: Writer::new_with_indent(Vec::new(), b' ', 2),
+/// The attributes of the root element: FMI 2.0 names the content token `guid`, FMI 3.0
+/// `instantiationToken` and has no event indicators to count.
+fn root_attributes<'a>(info: &FmuInfo, version: FmiVersion, token: &str) -> Attributes<'a> {
+    let (fmi_version, token_name) = match version {
+        FmiVersion::V2 => ("2.0", "guid"),
+        FmiVersion::V3 => ("3.0", "instantiationToken"),
     };
-    x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    let mut a = vec![
+        ("fmiVersion", fmi_version.into()),
+        ("modelName", info.model_name.into()),
+        (token_name, token.into()),
+        ("description", info.description.into()),
+        (
+            "generationTool",
+            format!("kafo {}", env!("CARGO_PKG_VERSION")),
+        ),
+        ("variableNamingConvention", "structured".into()),
+    ];
+    if version == FmiVersion::V2 {
+        a.push(("numberOfEventIndicators", "0".into()));
+    }
+    a
+}
+
+fn flag(b: bool) -> String {
+    if b { "true" } else { "false" }.to_string()
+}
+
+/// The attributes every variable has in both versions, `initial` included.
+fn variable_attributes<'a>(v: &Described) -> Attributes<'a> {
+    let mut a = vec![
+        ("name", v.name.to_string()),
+        ("valueReference", v.value_reference.to_string()),
+        ("description", v.description.to_string()),
+        ("causality", v.causality.as_str().into()),
+        ("variability", v.variability.as_str().into()),
+    ];
+    if matches!(v.causality, Causality::CalculatedParameter) {
+        a.push(("initial", "calculated".into()));
+    }
+    a
+}
+
+/// The element of a variable's type in `version` (`Real` / `Float64`, ...), with its unit,
+/// display unit and bounds appended to `a`; the start value is left to the caller.
+fn type_element(kind: &Kind, version: FmiVersion, a: &mut Attributes) -> &'static str {
+    let v2 = version == FmiVersion::V2;
+    match kind {
+        Kind::Real { unit, min, max } => {
+            if let Some(u) = unit {
+                a.push(("unit", (*u).to_string()));
+                if let Some((dname, _)) = units::find(u).and_then(|d| d.display) {
+                    a.push(("displayUnit", dname.to_string()));
+                }
+            }
+            push_bounds(a, min.map(real_text), max.map(real_text));
+            if v2 {
+                "Real"
+            } else {
+                "Float64"
+            }
+        }
+        Kind::Integer { min, max } => {
+            push_bounds(a, min.map(|m| m.to_string()), max.map(|m| m.to_string()));
+            if v2 {
+                "Integer"
+            } else {
+                "Int32"
+            }
+        }
+        Kind::Boolean => "Boolean",
+        Kind::String => "String",
+    }
+}
+
+fn push_bounds(a: &mut Attributes, min: Option<String>, max: Option<String>) {
+    a.extend(min.map(|m| ("min", m)));
+    a.extend(max.map(|m| ("max", m)));
+}
+
+/// Outputs and calculated parameters: the initial unknowns.
+fn is_initial_unknown(v: &Described) -> bool {
+    matches!(
+        v.causality,
+        Causality::Output | Causality::CalculatedParameter
+    )
+}
+
+/// An output's `dependencies` attribute: each input it depends on as `key` finds it
+/// (index in FMI 2.0, value reference in FMI 3.0).
+fn push_dependencies(a: &mut Attributes, v: &Described, key: impl Fn(&str) -> Option<String>) {
+    if let Some(deps) = &v.depends_on {
+        let list: Vec<String> = deps.iter().filter_map(|n| key(n)).collect();
+        a.push(("dependencies", list.join(" ")));
+    }
+}
+
+fn render_described(info: &FmuInfo, variables: &[Described], guid: &str) -> String {
+    let mut x = Xml::new();
     let nvars = variables.len();
     x.start(
         "fmiModelDescription",
-        &[
-            ("fmiVersion", "2.0".into()),
-            ("modelName", info.model_name.into()),
-            ("guid", guid.into()),
-            ("description", info.description.into()),
-            (
-                "generationTool",
-                format!("kafo {}", env!("CARGO_PKG_VERSION")),
-            ),
-            ("variableNamingConvention", "structured".into()),
-            ("numberOfEventIndicators", "0".into()),
-        ],
+        &root_attributes(info, FmiVersion::V2, guid),
     );
-    let flag = |b: bool| if b { "true" } else { "false" }.to_string();
     x.empty(
         "CoSimulation",
         &[
@@ -241,46 +338,9 @@ fn render_described(info: &FmuInfo, variables: &[Described], guid: &str) -> Stri
             " index {} ",
             i + 1
         ))));
-        let mut attrs = vec![
-            ("name", v.name.to_string()),
-            ("valueReference", v.value_reference.to_string()),
-            ("description", v.description.to_string()),
-            ("causality", v.causality.as_str().into()),
-            ("variability", v.variability.as_str().into()),
-        ];
-        if matches!(v.causality, Causality::CalculatedParameter) {
-            attrs.push(("initial", "calculated".into()));
-        }
-        x.start("ScalarVariable", &attrs);
+        x.start("ScalarVariable", &variable_attributes(v));
         let mut a = Vec::new();
-        let element = match &v.kind {
-            Kind::Real { unit, min, max } => {
-                if let Some(u) = unit {
-                    a.push(("unit", (*u).to_string()));
-                    if let Some((dname, _)) = units::find(u).and_then(|d| d.display) {
-                        a.push(("displayUnit", dname.to_string()));
-                    }
-                }
-                if let Some(lo) = min {
-                    a.push(("min", real_text(*lo)));
-                }
-                if let Some(hi) = max {
-                    a.push(("max", real_text(*hi)));
-                }
-                "Real"
-            }
-            Kind::Integer { min, max } => {
-                if let Some(lo) = min {
-                    a.push(("min", lo.to_string()));
-                }
-                if let Some(hi) = max {
-                    a.push(("max", hi.to_string()));
-                }
-                "Integer"
-            }
-            Kind::Boolean => "Boolean",
-            Kind::String => "String",
-        };
+        let element = type_element(&v.kind, FmiVersion::V2, &mut a);
         if let Some(s) = &v.start {
             a.push(("start", s.clone()));
         }
@@ -299,25 +359,15 @@ fn render_described(info: &FmuInfo, variables: &[Described], guid: &str) -> Stri
         x.start("Outputs", &[]);
         for &i in &outputs {
             let mut a = vec![("index", (i + 1).to_string())];
-            if let Some(deps) = &variables[i].depends_on {
-                let list: Vec<String> = deps
-                    .iter()
-                    .filter_map(|n| index_of(n))
-                    .map(|k| k.to_string())
-                    .collect();
-                a.push(("dependencies", list.join(" ")));
-            }
+            push_dependencies(&mut a, &variables[i], |n| {
+                index_of(n).map(|k| k.to_string())
+            });
             x.empty("Unknown", &a);
         }
         x.end("Outputs");
     }
     let initial: Vec<usize> = (0..nvars)
-        .filter(|&i| {
-            matches!(
-                variables[i].causality,
-                Causality::Output | Causality::CalculatedParameter
-            )
-        })
+        .filter(|&i| is_initial_unknown(&variables[i]))
         .collect();
     if !initial.is_empty() {
         x.start("InitialUnknowns", &[]);
@@ -328,9 +378,7 @@ fn render_described(info: &FmuInfo, variables: &[Described], guid: &str) -> Stri
     }
     x.end("ModelStructure");
     x.end("fmiModelDescription");
-    let mut text = String::from_utf8(x.w.into_inner()).expect("quick-xml writes UTF-8");
-    text.push('\n');
-    text
+    x.finish()
 }
 
 /// UnitDefinitions, LogCategories and DefaultExperiment: the same in both versions but for
@@ -412,25 +460,11 @@ fn write_units_categories_experiment(
 /// values as [`render_described`], in FMI 3.0's elements (`Float64`, `Int32`, ...), with
 /// `time` as the independent variable and ModelStructure by value reference.
 fn render_described3(info: &FmuInfo, variables: &[Described], token: &str) -> String {
-    let mut x = Xml {
-        w: Writer::new_with_indent(Vec::new(), b' ', 2),
-    };
-    x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    let mut x = Xml::new();
     x.start(
         "fmiModelDescription",
-        &[
-            ("fmiVersion", "3.0".into()),
-            ("modelName", info.model_name.into()),
-            ("instantiationToken", token.into()),
-            ("description", info.description.into()),
-            (
-                "generationTool",
-                format!("kafo {}", env!("CARGO_PKG_VERSION")),
-            ),
-            ("variableNamingConvention", "structured".into()),
-        ],
+        &root_attributes(info, FmiVersion::V3, token),
     );
-    let flag = |b: bool| if b { "true" } else { "false" }.to_string();
     x.empty(
         "CoSimulation",
         &[
@@ -465,44 +499,8 @@ fn render_described3(info: &FmuInfo, variables: &[Described], token: &str) -> St
         ],
     );
     for v in variables {
-        let mut a = vec![
-            ("name", v.name.to_string()),
-            ("valueReference", v.value_reference.to_string()),
-            ("description", v.description.to_string()),
-            ("causality", v.causality.as_str().into()),
-            ("variability", v.variability.as_str().into()),
-        ];
-        if matches!(v.causality, Causality::CalculatedParameter) {
-            a.push(("initial", "calculated".into()));
-        }
-        let element = match &v.kind {
-            Kind::Real { unit, min, max } => {
-                if let Some(u) = unit {
-                    a.push(("unit", (*u).to_string()));
-                    if let Some((dname, _)) = units::find(u).and_then(|d| d.display) {
-                        a.push(("displayUnit", dname.to_string()));
-                    }
-                }
-                if let Some(lo) = min {
-                    a.push(("min", real_text(*lo)));
-                }
-                if let Some(hi) = max {
-                    a.push(("max", real_text(*hi)));
-                }
-                "Float64"
-            }
-            Kind::Integer { min, max } => {
-                if let Some(lo) = min {
-                    a.push(("min", lo.to_string()));
-                }
-                if let Some(hi) = max {
-                    a.push(("max", hi.to_string()));
-                }
-                "Int32"
-            }
-            Kind::Boolean => "Boolean",
-            Kind::String => "String",
-        };
+        let mut a = variable_attributes(v);
+        let element = type_element(&v.kind, FmiVersion::V3, &mut a);
         match (&v.kind, &v.start) {
             // A String's start value is a child element in FMI 3.0.
             (Kind::String, Some(start)) => {
@@ -533,22 +531,10 @@ fn render_described3(info: &FmuInfo, variables: &[Described], token: &str) -> St
         .filter(|v| v.causality == Causality::Output)
     {
         let mut a = vec![("valueReference", v.value_reference.to_string())];
-        if let Some(deps) = &v.depends_on {
-            let list: Vec<String> = deps
-                .iter()
-                .filter_map(|n| reference_of(n))
-                .map(|r| r.to_string())
-                .collect();
-            a.push(("dependencies", list.join(" ")));
-        }
+        push_dependencies(&mut a, v, |n| reference_of(n).map(|r| r.to_string()));
         x.empty("Output", &a);
     }
-    for v in variables.iter().filter(|v| {
-        matches!(
-            v.causality,
-            Causality::Output | Causality::CalculatedParameter
-        )
-    }) {
+    for v in variables.iter().filter(|v| is_initial_unknown(v)) {
         x.empty(
             "InitialUnknown",
             &[("valueReference", v.value_reference.to_string())],
@@ -556,9 +542,7 @@ fn render_described3(info: &FmuInfo, variables: &[Described], token: &str) -> St
     }
     x.end("ModelStructure");
     x.end("fmiModelDescription");
-    let mut text = String::from_utf8(x.w.into_inner()).expect("quick-xml writes UTF-8");
-    text.push('\n');
-    text
+    x.finish()
 }
 
 /// The GUID / instantiation token of a document: SHA-256 of it rendered with an empty
