@@ -152,6 +152,25 @@ pub(crate) unsafe fn unsupported(
     })
 }
 
+/// The end of an FMU-state call: OK after `ok` has used the value, else Error with the
+/// reason.
+fn conclude<T>(
+    inst: &Instance,
+    function: &str,
+    result: Result<T, String>,
+    ok: impl FnOnce(&Instance, T),
+) -> Status {
+    match result {
+        Ok(v) => {
+            ok(inst, v);
+            Status::Ok
+        }
+        Err(e) => inst.error(function, &e),
+    }
+}
+
+const NULL_STATE_POINTER: &str = "FMUstate (the pointer to the state) is NULL";
+
 /// fmi2GetFMUstate / fmi3GetFMUState.
 ///
 /// # Safety
@@ -164,20 +183,14 @@ pub(crate) unsafe fn get_fmu_state(
 ) -> Status {
     checked(c, function, allowed, |inst| {
         if state.is_null() {
-            return inst.error(function, "FMUstate (the pointer to the state) is NULL");
+            return inst.error(function, NULL_STATE_POINTER);
         }
-        match inst.get_fmu_state(*state) {
-            Ok(p) => {
-                *state = p;
-                inst.log(
-                    Status::Ok,
-                    "logEvents",
-                    &format!("{function}: state {p:?} saved"),
-                );
-                Status::Ok
-            }
-            Err(e) => inst.error(function, &e),
-        }
+        let saved = inst.get_fmu_state(*state);
+        conclude(inst, function, saved, |inst, p| {
+            *state = p;
+            let text = format!("{function}: state {p:?} saved");
+            inst.log(Status::Ok, "logEvents", &text);
+        })
     })
 }
 
@@ -192,21 +205,14 @@ pub(crate) unsafe fn set_fmu_state(
     state: StatePtr,
 ) -> Status {
     checked(c, function, allowed, |inst| {
-        match inst.set_fmu_state(state) {
-            Ok(()) => {
-                inst.log(
-                    Status::Ok,
-                    "logEvents",
-                    &format!(
-                        "{function}: state {state:?} restored (time {}, {})",
-                        inst.slave.time(),
-                        inst.state
-                    ),
-                );
-                Status::Ok
-            }
-            Err(e) => inst.error(function, &format!("{e}; nothing was changed")),
-        }
+        let restored = inst
+            .set_fmu_state(state)
+            .map_err(|e| format!("{e}; nothing was changed"));
+        conclude(inst, function, restored, |inst, ()| {
+            let (time, mode) = (inst.slave.time(), inst.state);
+            let text = format!("{function}: state {state:?} restored (time {time}, {mode})");
+            inst.log(Status::Ok, "logEvents", &text);
+        })
     })
 }
 
@@ -224,13 +230,8 @@ pub(crate) unsafe fn free_fmu_state(
         if state.is_null() {
             return Status::Ok;
         }
-        match inst.free_fmu_state(*state) {
-            Ok(()) => {
-                *state = std::ptr::null_mut();
-                Status::Ok
-            }
-            Err(e) => inst.error(function, &e),
-        }
+        let freed = inst.free_fmu_state(*state);
+        conclude(inst, function, freed, |_, ()| *state = std::ptr::null_mut())
     })
 }
 
@@ -249,13 +250,8 @@ pub(crate) unsafe fn serialized_size(
         if size.is_null() {
             return inst.error(function, "size is NULL");
         }
-        match inst.serialize_fmu_state(state) {
-            Ok(bytes) => {
-                *size = bytes.len();
-                Status::Ok
-            }
-            Err(e) => inst.error(function, &e),
-        }
+        let bytes = inst.serialize_fmu_state(state);
+        conclude(inst, function, bytes, |_, b| *size = b.len())
     })
 }
 
@@ -307,17 +303,14 @@ pub(crate) unsafe fn deserialize(
 ) -> Status {
     checked(c, function, allowed, |inst| {
         if state.is_null() {
-            return inst.error(function, "FMUstate (the pointer to the state) is NULL");
+            return inst.error(function, NULL_STATE_POINTER);
         }
         let Some(bytes) = array(bytes, size) else {
             return inst.error(function, "serializedState is NULL but size > 0");
         };
-        match inst.deserialize_fmu_state(bytes, *state) {
-            Ok(p) => {
-                *state = p;
-                Status::Ok
-            }
-            Err(e) => inst.error(function, &format!("{e}; no state was made")),
-        }
+        let made = inst
+            .deserialize_fmu_state(bytes, *state)
+            .map_err(|e| format!("{e}; no state was made"));
+        conclude(inst, function, made, |_, p| *state = p)
     })
 }
