@@ -1,21 +1,13 @@
 //! The FMI 2.0 Co-Simulation state machine (standard §4.2.4): which functions each state
 //! allows.
 
+use crate::instance::state::without;
 pub use crate::instance::state::{names, State};
 
 use State::*;
 
 /// All states but fatal (reset, debug logging, FMU state functions).
-pub const ANY_BUT_FATAL: &[State] = &[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-];
+pub const ANY_BUT_FATAL: &[State] = &without::<8>(State::ALL, &[Fatal]);
 pub const SETUP: &[State] = &[Instantiated];
 pub const EXIT_INIT: &[State] = &[InitializationMode];
 pub const DO_STEP: &[State] = &[StepComplete];

@@ -7,33 +7,67 @@ use serde::{Deserialize, Serialize};
 
 use std::fmt;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum State {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-    Fatal,
+/// Declares [`State`] from its variants and their names, and `State::ALL`, every state in
+/// the order declared, so that the list of states is written once.
+macro_rules! states {
+    ($($state:ident => $name:literal,)*) => {
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+        pub enum State {
+            $($state,)*
+        }
+
+        impl State {
+            pub const ALL: &'static [State] = &[$(State::$state,)*];
+        }
+
+        impl fmt::Display for State {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(match self {
+                    $(State::$state => $name,)*
+                })
+            }
+        }
+    };
 }
 
-impl fmt::Display for State {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            State::Instantiated => "instantiated",
-            State::InitializationMode => "initializationMode",
-            State::StepComplete => "stepComplete",
-            State::StepInProgress => "stepInProgress",
-            State::StepFailed => "stepFailed",
-            State::StepCanceled => "stepCanceled",
-            State::Terminated => "terminated",
-            State::Error => "error",
-            State::Fatal => "fatal",
-        })
+states! {
+    Instantiated => "instantiated",
+    InitializationMode => "initializationMode",
+    StepComplete => "stepComplete",
+    StepInProgress => "stepInProgress",
+    StepFailed => "stepFailed",
+    StepCanceled => "stepCanceled",
+    Terminated => "terminated",
+    Error => "error",
+    Fatal => "fatal",
+}
+
+/// `states` without those in `left_out`, in their order, as an array of the `N` that
+/// remain (a wrong `N` fails to compile): for the state tables of the interfaces.
+pub const fn without<const N: usize>(states: &[State], left_out: &[State]) -> [State; N] {
+    let mut kept = [State::Fatal; N];
+    let (mut i, mut n) = (0, 0);
+    while i < states.len() {
+        if !contains(left_out, states[i]) {
+            assert!(n < N, "more states remain than N");
+            kept[n] = states[i];
+            n += 1;
+        }
+        i += 1;
     }
+    assert!(n == N, "fewer states remain than N");
+    kept
+}
+
+const fn contains(states: &[State], s: State) -> bool {
+    let mut i = 0;
+    while i < states.len() {
+        if states[i] as u8 == s as u8 {
+            return true;
+        }
+        i += 1;
+    }
+    false
 }
 
 /// The states' names, for error messages.
@@ -43,4 +77,21 @@ pub fn names(states: &[State]) -> String {
         .map(|s| s.to_string())
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn without_keeps_the_others_in_order() {
+        use State::*;
+        let live: [State; 8] = without(State::ALL, &[Fatal]);
+        assert_eq!(live[..], State::ALL[..8]);
+        let three: [State; 3] = without(
+            &[Instantiated, StepInProgress, Terminated, Fatal],
+            &[StepInProgress],
+        );
+        assert_eq!(three, [Instantiated, Terminated, Fatal]);
+    }
 }
