@@ -421,8 +421,15 @@ pub trait Value: Sized {
     }
 }
 
+/// Whether `x` lies outside the declared bounds.
+fn outside<T: PartialOrd>(x: T, min: Option<T>, max: Option<T>) -> bool {
+    min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi)
+}
+
+/// `impl Value` of a type and its `Access` variant; a bounded one (`bounded |x, min, max|
+/// ...`) refuses a value as the check says, given the variable's declared bounds.
 macro_rules! value {
-    ($t:ty, $variant:ident, $read:expr $(, $invalid:item)?) => {
+    ($t:ty, $variant:ident, $read:expr $(, bounded $check:expr)?) => {
         impl Value for $t {
             const TYPE: BaseType = BaseType::$variant;
             fn read(&self) -> Self {
@@ -442,45 +449,33 @@ macro_rules! value {
                     set(m, index, value);
                 }
             }
-            $($invalid)?
+            $(
+                fn invalid<M>(&self, access: &Access<M>) -> Option<String> {
+                    let &Access::$variant { min, max, .. } = access else {
+                        return None;
+                    };
+                    $check(*self, min, max)
+                }
+            )?
         }
     };
 }
-value!(
-    f64,
-    Float64,
-    |v: &f64| *v,
-    fn invalid<M>(&self, access: &Access<M>) -> Option<String> {
-        let &Access::Float64 { min, max, .. } = access else {
-            return None;
-        };
-        let x = *self;
-        if !x.is_finite() {
-            return Some(format!("must be finite, got {x}"));
-        }
-        let bound = |b: Option<f64>, inf: &str| b.map_or(inf.into(), |b| b.to_string());
-        (min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi)).then(|| {
-            format!(
-                "= {x} is outside [{}, {}]",
-                bound(min, "-inf"),
-                bound(max, "inf")
-            )
-        })
+value!(f64, Float64, |v: &f64| *v, bounded |x: f64, min, max| {
+    if !x.is_finite() {
+        return Some(format!("must be finite, got {x}"));
     }
-);
-value!(
-    i32,
-    Int32,
-    |v: &i32| *v,
-    fn invalid<M>(&self, access: &Access<M>) -> Option<String> {
-        let &Access::Int32 { min, max, .. } = access else {
-            return None;
-        };
-        let x = *self;
-        (min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi))
-            .then(|| format!("= {x} is out of range"))
-    }
-);
+    let bound = |b: Option<f64>, inf: &str| b.map_or(inf.into(), |b| b.to_string());
+    outside(x, min, max).then(|| {
+        format!(
+            "= {x} is outside [{}, {}]",
+            bound(min, "-inf"),
+            bound(max, "inf")
+        )
+    })
+});
+value!(i32, Int32, |v: &i32| *v, bounded |x: i32, min, max| {
+    outside(x, min, max).then(|| format!("= {x} is out of range"))
+});
 value!(bool, Boolean, |v: &bool| *v);
 value!(String, String, |v: &String| v.clone());
 
