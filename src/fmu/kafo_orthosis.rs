@@ -6,7 +6,7 @@ use super::documentation::*;
 use super::groups::{FMI_WARNING_STATUS, GAIT_TRIAL_FILE, MOTOR_VOLTAGE_DISTURBANCE};
 use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
-use super::trial_parameter::{initialize_on_copy, SavedTrial, TrialParameter};
+use super::trial_parameter::{trial_initialization, SavedTrial, TrialParameter};
 use super::variables::{float, input, output, param, Decl, SetContext, BOOLEAN};
 use crate::model::kafo::{KafoModel, KafoState};
 use crate::{
@@ -153,25 +153,7 @@ impl FmuModel for KafoOrthosis {
         }
     }
 
-    fn exit_initialization(&mut self, x: &Experiment) -> Result<Vec<String>, String> {
-        initialize_on_copy(
-            self,
-            |m| &mut m.trial,
-            |m| m.model.params.body,
-            |m, gait| {
-                m.model.set_gait(gait);
-                m.model.initialize(x.start_time)
-            },
-        )
-    }
-
-    fn init_notes(&self) -> Vec<String> {
-        self.trial.notes()
-    }
-
-    fn init_conditions(&self) -> Vec<String> {
-        self.trial.warnings()
-    }
+    trial_initialization!();
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
         self.model.set_time(t);
@@ -210,10 +192,6 @@ mod tests {
     use super::*;
     use crate::fmu::slave::{ModelSlave, Slave};
 
-    fn vr(name: &str) -> u32 {
-        KafoOrthosis::table().by_name(name).unwrap().0
-    }
-
     #[test]
     fn one_cycle_in_process() {
         let mut s = ModelSlave::<KafoOrthosis>::new(None).unwrap();
@@ -226,26 +204,26 @@ mod tests {
                 "{outcome:?}"
             );
         }
-        let mise = s.get_real(vr("metrics.mise")).unwrap();
+        let mise = s.get_real(s.vr("metrics.mise")).unwrap();
         assert!(mise > 0.0 && mise < 0.01, "MISE {mise}");
         // Fixed parameters are refused after initialization, inputs are not.
         assert!(s
-            .set_reals(&[vr("controller.kp")], &[1.0], SetContext::StepComplete)
+            .set_reals(&[s.vr("controller.kp")], &[1.0], SetContext::StepComplete)
             .is_err());
         assert!(s
             .set_reals(
-                &[vr("motor.voltage_disturbance")],
+                &[s.vr("motor.voltage_disturbance")],
                 &[1.0],
                 SetContext::StepComplete
             )
             .is_ok());
         assert!(s
             .set_reals(
-                &[vr("motor.voltage_disturbance")],
+                &[s.vr("motor.voltage_disturbance")],
                 &[f64::NAN],
                 SetContext::StepComplete
             )
             .is_err());
-        assert!(s.get_boolean(vr("controller.kp")).is_err());
+        assert!(s.get_boolean(s.vr("controller.kp")).is_err());
     }
 }

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::documentation::*;
 use super::groups::MOTOR_VOLTAGE_DISTURBANCE;
 use super::model_description::FmuInfo;
-use super::slave::{Experiment, FmuModel, StepOutcome};
+use super::slave::{saved_whole, Experiment, FmuModel, StepOutcome};
 use super::variables::{float, input, output, param, Decl, SetContext};
 use crate::model::controller::PiController;
 use crate::model::kafo::{periodic_start, KafoParameters};
@@ -152,14 +152,5 @@ impl FmuModel for KneeController {
         StepOutcome::Ok
     }
 
-    type Saved = KneeController;
-
-    fn save(&self) -> KneeController {
-        self.clone()
-    }
-
-    fn restore(&mut self, saved: KneeController) -> Result<(), String> {
-        *self = saved;
-        Ok(())
-    }
+    saved_whole!();
 }

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::documentation::*;
 use super::model_description::FmuInfo;
-use super::slave::{Experiment, FmuModel, StepOutcome};
+use super::slave::{saved_whole, Experiment, FmuModel, StepOutcome};
 use super::variables::{float, input, output, param, Decl, SetContext};
 use crate::model::kafo::{periodic_start, KafoParameters};
 use crate::model::motor::Motor;
@@ -103,14 +103,5 @@ impl FmuModel for KneeMotor {
         StepOutcome::Ok
     }
 
-    type Saved = KneeMotor;
-
-    fn save(&self) -> KneeMotor {
-        self.clone()
-    }
-
-    fn restore(&mut self, saved: KneeMotor) -> Result<(), String> {
-        *self = saved;
-        Ok(())
-    }
+    saved_whole!();
 }

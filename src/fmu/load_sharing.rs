@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::documentation::*;
 use super::groups::*;
 use super::model_description::FmuInfo;
-use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
+use super::slave::{condition_outcome, saved_whole, Experiment, FmuModel, StepOutcome};
 use super::variables::{float, input, output, param, Decl, SetContext, BOOLEAN, INT};
 use crate::model::human::{
     HumanFrame, HumanModel, HumanParameters, InfeasibleEpisode, RESIDUAL_THRESHOLD,
@@ -324,28 +324,15 @@ impl FmuModel for LoadSharing {
         condition_outcome(self.check_reserve(t + h), self.warning_status)
     }
 
-    /// The whole block is plain data but for the human model, which saves what it
-    /// cannot derive (see `model::human`).
-    type Saved = LoadSharing;
-
-    fn save(&self) -> LoadSharing {
-        self.clone()
-    }
-
-    fn restore(&mut self, saved: LoadSharing) -> Result<(), String> {
-        *self = saved;
-        Ok(())
-    }
+    // The whole block is plain data but for the human model, which saves what it
+    // cannot derive (see `model::human`).
+    saved_whole!();
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::fmu::slave::{ModelSlave, Slave};
-
-    fn vr(name: &str) -> u32 {
-        LoadSharing::table().by_name(name).unwrap().0
-    }
 
     #[test]
     fn validation_names_the_variable() {
@@ -371,11 +358,11 @@ mod tests {
     fn outputs_defined_from_instantiation_and_steps_in_process() {
         let mut s = ModelSlave::<LoadSharing>::new(None).unwrap();
         // Static, standing-like demand: f* > 0 for innervated muscles already.
-        assert!(s.get_real(vr("muscle.max_force_available[1]")).unwrap() > 0.0);
-        assert_eq!(s.get_integer(vr("sharing.solver_used")).unwrap(), 1);
+        assert!(s.get_real(s.vr("muscle.max_force_available[1]")).unwrap() > 0.0);
+        assert_eq!(s.get_integer(s.vr("sharing.solver_used")).unwrap(), 1);
         s.setup_experiment(0.0, None);
         s.set_reals(
-            &[vr("joint.torque[2]"), vr("joint.velocity[2]")],
+            &[s.vr("joint.torque[2]"), s.vr("joint.velocity[2]")],
             &[-20.0, 1.0],
             SetContext::InitializationMode,
         )
@@ -385,9 +372,9 @@ mod tests {
             assert_eq!(s.do_step(k as f64 * 1e-3, 1e-3), StepOutcome::Ok);
         }
         assert!((s.time() - 0.01).abs() < 1e-15);
-        assert!(s.get_real(vr("sharing.residual")).unwrap() <= RESIDUAL_THRESHOLD);
+        assert!(s.get_real(s.vr("sharing.residual")).unwrap() <= RESIDUAL_THRESHOLD);
         assert!(s
-            .set_reals(&[vr("muscle.b_r")], &[0.52], SetContext::StepComplete)
+            .set_reals(&[s.vr("muscle.b_r")], &[0.52], SetContext::StepComplete)
             .is_err());
     }
 }

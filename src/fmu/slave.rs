@@ -154,6 +154,24 @@ pub struct Experiment {
     pub initialized: bool,
 }
 
+/// The [`FmuModel`] saving of an FMU whose saved state is all of it (plain data): `Saved`
+/// is the FMU itself, saved as a clone and restored by assignment.
+macro_rules! saved_whole {
+    () => {
+        type Saved = Self;
+
+        fn save(&self) -> Self {
+            self.clone()
+        }
+
+        fn restore(&mut self, saved: Self) -> Result<(), String> {
+            *self = saved;
+            Ok(())
+        }
+    };
+}
+pub(crate) use saved_whole;
+
 /// An opaque snapshot of an instance (for fmi2GetFMUstate and step checkpoints): a
 /// [`Saved`] of its [`FmuModel`].
 pub type SavedModel = Box<dyn Any + Send>;
@@ -269,6 +287,41 @@ impl<M: FmuModel> ModelSlave<M> {
         &self.model
     }
 
+    /// The value reference of the variable `name`, which must exist (for tests).
+    #[cfg(test)]
+    pub fn vr(&self, name: &str) -> u32 {
+        match self.table.by_name(name) {
+            Some((vr, _)) => vr,
+            None => panic!("{} has no variable {name}", std::any::type_name::<M>()),
+        }
+    }
+
+    /// Copies the experiment into `saved` (a snapshot of this model) and the model with
+    /// `store` (a checkpoint or a full copy).
+    fn store_into(
+        &self,
+        saved: &mut SavedModel,
+        store: impl FnOnce(&M, &mut M),
+    ) -> Result<(), String> {
+        let saved = saved.downcast_mut::<Saved<M>>().ok_or(FOREIGN)?;
+        saved.x = self.x;
+        store(&self.model, &mut saved.model);
+        Ok(())
+    }
+
+    /// Takes the experiment back from `saved` (a snapshot of this model) and the model
+    /// with `restore` (a rollback or a full copy).
+    fn restore_from(
+        &mut self,
+        saved: &SavedModel,
+        restore: impl FnOnce(&mut M, &M),
+    ) -> Result<(), String> {
+        let saved = saved.downcast_ref::<Saved<M>>().ok_or(FOREIGN)?;
+        self.x = saved.x;
+        restore(&mut self.model, &saved.model);
+        Ok(())
+    }
+
     /// All-or-nothing: every value checked, then every value set, then `after_set`.
     fn set_all<T: Value>(
         &mut self,
@@ -357,20 +410,15 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
     }
     fn checkpoint(&self, into: &mut Option<SavedModel>) -> Result<(), String> {
         match into {
-            Some(saved) => {
-                let saved = saved.downcast_mut::<Saved<M>>().ok_or(FOREIGN)?;
-                saved.x = self.x;
-                self.model.checkpoint(&mut saved.model);
+            Some(saved) => self.store_into(saved, M::checkpoint),
+            None => {
+                *into = Some(self.save_state());
+                Ok(())
             }
-            None => *into = Some(self.save_state()),
         }
-        Ok(())
     }
     fn rollback(&mut self, checkpoint: &SavedModel) -> Result<(), String> {
-        let saved = checkpoint.downcast_ref::<Saved<M>>().ok_or(FOREIGN)?;
-        self.x = saved.x;
-        self.model.rollback(&saved.model);
-        Ok(())
+        self.restore_from(checkpoint, M::rollback)
     }
     fn non_finite_output(&self) -> Option<(&'static str, f64)> {
         let t = self.table;
@@ -399,16 +447,10 @@ impl<M: FmuModel> Slave for ModelSlave<M> {
         })
     }
     fn save_state_into(&self, saved: &mut SavedModel) -> Result<(), String> {
-        let s = saved.downcast_mut::<Saved<M>>().ok_or(FOREIGN)?;
-        s.x = self.x;
-        s.model.clone_from(&self.model);
-        Ok(())
+        self.store_into(saved, |model, copy| copy.clone_from(model))
     }
     fn restore_state(&mut self, saved: &SavedModel) -> Result<(), String> {
-        let s = saved.downcast_ref::<Saved<M>>().ok_or(FOREIGN)?;
-        self.x = s.x;
-        self.model.clone_from(&s.model);
-        Ok(())
+        self.restore_from(saved, M::clone_from)
     }
     fn encode_state(&self, saved: &SavedModel, out: &mut Vec<u8>) -> Result<(), String> {
         let s = saved.downcast_ref::<Saved<M>>().ok_or(FOREIGN)?;
