@@ -9,7 +9,7 @@ use super::documentation::*;
 use super::groups::{FMI_WARNING_STATUS, GAIT_TRIAL_FILE};
 use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
-use super::trial_parameter::{initialize_on_copy, SavedTrial, TrialParameter};
+use super::trial_parameter::{trial_initialization, SavedTrial, TrialParameter};
 use super::variables::{float, input, output, Decl, SetContext};
 use crate::model::kafo::KafoParameters;
 use crate::model::patient_gait::{KneeInputs, PatientGaitModel, PatientState};
@@ -138,25 +138,7 @@ impl FmuModel for PatientGait {
         }
     }
 
-    fn exit_initialization(&mut self, x: &Experiment) -> Result<Vec<String>, String> {
-        initialize_on_copy(
-            self,
-            |m| &mut m.trial,
-            |m| m.model.params.body,
-            |m, gait| {
-                m.model.set_gait(gait);
-                m.model.initialize(x.start_time)
-            },
-        )
-    }
-
-    fn init_notes(&self) -> Vec<String> {
-        self.trial.notes()
-    }
-
-    fn init_conditions(&self) -> Vec<String> {
-        self.trial.warnings()
-    }
+    trial_initialization!();
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
         if let Some(e) = self.pending_error.take() {

@@ -98,3 +98,35 @@ pub fn initialize_on_copy<F: Clone, T>(
     *fmu = next;
     Ok(Vec::new())
 }
+
+/// The initialization methods of the `FmuModel` impl of an FMU with a `trial` parameter and
+/// a `model` that starts on a gait (`params.body`, `set_gait`, `initialize`): KafoOrthosis
+/// and PatientGait, whose models share no trait. Initialization runs on a copy
+/// ([`initialize_on_copy`]); its notes and conditions are the trial's.
+macro_rules! trial_initialization {
+    () => {
+        fn exit_initialization(
+            &mut self,
+            x: &$crate::fmu::slave::Experiment,
+        ) -> Result<Vec<String>, String> {
+            $crate::fmu::trial_parameter::initialize_on_copy(
+                self,
+                |m| &mut m.trial,
+                |m| m.model.params.body,
+                |m, gait| {
+                    m.model.set_gait(gait);
+                    m.model.initialize(x.start_time)
+                },
+            )
+        }
+
+        fn init_notes(&self) -> Vec<String> {
+            self.trial.notes()
+        }
+
+        fn init_conditions(&self) -> Vec<String> {
+            self.trial.warnings()
+        }
+    };
+}
+pub(crate) use trial_initialization;
