@@ -4,6 +4,7 @@
 //! `controller_group!(|m| m)` in KneeController. An FMU lists each variable where it
 //! belongs with its value reference: `0 => c.take("controller.kp")`.
 
+use crate::fmu::variables::{Decl, Group};
 use crate::model::sharing::SolverChoice;
 pub use defs::*;
 
@@ -85,6 +86,19 @@ pub fn solver_code(s: SolverChoice) -> i32 {
         SolverChoice::Structured => 1,
         SolverChoice::Clarabel => 2,
     }
+}
+
+/// The body group's variables at the value references KafoOrthosis and PatientGait give
+/// them: the dimensions as set at 200-206, as the model uses them at 210-216, in the
+/// group's order.
+pub fn body_variables<M>(body: Group<M>) -> Vec<(u32, Decl<M>)> {
+    let references = (200..207).chain(210..217);
+    assert_eq!(
+        body.0.len(),
+        references.clone().count(),
+        "the body group changed"
+    );
+    references.zip(body.0).collect()
 }
 
 /// The choice of a `sharing.solver` value (in [1, 2], checked by the table).

@@ -3,7 +3,9 @@
 use std::path::Path;
 
 use super::documentation::*;
-use super::groups::{FMI_WARNING_STATUS, GAIT_TRIAL_FILE, MOTOR_VOLTAGE_DISTURBANCE};
+use super::groups::{
+    body_variables, FMI_WARNING_STATUS, GAIT_TRIAL_FILE, MOTOR_VOLTAGE_DISTURBANCE,
+};
 use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
 use super::trial_parameter::{trial_initialization, SavedTrial, TrialParameter};
@@ -50,8 +52,8 @@ impl FmuModel for KafoOrthosis {
     fn variables() -> Vec<(u32, Decl<M>)> {
         let (mut c, mut mo) = (controller_group!(|m| m.model.params), motor_group!(|m| m.model.params.motor));
         let (mut p, mut k, mut f) = (kafo_params_group!(|m| m.model.params), metrics_group!(|m| m.model.outputs()), frame_group!(|m| m.model.outputs().human));
-        let mut b = body_group!(|m| m.model.params.body, m.model.effective_body());
-        table! {
+        let b = body_group!(|m| m.model.params.body, m.model.effective_body());
+        let mut table = table! {
             0 => c.take("controller.kp"),
             1 => c.take("controller.ki"),
             2 => mo.take("motor.gain"),
@@ -106,21 +108,9 @@ impl FmuModel for KafoOrthosis {
             93 => output("metrics.squared_power_sum_integral", float("W2.s"), "Running integral of sum_j (F_j v_ce,j)^2, the muscle power squared per muscle (0 with the human model off)").with(ro!(|m| m.model.outputs().squared_power_sum_integral)),
             77 => FMI_WARNING_STATUS.with(rw!(|m| m.warning_status)),
             78 => GAIT_TRIAL_FILE.with(rw!(|m| m.trial.file)),
-            200 => b.take("patient.height"),
-            201 => b.take("patient.thigh_length"),
-            202 => b.take("patient.leg_length"),
-            203 => b.take("patient.hat_length"),
-            204 => b.take("patient.heel_length"),
-            205 => b.take("patient.toe_length"),
-            206 => b.take("patient.ankle_height"),
-            210 => b.take("patient.effective_height"),
-            211 => b.take("patient.effective_thigh_length"),
-            212 => b.take("patient.effective_leg_length"),
-            213 => b.take("patient.effective_hat_length"),
-            214 => b.take("patient.effective_heel_length"),
-            215 => b.take("patient.effective_toe_length"),
-            216 => b.take("patient.effective_ankle_height"),
-        }
+        };
+        table.extend(body_variables(b));
+        table
     }
 
     fn defaults() -> Self {

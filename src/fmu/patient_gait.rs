@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use super::documentation::*;
-use super::groups::{FMI_WARNING_STATUS, GAIT_TRIAL_FILE};
+use super::groups::{body_variables, FMI_WARNING_STATUS, GAIT_TRIAL_FILE};
 use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
 use super::trial_parameter::{trial_initialization, SavedTrial, TrialParameter};
@@ -51,8 +51,8 @@ impl FmuModel for PatientGait {
     fn variables() -> Vec<(u32, Decl<M>)> {
         let (mut p, mut k) = (kafo_params_group!(|m| m.model.params), metrics_group!(|m| m.model.outputs()));
         let mut f = frame_group!(|m| m.model.outputs().human);
-        let mut b = body_group!(|m| m.model.params.body, m.model.effective_body());
-        table! {
+        let b = body_group!(|m| m.model.params.body, m.model.effective_body());
+        let mut table = table! {
             0 => p.take("cost.beta"),
             1 => p.take("cost.e_ref"),
             2 => p.take("cost.p_ref"),
@@ -89,21 +89,9 @@ impl FmuModel for PatientGait {
             64 => k.take("metrics.cost_muscle"),
             65 => k.take("metrics.cost_tracking"),
             66 => GAIT_TRIAL_FILE.with(rw!(|m| m.trial.file)),
-            200 => b.take("patient.height"),
-            201 => b.take("patient.thigh_length"),
-            202 => b.take("patient.leg_length"),
-            203 => b.take("patient.hat_length"),
-            204 => b.take("patient.heel_length"),
-            205 => b.take("patient.toe_length"),
-            206 => b.take("patient.ankle_height"),
-            210 => b.take("patient.effective_height"),
-            211 => b.take("patient.effective_thigh_length"),
-            212 => b.take("patient.effective_leg_length"),
-            213 => b.take("patient.effective_hat_length"),
-            214 => b.take("patient.effective_heel_length"),
-            215 => b.take("patient.effective_toe_length"),
-            216 => b.take("patient.effective_ankle_height"),
-        }
+        };
+        table.extend(body_variables(b));
+        table
     }
 
     fn defaults() -> Self {
