@@ -402,19 +402,7 @@ fn write_units_categories_experiment(
         x.start("UnitDefinitions", &[]);
         for u in used {
             x.start("Unit", &[("name", u.name.into())]);
-            let mut base = Vec::new();
-            for (k, e) in [
-                ("kg", u.kg),
-                ("m", u.m),
-                ("s", u.s),
-                ("A", u.a),
-                ("rad", u.rad),
-            ] {
-                if e != 0 {
-                    base.push((k, e.to_string()));
-                }
-            }
-            x.empty("BaseUnit", &base);
+            x.empty("BaseUnit", &u.base_exponents());
             if let Some((name, factor)) = u.display {
                 x.empty(
                     "DisplayUnit",

@@ -12,6 +12,18 @@ pub struct UnitDefinition {
     pub display: Option<(&'static str, f64)>,
 }
 
+impl UnitDefinition {
+    /// The non-zero SI base-unit exponents, as `<BaseUnit>` attributes.
+    pub fn base_exponents(&self) -> Vec<(&'static str, String)> {
+        let (kg, m, s, a, rad) = (self.kg, self.m, self.s, self.a, self.rad);
+        [("kg", kg), ("m", m), ("s", s), ("A", a), ("rad", rad)]
+            .into_iter()
+            .filter(|&(_, e)| e != 0)
+            .map(|(k, e)| (k, e.to_string()))
+            .collect()
+    }
+}
+
 const DEG: f64 = 57.295_779_513_082_32;
 
 const fn unit(
