@@ -7,6 +7,16 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
+/// A C enum as a plain `c_int` type and its named values (the enum's), so that any value
+/// a C caller passes through is representable.
+macro_rules! c_enum {
+    ($(#[$doc:meta])* $ty:ident: $($name:ident = $value:literal),+ $(,)?) => {
+        $(#[$doc])*
+        pub type $ty = c_int;
+        $(pub const $name: $ty = $value;)+
+    };
+}
+
 pub type fmi2Component = *mut c_void;
 pub type fmi2ComponentEnvironment = *mut c_void;
 pub type fmi2FMUstate = *mut c_void;
@@ -21,25 +31,20 @@ pub type fmi2Byte = c_char;
 pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
 
-/// `fmi2Status` as a plain C int (the enum's values), so that any value a buggy
-/// master passes through is representable.
-pub type fmi2Status = c_int;
-pub const fmi2OK: fmi2Status = 0;
-pub const fmi2Warning: fmi2Status = 1;
-pub const fmi2Discard: fmi2Status = 2;
-pub const fmi2Error: fmi2Status = 3;
-pub const fmi2Fatal: fmi2Status = 4;
-pub const fmi2Pending: fmi2Status = 5;
-
-pub type fmi2Type = c_int;
-pub const fmi2ModelExchange: fmi2Type = 0;
-pub const fmi2CoSimulation: fmi2Type = 1;
-
-pub type fmi2StatusKind = c_int;
-pub const fmi2DoStepStatus: fmi2StatusKind = 0;
-pub const fmi2PendingStatus: fmi2StatusKind = 1;
-pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
-pub const fmi2Terminated: fmi2StatusKind = 3;
+c_enum! {
+    /// `fmi2Status`.
+    fmi2Status:
+        fmi2OK = 0, fmi2Warning = 1, fmi2Discard = 2, fmi2Error = 3, fmi2Fatal = 4, fmi2Pending = 5,
+}
+c_enum! {
+    /// `fmi2Type`.
+    fmi2Type: fmi2ModelExchange = 0, fmi2CoSimulation = 1,
+}
+c_enum! {
+    /// `fmi2StatusKind`.
+    fmi2StatusKind:
+        fmi2DoStepStatus = 0, fmi2PendingStatus = 1, fmi2LastSuccessfulTime = 2, fmi2Terminated = 3,
+}
 
 /// The variadic logger of the standard. Calling a C variadic function from Rust is
 /// stable; defining one is not (the master's logger is a small C shim).

@@ -9,6 +9,16 @@
 
 use std::ffi::{c_char, c_int, c_void};
 
+/// A C enum as a plain `c_int` type and its named values (the enum's), so that any value
+/// a C caller passes through is representable.
+macro_rules! c_enum {
+    ($(#[$doc:meta])* $ty:ident: $($name:ident = $value:literal),+ $(,)?) => {
+        $(#[$doc])*
+        pub type $ty = c_int;
+        $(pub const $name: $ty = $value;)+
+    };
+}
+
 pub type fmi3Instance = *mut c_void;
 pub type fmi3InstanceEnvironment = *mut c_void;
 pub type fmi3FMUState = *mut c_void;
@@ -35,28 +45,21 @@ pub type fmi3Clock = bool;
 pub const fmi3True: fmi3Boolean = true;
 pub const fmi3False: fmi3Boolean = false;
 
-/// `fmi3Status` as a plain C int (the enum's values), so that any value is representable.
-pub type fmi3Status = c_int;
-pub const fmi3OK: fmi3Status = 0;
-pub const fmi3Warning: fmi3Status = 1;
-pub const fmi3Discard: fmi3Status = 2;
-pub const fmi3Error: fmi3Status = 3;
-pub const fmi3Fatal: fmi3Status = 4;
-
-/// `fmi3DependencyKind` (a C enum).
-pub type fmi3DependencyKind = c_int;
-pub const fmi3Independent: fmi3DependencyKind = 0;
-pub const fmi3Constant: fmi3DependencyKind = 1;
-pub const fmi3Fixed: fmi3DependencyKind = 2;
-pub const fmi3Tunable: fmi3DependencyKind = 3;
-pub const fmi3Discrete: fmi3DependencyKind = 4;
-pub const fmi3Dependent: fmi3DependencyKind = 5;
-
-/// `fmi3IntervalQualifier` (a C enum).
-pub type fmi3IntervalQualifier = c_int;
-pub const fmi3IntervalNotYetKnown: fmi3IntervalQualifier = 0;
-pub const fmi3IntervalUnchanged: fmi3IntervalQualifier = 1;
-pub const fmi3IntervalChanged: fmi3IntervalQualifier = 2;
+c_enum! {
+    /// `fmi3Status`.
+    fmi3Status: fmi3OK = 0, fmi3Warning = 1, fmi3Discard = 2, fmi3Error = 3, fmi3Fatal = 4,
+}
+c_enum! {
+    /// `fmi3DependencyKind`.
+    fmi3DependencyKind:
+        fmi3Independent = 0, fmi3Constant = 1, fmi3Fixed = 2, fmi3Tunable = 3, fmi3Discrete = 4,
+        fmi3Dependent = 5,
+}
+c_enum! {
+    /// `fmi3IntervalQualifier`.
+    fmi3IntervalQualifier:
+        fmi3IntervalNotYetKnown = 0, fmi3IntervalUnchanged = 1, fmi3IntervalChanged = 2,
+}
 
 /// The logger: unlike FMI 2.0's it is not variadic, the message is final.
 pub type fmi3LogMessageCallback = Option<
