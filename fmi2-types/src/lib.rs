@@ -7,16 +7,6 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
-/// A C enum as a plain `c_int` type and its named values (the enum's), so that any value
-/// a C caller passes through is representable.
-macro_rules! c_enum {
-    ($(#[$doc:meta])* $ty:ident: $($name:ident = $value:literal),+ $(,)?) => {
-        $(#[$doc])*
-        pub type $ty = c_int;
-        $(pub const $name: $ty = $value;)+
-    };
-}
-
 pub type fmi2Component = *mut c_void;
 pub type fmi2ComponentEnvironment = *mut c_void;
 pub type fmi2FMUstate = *mut c_void;
@@ -30,6 +20,15 @@ pub type fmi2Byte = c_char;
 
 pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
+
+/// A C enum as a plain `c_int` type and its named values (the enum's), so that any value
+/// a C caller passes through is representable.
+macro_rules! c_enum {
+    ($(#[$doc:meta])* $ty:ident: $($name:ident = $value:literal),+ $(,)?) => {
+        $(#[$doc])* pub type $ty = c_int;
+        $(pub const $name: $ty = $value;)+
+    };
+}
 
 c_enum! {
     /// `fmi2Status`.

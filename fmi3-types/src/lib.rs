@@ -13,8 +13,7 @@ use std::ffi::{c_char, c_int, c_void};
 /// a C caller passes through is representable.
 macro_rules! c_enum {
     ($(#[$doc:meta])* $ty:ident: $($name:ident = $value:literal),+ $(,)?) => {
-        $(#[$doc])*
-        pub type $ty = c_int;
+        $(#[$doc])* pub type $ty = c_int;
         $(pub const $name: $ty = $value;)+
     };
 }
