@@ -1,14 +1,12 @@
 //! `KafoOrthosis`: the closed-loop model as an FMU — its variable table and life cycle.
 
-use std::path::Path;
-
 use super::documentation::*;
 use super::groups::{
     body_variables, FMI_WARNING_STATUS, GAIT_TRIAL_FILE, MOTOR_VOLTAGE_DISTURBANCE,
 };
 use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
-use super::trial_parameter::{trial_initialization, SavedTrial, TrialParameter};
+use super::trial_parameter::{trial_lifecycle, SavedTrial, TrialParameter};
 use super::variables::{float, input, output, param, Decl, SetContext, BOOLEAN};
 use crate::model::kafo::{KafoModel, KafoState};
 use crate::{
@@ -122,17 +120,6 @@ impl FmuModel for KafoOrthosis {
         }
     }
 
-    fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
-        Ok(KafoOrthosis {
-            trial: TrialParameter::new(resources),
-            ..Self::defaults()
-        })
-    }
-
-    fn setup_experiment(&mut self, x: &Experiment) {
-        self.model.restart(x.start_time);
-    }
-
     fn after_set(&mut self, ctx: SetContext, x: &Experiment) {
         if ctx == SetContext::StepComplete || x.initialized {
             // Inputs only: the state stays, feed-through outputs follow.
@@ -143,7 +130,7 @@ impl FmuModel for KafoOrthosis {
         }
     }
 
-    trial_initialization!();
+    trial_lifecycle!();
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
         self.model.set_time(t);

@@ -3,13 +3,11 @@
 //! muscles, load sharing, MISE and J. Its variable table and life cycle; the physics is
 //! [`crate::model::patient_gait::PatientGaitModel`], which runs KafoOrthosis's human code.
 
-use std::path::Path;
-
 use super::documentation::*;
 use super::groups::{body_variables, FMI_WARNING_STATUS, GAIT_TRIAL_FILE};
 use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
-use super::trial_parameter::{trial_initialization, SavedTrial, TrialParameter};
+use super::trial_parameter::{trial_lifecycle, SavedTrial, TrialParameter};
 use super::variables::{float, input, output, Decl, SetContext};
 use crate::model::kafo::KafoParameters;
 use crate::model::patient_gait::{KneeInputs, PatientGaitModel, PatientState};
@@ -104,17 +102,6 @@ impl FmuModel for PatientGait {
         }
     }
 
-    fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
-        Ok(PatientGait {
-            trial: TrialParameter::new(resources),
-            ..Self::defaults()
-        })
-    }
-
-    fn setup_experiment(&mut self, x: &Experiment) {
-        self.model.restart(x.start_time);
-    }
-
     fn after_set(&mut self, ctx: SetContext, x: &Experiment) {
         if ctx == SetContext::StepComplete || x.initialized {
             let inputs = self.model.inputs;
@@ -126,7 +113,7 @@ impl FmuModel for PatientGait {
         }
     }
 
-    trial_initialization!();
+    trial_lifecycle!();
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
         if let Some(e) = self.pending_error.take() {

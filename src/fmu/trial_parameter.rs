@@ -99,12 +99,24 @@ pub fn initialize_on_copy<F: Clone, T>(
     Ok(Vec::new())
 }
 
-/// The initialization methods of the `FmuModel` impl of an FMU with a `trial` parameter and
-/// a `model` that starts on a gait (`params.body`, `set_gait`, `initialize`): KafoOrthosis
-/// and PatientGait, whose models share no trait. Initialization runs on a copy
+/// The life-cycle methods of the `FmuModel` impl of an FMU with a `trial` parameter and a
+/// `model` that (re)starts on a gait (`restart`, `params.body`, `set_gait`, `initialize`):
+/// KafoOrthosis and PatientGait, whose models share no trait. The trial's resource
+/// directory comes with the instance; initialization runs on a copy
 /// ([`initialize_on_copy`]); its notes and conditions are the trial's.
-macro_rules! trial_initialization {
+macro_rules! trial_lifecycle {
     () => {
+        fn instantiate(resources: Option<&std::path::Path>) -> Result<Self, String> {
+            Ok(Self {
+                trial: $crate::fmu::trial_parameter::TrialParameter::new(resources),
+                ..Self::defaults()
+            })
+        }
+
+        fn setup_experiment(&mut self, x: &$crate::fmu::slave::Experiment) {
+            self.model.restart(x.start_time);
+        }
+
         fn exit_initialization(
             &mut self,
             x: &$crate::fmu::slave::Experiment,
@@ -129,4 +141,4 @@ macro_rules! trial_initialization {
         }
     };
 }
-pub(crate) use trial_initialization;
+pub(crate) use trial_lifecycle;
