@@ -193,7 +193,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     checked(c, "fmi2Terminate", state::TERMINATE, |inst| {
         inst.state = State::Terminated;
-        inst.log(Status::Ok, "logEvents", "fmi2Terminate: terminated");
+        inst.log_event("fmi2Terminate: terminated");
         Status::Ok
     })
 }

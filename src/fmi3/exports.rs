@@ -256,7 +256,7 @@ pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Statu
 pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
     checked(instance, "fmi3Terminate", state::TERMINATE, |inst| {
         inst.state = State::Terminated;
-        inst.log(Status::Ok, "logEvents", "fmi3Terminate: terminated");
+        inst.log_event("fmi3Terminate: terminated");
         Status::Ok
     })
     .code()

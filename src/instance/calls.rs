@@ -187,9 +187,8 @@ pub(crate) unsafe fn get_fmu_state(
         }
         let saved = inst.get_fmu_state(*state);
         conclude(inst, function, saved, |inst, p| {
+            inst.log_event(&format!("{function}: state {p:?} saved"));
             *state = p;
-            let text = format!("{function}: state {p:?} saved");
-            inst.log(Status::Ok, "logEvents", &text);
         })
     })
 }
@@ -211,7 +210,7 @@ pub(crate) unsafe fn set_fmu_state(
         conclude(inst, function, restored, |inst, ()| {
             let (time, mode) = (inst.slave.time(), inst.state);
             let text = format!("{function}: state {state:?} restored (time {time}, {mode})");
-            inst.log(Status::Ok, "logEvents", &text);
+            inst.log_event(&text);
         })
     })
 }

@@ -160,6 +160,11 @@ impl Instance {
         }
     }
 
+    /// A life-cycle event, under logEvents.
+    pub fn log_event(&self, text: &str) {
+        self.log(Status::Ok, "logEvents", text);
+    }
+
     pub fn log_status(&self, status: Status, text: &str) {
         self.log(status, status_category(status), text);
     }
@@ -280,9 +285,9 @@ impl Instance {
                     );
                 }
                 for n in self.slave.init_notes() {
-                    self.log(Status::Ok, "logEvents", &format!("{function}: {n}"));
+                    self.log_event(&format!("{function}: {n}"));
                 }
-                self.log(Status::Ok, "logEvents", "initialization done");
+                self.log_event("initialization done");
                 if warnings.is_empty() {
                     Status::Ok
                 } else {
