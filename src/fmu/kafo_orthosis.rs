@@ -1,12 +1,12 @@
 //! `KafoOrthosis`: the closed-loop model as an FMU — its variable table and life cycle.
 
-use std::path::Path;
-
 use super::documentation::*;
-use super::groups::{FMI_WARNING_STATUS, GAIT_TRIAL_FILE, MOTOR_VOLTAGE_DISTURBANCE};
+use super::groups::{
+    body_variables, FMI_WARNING_STATUS, GAIT_TRIAL_FILE, MOTOR_VOLTAGE_DISTURBANCE,
+};
 use super::model_description::FmuInfo;
 use super::slave::{condition_outcome, Experiment, FmuModel, StepOutcome};
-use super::trial_parameter::{initialize_on_copy, SavedTrial, TrialParameter};
+use super::trial_parameter::{trial_lifecycle, SavedTrial, TrialParameter};
 use super::variables::{float, input, output, param, Decl, SetContext, BOOLEAN};
 use crate::model::kafo::{KafoModel, KafoState};
 use crate::{
@@ -50,8 +50,8 @@ impl FmuModel for KafoOrthosis {
     fn variables() -> Vec<(u32, Decl<M>)> {
         let (mut c, mut mo) = (controller_group!(|m| m.model.params), motor_group!(|m| m.model.params.motor));
         let (mut p, mut k, mut f) = (kafo_params_group!(|m| m.model.params), metrics_group!(|m| m.model.outputs()), frame_group!(|m| m.model.outputs().human));
-        let mut b = body_group!(|m| m.model.params.body, m.model.effective_body());
-        table! {
+        let b = body_group!(|m| m.model.params.body, m.model.effective_body());
+        let mut table = table! {
             0 => c.take("controller.kp"),
             1 => c.take("controller.ki"),
             2 => mo.take("motor.gain"),
@@ -106,21 +106,9 @@ impl FmuModel for KafoOrthosis {
             93 => output("metrics.squared_power_sum_integral", float("W2.s"), "Running integral of sum_j (F_j v_ce,j)^2, the muscle power squared per muscle (0 with the human model off)").with(ro!(|m| m.model.outputs().squared_power_sum_integral)),
             77 => FMI_WARNING_STATUS.with(rw!(|m| m.warning_status)),
             78 => GAIT_TRIAL_FILE.with(rw!(|m| m.trial.file)),
-            200 => b.take("patient.height"),
-            201 => b.take("patient.thigh_length"),
-            202 => b.take("patient.leg_length"),
-            203 => b.take("patient.hat_length"),
-            204 => b.take("patient.heel_length"),
-            205 => b.take("patient.toe_length"),
-            206 => b.take("patient.ankle_height"),
-            210 => b.take("patient.effective_height"),
-            211 => b.take("patient.effective_thigh_length"),
-            212 => b.take("patient.effective_leg_length"),
-            213 => b.take("patient.effective_hat_length"),
-            214 => b.take("patient.effective_heel_length"),
-            215 => b.take("patient.effective_toe_length"),
-            216 => b.take("patient.effective_ankle_height"),
-        }
+        };
+        table.extend(body_variables(b));
+        table
     }
 
     fn defaults() -> Self {
@@ -130,17 +118,6 @@ impl FmuModel for KafoOrthosis {
             warning_status,
             trial,
         }
-    }
-
-    fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
-        Ok(KafoOrthosis {
-            trial: TrialParameter::new(resources),
-            ..Self::defaults()
-        })
-    }
-
-    fn setup_experiment(&mut self, x: &Experiment) {
-        self.model.restart(x.start_time);
     }
 
     fn after_set(&mut self, ctx: SetContext, x: &Experiment) {
@@ -153,25 +130,7 @@ impl FmuModel for KafoOrthosis {
         }
     }
 
-    fn exit_initialization(&mut self, x: &Experiment) -> Result<Vec<String>, String> {
-        initialize_on_copy(
-            self,
-            |m| &mut m.trial,
-            |m| m.model.params.body,
-            |m, gait| {
-                m.model.set_gait(gait);
-                m.model.initialize(x.start_time)
-            },
-        )
-    }
-
-    fn init_notes(&self) -> Vec<String> {
-        self.trial.notes()
-    }
-
-    fn init_conditions(&self) -> Vec<String> {
-        self.trial.warnings()
-    }
+    trial_lifecycle!();
 
     fn do_step(&mut self, t: f64, h: f64) -> StepOutcome {
         self.model.set_time(t);
@@ -210,10 +169,6 @@ mod tests {
     use super::*;
     use crate::fmu::slave::{ModelSlave, Slave};
 
-    fn vr(name: &str) -> u32 {
-        KafoOrthosis::table().by_name(name).unwrap().0
-    }
-
     #[test]
     fn one_cycle_in_process() {
         let mut s = ModelSlave::<KafoOrthosis>::new(None).unwrap();
@@ -226,26 +181,26 @@ mod tests {
                 "{outcome:?}"
             );
         }
-        let mise = s.get_real(vr("metrics.mise")).unwrap();
+        let mise = s.get_real(s.vr("metrics.mise")).unwrap();
         assert!(mise > 0.0 && mise < 0.01, "MISE {mise}");
         // Fixed parameters are refused after initialization, inputs are not.
         assert!(s
-            .set_reals(&[vr("controller.kp")], &[1.0], SetContext::StepComplete)
+            .set_reals(&[s.vr("controller.kp")], &[1.0], SetContext::StepComplete)
             .is_err());
         assert!(s
             .set_reals(
-                &[vr("motor.voltage_disturbance")],
+                &[s.vr("motor.voltage_disturbance")],
                 &[1.0],
                 SetContext::StepComplete
             )
             .is_ok());
         assert!(s
             .set_reals(
-                &[vr("motor.voltage_disturbance")],
+                &[s.vr("motor.voltage_disturbance")],
                 &[f64::NAN],
                 SetContext::StepComplete
             )
             .is_err());
-        assert!(s.get_boolean(vr("controller.kp")).is_err());
+        assert!(s.get_boolean(s.vr("controller.kp")).is_err());
     }
 }

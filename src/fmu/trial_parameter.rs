@@ -98,3 +98,47 @@ pub fn initialize_on_copy<F: Clone, T>(
     *fmu = next;
     Ok(Vec::new())
 }
+
+/// The life-cycle methods of the `FmuModel` impl of an FMU with a `trial` parameter and a
+/// `model` that (re)starts on a gait (`restart`, `params.body`, `set_gait`, `initialize`):
+/// KafoOrthosis and PatientGait, whose models share no trait. The trial's resource
+/// directory comes with the instance; initialization runs on a copy
+/// ([`initialize_on_copy`]); its notes and conditions are the trial's.
+macro_rules! trial_lifecycle {
+    () => {
+        fn instantiate(resources: Option<&std::path::Path>) -> Result<Self, String> {
+            Ok(Self {
+                trial: $crate::fmu::trial_parameter::TrialParameter::new(resources),
+                ..Self::defaults()
+            })
+        }
+
+        fn setup_experiment(&mut self, x: &$crate::fmu::slave::Experiment) {
+            self.model.restart(x.start_time);
+        }
+
+        fn exit_initialization(
+            &mut self,
+            x: &$crate::fmu::slave::Experiment,
+        ) -> Result<Vec<String>, String> {
+            $crate::fmu::trial_parameter::initialize_on_copy(
+                self,
+                |m| &mut m.trial,
+                |m| m.model.params.body,
+                |m, gait| {
+                    m.model.set_gait(gait);
+                    m.model.initialize(x.start_time)
+                },
+            )
+        }
+
+        fn init_notes(&self) -> Vec<String> {
+            self.trial.notes()
+        }
+
+        fn init_conditions(&self) -> Vec<String> {
+            self.trial.warnings()
+        }
+    };
+}
+pub(crate) use trial_lifecycle;
