@@ -14,6 +14,7 @@ step             the inputs are held over [t, t+h]: z(t+h) = z(t) + e h, stopped
                  taken again with the mean (e(t) + e(t+h))/2 held (the trapezoid)
 ";
 
+use crate::check;
 use serde::{Deserialize, Serialize};
 
 /// Gains and limit of the PI controller.
@@ -94,17 +95,10 @@ impl PiController {
     }
 
     pub fn validate(&self) -> Result<(), String> {
-        for (name, v) in [("controller.kp", self.kp), ("controller.ki", self.ki)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{name} must be finite and >= 0, got {v}"));
-            }
-        }
+        check::non_negative("controller.kp", self.kp)?;
+        check::non_negative("controller.ki", self.ki)?;
         if let Some(limit) = self.voltage_limit {
-            if !(limit.is_finite() && limit > 0.0) {
-                return Err(format!(
-                    "motor.voltage_max must be finite and > 0, got {limit}"
-                ));
-            }
+            check::positive("motor.voltage_max", limit)?;
         }
         Ok(())
     }

@@ -1,6 +1,7 @@
 //! The `KafoOrthosis` model (SPEC §7–§8): gait reference → PI controller → knee motor →
 //! knee angle, with the running metrics. Plain Rust: the FMU layer maps its variables.
 
+use crate::check;
 use serde::{Deserialize, Serialize};
 
 use std::sync::Arc;
@@ -120,44 +121,17 @@ impl KafoParameters {
     pub fn validate(&self) -> Result<(), String> {
         self.controller().validate()?;
         self.motor.validate()?;
-        if !(self.beta.is_finite() && (0.0..=1.0).contains(&self.beta)) {
-            return Err(format!("cost.beta must be in [0, 1], got {}", self.beta));
-        }
-        if !(self.p_ref.is_finite() && self.p_ref >= 0.0) {
-            return Err(format!(
-                "cost.p_ref must be finite and >= 0 (0 = automatic), got {}",
-                self.p_ref
-            ));
-        }
+        check::fraction("cost.beta", self.beta)?;
+        check::non_negative_or_automatic("cost.p_ref", self.p_ref)?;
         for (k, t) in self.orthosis_max_torque.iter().enumerate() {
-            if !(t.is_finite() && *t >= 0.0) {
-                return Err(format!(
-                    "orthosis.max_torque[{}] must be finite and >= 0, got {t}",
-                    k + 1
-                ));
-            }
+            check::non_negative(&format!("orthosis.max_torque[{}]", k + 1), *t)?;
         }
-        if !(self.passive_scale.is_finite() && self.passive_scale >= 0.0) {
-            return Err(format!(
-                "passive.scale must be finite and >= 0, got {}",
-                self.passive_scale
-            ));
-        }
+        check::non_negative("passive.scale", self.passive_scale)?;
         self.sharing_weights
             .validate()
             .map_err(|e| format!("sharing weights: {e}"))?;
-        if !(self.e_ref.is_finite() && self.e_ref >= 0.0) {
-            return Err(format!(
-                "cost.e_ref must be finite and >= 0 (0 = automatic), got {}",
-                self.e_ref
-            ));
-        }
-        if !(self.muscle_b_r.is_finite() && self.muscle_b_r > 0.0) {
-            return Err(format!(
-                "muscle.b_r must be finite and > 0, got {}",
-                self.muscle_b_r
-            ));
-        }
+        check::non_negative_or_automatic("cost.e_ref", self.e_ref)?;
+        check::positive("muscle.b_r", self.muscle_b_r)?;
         if !(self.cycle_duration.is_finite()
             && self.cycle_duration > 0.0
             && self.cycle_duration <= MAX_CYCLE_DURATION)
@@ -167,32 +141,16 @@ impl KafoParameters {
                 self.cycle_duration
             ));
         }
-        if !(self.body_mass.is_finite() && self.body_mass > 0.0) {
-            return Err(format!(
-                "patient.body_mass must be finite and > 0, got {}",
-                self.body_mass
-            ));
-        }
+        check::positive("patient.body_mass", self.body_mass)?;
         self.body.validate()?;
         for (j, p) in self.weakness.iter().enumerate() {
-            if !(p.is_finite() && (0.0..=1.0).contains(p)) {
-                return Err(format!(
-                    "patient.weakness[{}] must be in [0, 1], got {p}",
-                    j + 1
-                ));
-            }
+            check::fraction(&format!("patient.weakness[{}]", j + 1), *p)?;
         }
-        for (name, v) in [
-            ("knee.angle_start_offset", self.knee_angle_start_offset),
-            (
-                "knee.velocity_start_offset",
-                self.knee_velocity_start_offset,
-            ),
-        ] {
-            if !v.is_finite() {
-                return Err(format!("{name} must be finite, got {v}"));
-            }
-        }
+        check::finite("knee.angle_start_offset", self.knee_angle_start_offset)?;
+        check::finite(
+            "knee.velocity_start_offset",
+            self.knee_velocity_start_offset,
+        )?;
         Ok(())
     }
 

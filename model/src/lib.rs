@@ -1,4 +1,5 @@
 //! Physics of the human–orthosis–motor system. No FMI types here.
+mod check;
 pub mod controller;
 pub mod gait;
 pub mod human;

@@ -28,6 +28,7 @@ normalizers      e_ref = cost.e_ref, or (0) the RMS of the reference knee angle 
                          patient following the reference exactly (computed at initialization)
 ";
 
+use crate::check;
 /// Running MISE at time t: (1/t_f) ∫₀ᵗ e² dt, equal to MISE at t = t_f.
 pub fn mise(squared_error_integral: f64, cycle_duration: f64) -> f64 {
     squared_error_integral / cycle_duration
@@ -49,15 +50,8 @@ impl CostWeights {
     }
 
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.beta.is_finite() && (0.0..=1.0).contains(&self.beta)) {
-            return Err(format!("cost.beta must be in [0, 1], got {}", self.beta));
-        }
-        if !(self.e_ref.is_finite() && self.e_ref > 0.0) {
-            return Err(format!(
-                "cost.e_ref must be finite and > 0, got {}",
-                self.e_ref
-            ));
-        }
+        check::fraction("cost.beta", self.beta)?;
+        check::positive("cost.e_ref", self.e_ref)?;
         Ok(())
     }
 }

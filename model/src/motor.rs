@@ -13,6 +13,7 @@ outputs        knee.angle = theta, knee.velocity = omega,
 start          theta(t0) = knee.angle_start, omega(t0) = knee.velocity_start
 ";
 
+use crate::check;
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the first-order-lag-plus-integrator motor.
@@ -54,18 +55,8 @@ impl Motor {
     }
 
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.gain.is_finite() && self.gain > 0.0) {
-            return Err(format!(
-                "motor.gain must be finite and > 0, got {}",
-                self.gain
-            ));
-        }
-        if !(self.time_constant.is_finite() && self.time_constant > 0.0) {
-            return Err(format!(
-                "motor.time_constant must be finite and > 0, got {}",
-                self.time_constant
-            ));
-        }
+        check::positive("motor.gain", self.gain)?;
+        check::positive("motor.time_constant", self.time_constant)?;
         Ok(())
     }
 }
