@@ -924,8 +924,9 @@ pub fn periodic_signals(params: &KafoParameters, t0: f64) -> Result<PeriodicSign
     })
 }
 
-/// Cubic Hermite interpolation of the knee angle between two loop states.
-struct Hermite {
+/// The cubic Hermite through (θ, θ̇) at both ends of [a, b]: the knee path between two
+/// loop states (here and in the PatientGait model).
+pub(crate) struct Hermite {
     a: f64,
     h: f64,
     q0: f64,
@@ -935,7 +936,7 @@ struct Hermite {
 }
 
 impl Hermite {
-    fn new(a: f64, b: f64, q0: f64, v0: f64, q1: f64, v1: f64) -> Self {
+    pub(crate) fn new(a: f64, b: f64, q0: f64, v0: f64, q1: f64, v1: f64) -> Self {
         let h = b - a;
         Hermite {
             a,
@@ -947,13 +948,38 @@ impl Hermite {
         }
     }
 
-    fn at(&self, t: f64) -> f64 {
-        let u = ((t - self.a) / self.h).clamp(0.0, 1.0);
+    /// u = (t − a)/h, clamped to [0, 1].
+    fn unit(&self, t: f64) -> f64 {
+        ((t - self.a) / self.h).clamp(0.0, 1.0)
+    }
+
+    fn angle_at_unit(&self, u: f64) -> f64 {
         let (u2, u3) = (u * u, u * u * u);
         (2.0 * u3 - 3.0 * u2 + 1.0) * self.q0
             + (u3 - 2.0 * u2 + u) * self.m0
             + (-2.0 * u3 + 3.0 * u2) * self.q1
             + (u3 - u2) * self.m1
+    }
+
+    /// θ(t).
+    pub(crate) fn at(&self, t: f64) -> f64 {
+        self.angle_at_unit(self.unit(t))
+    }
+
+    /// θ, θ̇ and θ̈ at t.
+    pub(crate) fn sample(&self, t: f64) -> CoordinateSample {
+        let u = self.unit(t);
+        let u2 = u * u;
+        let (q0, m0, q1, m1) = (self.q0, self.m0, self.q1, self.m1);
+        CoordinateSample {
+            q: self.angle_at_unit(u),
+            dq: ((6.0 * u2 - 6.0 * u) * (q0 - q1)
+                + (3.0 * u2 - 4.0 * u + 1.0) * m0
+                + (3.0 * u2 - 2.0 * u) * m1)
+                / self.h,
+            ddq: ((12.0 * u - 6.0) * (q0 - q1) + (6.0 * u - 4.0) * m0 + (6.0 * u - 2.0) * m1)
+                / (self.h * self.h),
+        }
     }
 }
 

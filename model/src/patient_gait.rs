@@ -43,8 +43,8 @@ use serde::{Deserialize, Serialize};
 use super::gait::{wrap_phase, CoordinateSample, GaitTrajectory};
 use super::human::{HumanFrame, HumanModel, InfeasibleEpisode};
 use super::kafo::{
-    hip_ankle, human_piece, knee_sample, reference_muscle_power, share_frame, KafoParameters,
-    ModelGait, HUMAN_STEP,
+    hip_ankle, human_piece, knee_sample, reference_muscle_power, share_frame, Hermite,
+    KafoParameters, ModelGait, HUMAN_STEP,
 };
 use super::mechanics::body_dimensions::BodyDimensions;
 use super::mechanics::segments::BodyParameters;
@@ -321,10 +321,10 @@ impl PatientGaitModel {
                     }
                     None => open.knee.at(0.0),
                 };
-                let path = Hermite::new(open.start, t, knee0, end);
+                let path = Hermite::new(open.start, t, knee0.q, knee0.dq, end.q, end.dq);
                 // The start: the mean of the two one-sided accelerations there, and the
                 // previous step's end half-sample taken again with it.
-                let mut start = path.at(open.start);
+                let mut start = path.sample(open.start);
                 if let Some(left) = open.left {
                     start.ddq = 0.5 * (start.ddq + left.acceleration);
                 }
@@ -347,14 +347,14 @@ impl PatientGaitModel {
                             &body,
                             duration,
                             (open.start, t),
-                            &|t| path.at(t),
-                            path.at(t),
+                            &|t| path.sample(t),
+                            path.sample(t),
                         )
                     });
                 s.time = t;
                 s.node = match (&m, &s.human) {
                     (Ok((_, last)), Some(h)) => Some(NodeEnd {
-                        acceleration: path.at(t).ddq,
+                        acceleration: path.sample(t).ddq,
                         power: h.frame().muscle_power,
                         weight: 0.5 * last,
                     }),
@@ -611,48 +611,6 @@ fn first_knee(start: CoordinateSample, end: CoordinateSample, h: f64) -> Coordin
         q: end.q - end.dq * h + 0.5 * end.ddq * h * h,
         dq: end.dq - end.ddq * h,
         ddq: end.ddq,
-    }
-}
-
-/// The cubic Hermite through (θ, θ̇) at both ends of [a, b], with its derivatives.
-struct Hermite {
-    a: f64,
-    h: f64,
-    q0: f64,
-    m0: f64,
-    q1: f64,
-    m1: f64,
-}
-
-impl Hermite {
-    fn new(a: f64, b: f64, start: CoordinateSample, end: CoordinateSample) -> Self {
-        let h = b - a;
-        Hermite {
-            a,
-            h,
-            q0: start.q,
-            m0: start.dq * h,
-            q1: end.q,
-            m1: end.dq * h,
-        }
-    }
-
-    fn at(&self, t: f64) -> CoordinateSample {
-        let u = ((t - self.a) / self.h).clamp(0.0, 1.0);
-        let (u2, u3) = (u * u, u * u * u);
-        let (q0, m0, q1, m1) = (self.q0, self.m0, self.q1, self.m1);
-        CoordinateSample {
-            q: (2.0 * u3 - 3.0 * u2 + 1.0) * q0
-                + (u3 - 2.0 * u2 + u) * m0
-                + (-2.0 * u3 + 3.0 * u2) * q1
-                + (u3 - u2) * m1,
-            dq: ((6.0 * u2 - 6.0 * u) * (q0 - q1)
-                + (3.0 * u2 - 4.0 * u + 1.0) * m0
-                + (3.0 * u2 - 2.0 * u) * m1)
-                / self.h,
-            ddq: ((12.0 * u - 6.0) * (q0 - q1) + (6.0 * u - 4.0) * m0 + (6.0 * u - 2.0) * m1)
-                / (self.h * self.h),
-        }
     }
 }
 
