@@ -11,6 +11,8 @@ use std::f64::consts::TAU;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use super::CoordinateSample;
+
 /// x mod 1 in [0, 1] — the phase of x cycles — as x − ⌊x⌋: the same value as
 /// `x.rem_euclid(1.0)` for every finite x (both round the exact x − ⌊x⌋ once; only at
 /// non-positive integers the zero's sign differs), without its software `fmod` (a few percent
@@ -75,6 +77,17 @@ impl FourierSeries {
             cn = c_next;
         }
         (q, dq, ddq)
+    }
+
+    /// θ, θ̇ and θ̈ in time at phase `s` of a cycle of 1/`inv_duration` seconds.
+    #[inline]
+    pub fn sample(&self, s: f64, inv_duration: f64) -> CoordinateSample {
+        let (q, d, dd) = self.eval(s);
+        CoordinateSample {
+            q,
+            dq: d * inv_duration,
+            ddq: dd * inv_duration * inv_duration,
+        }
     }
 
     /// Value only.

@@ -258,14 +258,7 @@ impl GaitTrajectory {
         // floor can round so that phase == 1.0 for tiny negative t; keep it in [0, 1).
         let phase = if phase >= 1.0 { 0.0 } else { phase };
         let inv = 1.0 / duration;
-        let scale = |f: &FourierSeries| {
-            let (q, d, dd) = f.eval(phase);
-            CoordinateSample {
-                q,
-                dq: d * inv,
-                ddq: dd * inv * inv,
-            }
-        };
+        let scale = |f: &FourierSeries| f.sample(phase, inv);
         let stride = self.stride_length();
         let mut hip_x = scale(&self.hip_x);
         hip_x.q += stride * cycles;

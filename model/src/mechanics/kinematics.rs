@@ -88,14 +88,7 @@ impl BodyState {
         // The left leg's angles at phase s + ½ (only the three angle series are needed).
         let left_phase = (s.phase + 0.5).rem_euclid(1.0);
         let inv = 1.0 / duration;
-        let at = |f: &FourierSeries| {
-            let (q, d, dd) = f.eval(left_phase);
-            CoordinateSample {
-                q,
-                dq: d * inv,
-                ddq: dd * inv * inv,
-            }
-        };
+        let at = |f: &FourierSeries| f.sample(left_phase, inv);
         BodyState {
             phase: s.phase,
             hip_x: s.hip_x,
