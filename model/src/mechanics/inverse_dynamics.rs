@@ -451,6 +451,18 @@ mod tests {
         s
     }
 
+    /// Phase and size (N·m/kg, positive) of the most negative `torque` among `rows`: the
+    /// peak of an extensor or plantarflexor moment.
+    fn extension_peak<'a>(
+        rows: impl Iterator<Item = &'a JointTorques>,
+        torque: impl Fn(&JointTorques) -> f64,
+    ) -> (f64, f64) {
+        let (phase, t) = rows
+            .map(|r| (r.phase, torque(r)))
+            .fold((0.0, f64::MAX), |b, x| if x.1 < b.1 { x } else { b });
+        (phase, -t / MASS)
+    }
+
     #[test]
     fn vertical_grf_peaks_near_body_weight_in_stance_and_vanishes_in_swing() {
         let (gait, _) = winter();
@@ -469,11 +481,7 @@ mod tests {
     #[test]
     fn ankle_plantarflexor_peak_near_push_off() {
         let rows = stride(2000);
-        let (phase, t) = rows
-            .iter()
-            .map(|r| (r.phase, r.ankle))
-            .fold((0.0, f64::MAX), |b, x| if x.1 < b.1 { x } else { b });
-        let peak = -t / MASS;
+        let (phase, peak) = extension_peak(rows.iter(), |r| r.ankle);
         println!("ankle plantarflexor peak {peak:.3} N·m/kg at phase {phase:.3}");
         // Winter 1.58 N·m/kg at frame 61 (phase 0.870; SPEC §4 ≈ 1.6); the estimate gives
         // 1.305 at 0.902 (1.270 with the per-angle harmonics): within 20 % and 0.05.
@@ -487,12 +495,8 @@ mod tests {
         let hc = gait.heel_contact_phase;
         let early = hc + 0.25 * (1.0 - hc);
         let rows = stride(2000);
-        let (phase, t) = rows
-            .iter()
-            .filter(|r| r.phase >= hc && r.phase <= early)
-            .map(|r| (r.phase, r.knee))
-            .fold((0.0, f64::MAX), |b, x| if x.1 < b.1 { x } else { b });
-        let peak = -t / MASS;
+        let early_stance = rows.iter().filter(|r| r.phase >= hc && r.phase <= early);
+        let (phase, peak) = extension_peak(early_stance, |r| r.knee);
         println!("early-stance knee extensor peak {peak:.3} N·m/kg at phase {phase:.3}");
         // SPEC §4 ≈ 0.67 N·m/kg (Winter 0.667 at frame 37, phase 0.522); the estimate
         // gives 0.661 at 0.481, within 10 % and 3 frames.
