@@ -34,32 +34,16 @@ pub struct SegmentFractions {
 }
 
 /// Winter Table 4.1, "Foot" (LMAL–MT2).
-pub const FOOT: SegmentFractions = SegmentFractions {
-    mass: 0.0145,
-    com_from_proximal: 0.5,
-    gyration_about_com: 0.475,
-};
+pub const FOOT: SegmentFractions = SegmentFractions::row(0.0145, 0.5, 0.475);
 
 /// Winter Table 4.1, "Leg" (KJC–MMAL).
-pub const LEG: SegmentFractions = SegmentFractions {
-    mass: 0.0465,
-    com_from_proximal: 0.433,
-    gyration_about_com: 0.302,
-};
+pub const LEG: SegmentFractions = SegmentFractions::row(0.0465, 0.433, 0.302);
 
 /// Winter Table 4.1, "Thigh" (GTR–KJC).
-pub const THIGH: SegmentFractions = SegmentFractions {
-    mass: 0.100,
-    com_from_proximal: 0.433,
-    gyration_about_com: 0.323,
-};
+pub const THIGH: SegmentFractions = SegmentFractions::row(0.100, 0.433, 0.323);
 
 /// Winter Table 4.1, "HAT" (head, arms and trunk; GTR–SJC).
-pub const HAT: SegmentFractions = SegmentFractions {
-    mass: 0.678,
-    com_from_proximal: 0.626,
-    gyration_about_com: 0.496,
-};
+pub const HAT: SegmentFractions = SegmentFractions::row(0.678, 0.626, 0.496);
 
 /// Length of the HAT segment (greater trochanter → shoulder joint) relative to the
 /// thigh + leg length, from Winter's Fig. 4.1 segment lengths as fractions of the body
@@ -78,6 +62,15 @@ pub struct SegmentInertia {
 }
 
 impl SegmentFractions {
+    /// A row of Table 4.1 in its column order: mass, CM prox and Rg CM (fractions).
+    const fn row(mass: f64, com_from_proximal: f64, gyration_about_com: f64) -> Self {
+        SegmentFractions {
+            mass,
+            com_from_proximal,
+            gyration_about_com,
+        }
+    }
+
     /// m = fraction · M, I = m (ρ L)² for a segment of length `length` (m).
     pub fn inertia(&self, body_mass: f64, length: f64) -> SegmentInertia {
         let mass = self.mass * body_mass;
