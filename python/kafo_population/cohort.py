@@ -46,16 +46,8 @@ from typing import Optional
 
 MODEL_VERSION = "kafo-cohort-v2"
 
-MUSCLES = (
-    "iliopsoas",
-    "rectus femoris",
-    "glutei",
-    "hamstrings",
-    "vasti",
-    "gastrocnemius",
-    "tibialis anterior",
-    "soleus",
-)
+# Per muscle, in the SPEC §2 order (model/src/muscle/params.rs MUSCLE_NAMES: iliopsoas,
+# rectus femoris, glutei, hamstrings, vasti, gastrocnemius, tibialis anterior, soleus).
 # F_max of SPEC §5 [N], the weights of the disability index.
 F_MAX = (1500.0, 1200.0, 3000.0, 3000.0, 7000.0, 3000.0, 2500.0, 4000.0)
 AIS_C_WEAKNESS = (1.0, 0.2, 1.0, 0.2, 0.2, 0.2, 0.2, 0.2)
@@ -202,7 +194,7 @@ def sample_patient(seed: int, index: int) -> VirtualPatient:
     severity = _normal(rng)
     hip, other = GRADE_MEDIANS[grade]
     weakness = []
-    for j in range(len(MUSCLES)):
+    for j in range(len(F_MAX)):
         median = hip if j in PROXIMAL else other
         p = median * math.exp(SEVERITY_SD * severity + MUSCLE_SD * _normal(rng))
         weakness.append(min(1.0, round(p, 4)))
