@@ -47,8 +47,11 @@
 
 use nalgebra::Vector2;
 
-use super::kinematics::{BodyKinematics, Geometry, LegKinematics, SegmentKinematics};
+use super::kinematics::{
+    body_kinematics, BodyKinematics, BodyState, Geometry, LegKinematics, SegmentKinematics,
+};
 use super::segments::{BodyParameters, SegmentFractions, FOOT, GRAVITY, HAT, LEG, THIGH};
+use crate::gait::GaitTrajectory;
 
 /// Height of the floor (m) in the trial's coordinates.
 pub const FLOOR_Y: f64 = 0.0;
@@ -246,21 +249,18 @@ pub fn pendulum_impulse(
     body: &BodyParameters,
     samples: usize,
 ) -> (f64, f64) {
-    use super::kinematics::{body_kinematics, BodyState};
     let geometry = Geometry::of(gait);
     let d = gait.stride_duration;
     let n = samples.max(2);
     let (mut at_com, mut slope) = (0.0, 0.0);
     for k in 0..n {
-        let state = BodyState::from_gait(gait, d * k as f64 / n as f64, d);
-        let kin = body_kinematics(&state, &geometry);
-        let e = estimate(
-            &kin,
-            body,
+        let (_, _, e) = estimate_on_stride(
+            gait,
             &geometry,
-            state.phase,
-            gait.heel_contact_phase,
+            body,
+            d * k as f64 / n as f64,
             CopModel::FootRoll,
+            HorizontalModel::default(),
         );
         for f in [&e.right, &e.left] {
             let h = (e.com.y - f.cop.y).max(MIN_PENDULUM_HEIGHT);
@@ -291,6 +291,31 @@ pub fn estimate(
         model,
         HorizontalModel::default(),
     )
+}
+
+/// The gait's own stride at time `t` (a cycle of its `stride_duration`): the body state,
+/// its kinematics and the ground reaction with the trajectory's heel contact.
+pub fn estimate_on_stride(
+    gait: &GaitTrajectory,
+    geometry: &Geometry,
+    body: &BodyParameters,
+    t: f64,
+    model: CopModel,
+    horizontal: HorizontalModel,
+) -> (BodyState, BodyKinematics, GroundReactionEstimate) {
+    let d = gait.stride_duration;
+    let state = BodyState::from_gait(gait, t, d);
+    let kin = body_kinematics(&state, geometry);
+    let grf = estimate_with(
+        &kin,
+        body,
+        geometry,
+        state.phase,
+        gait.heel_contact_phase,
+        model,
+        horizontal,
+    );
+    (state, kin, grf)
 }
 
 /// Ground reaction of both feet at right-leg phase `phase` with a chosen horizontal model.
@@ -372,14 +397,19 @@ pub fn cop_model_comparison(
     body: &BodyParameters,
     samples: usize,
 ) -> CopComparison {
-    use super::kinematics::{body_kinematics, BodyState};
     let geometry = Geometry::of(gait);
     let hc = gait.heel_contact_phase;
     let d = gait.stride_duration;
     let at = |s: f64, model| {
-        let state = BodyState::from_gait(gait, s * d, d);
-        let kin = body_kinematics(&state, &geometry);
-        estimate(&kin, body, &geometry, state.phase, hc, model)
+        estimate_on_stride(
+            gait,
+            &geometry,
+            body,
+            s * d,
+            model,
+            HorizontalModel::default(),
+        )
+        .2
     };
     let n = samples.max(2);
     let (mut sum, mut sum2, mut max_abs) = (0.0, 0.0, 0.0f64);

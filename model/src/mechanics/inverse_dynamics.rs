@@ -306,14 +306,11 @@ pub fn stance_ranges(
     let n = samples.max(2);
     for k in 0..n {
         let s = k as f64 / n as f64;
-        let state = BodyState::from_gait(gait, s * d, d);
-        let kin = body_kinematics(&state, &geometry);
-        let mut grf = ground_reaction::estimate_with(
-            &kin,
-            body,
+        let (state, kin, mut grf) = ground_reaction::estimate_on_stride(
+            gait,
             &geometry,
-            state.phase,
-            hc,
+            body,
+            s * d,
             CopModel::FootRoll,
             horizontal,
         );
@@ -416,7 +413,7 @@ pub fn inverse_dynamics_csv_for(gait: &GaitTrajectory, body_mass: f64, frames: u
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mechanics::ground_reaction::{estimate, estimate_with};
+    use crate::mechanics::ground_reaction::estimate_on_stride;
 
     const MASS: f64 = 56.7;
 
@@ -536,14 +533,11 @@ mod tests {
         let d = gait.stride_duration;
         let g = Vector2::new(0.0, -GRAVITY);
         for k in 0..100 {
-            let state = BodyState::from_gait(&gait, d * k as f64 / 100.0, d);
-            let kin = body_kinematics(&state, &geometry);
-            let grf = estimate_with(
-                &kin,
-                &body,
+            let (state, kin, grf) = estimate_on_stride(
+                &gait,
                 &geometry,
-                state.phase,
-                gait.heel_contact_phase,
+                &body,
+                d * k as f64 / 100.0,
                 CopModel::MomentBalance,
                 HorizontalModel::WholeBody,
             );
@@ -598,15 +592,13 @@ mod tests {
         let hat = super::super::segments::HAT.inertia(body.mass, geometry.hat);
         let mut max_dfx = 0.0f64;
         for k in 0..200 {
-            let state = BodyState::from_gait(&gait, d * k as f64 / 200.0, d);
-            let kin = body_kinematics(&state, &geometry);
-            let grf = estimate(
-                &kin,
-                &body,
+            let (_, kin, grf) = estimate_on_stride(
+                &gait,
                 &geometry,
-                state.phase,
-                gait.heel_contact_phase,
+                &body,
+                d * k as f64 / 200.0,
                 CopModel::FootRoll,
+                HorizontalModel::default(),
             );
             let applied = grf.right.force + grf.left.force;
             // (i) vertical: F_y = Σ mᵢ(aᵢ,y + g) = F_ext,y
