@@ -448,16 +448,23 @@ mod tests {
         s
     }
 
-    /// Phase and size (N·m/kg, positive) of the most negative `torque` among `rows`: the
-    /// peak of an extensor or plantarflexor moment.
-    fn extension_peak<'a>(
+    /// Phase and size (N·m/kg, positive) of the most negative `torque` among `rows` (the
+    /// peak of an extensor or plantarflexor moment), printed and checked against the
+    /// accepted ranges.
+    fn assert_extension_peak<'a>(
+        what: &str,
         rows: impl Iterator<Item = &'a JointTorques>,
         torque: impl Fn(&JointTorques) -> f64,
-    ) -> (f64, f64) {
+        peak_range: std::ops::RangeInclusive<f64>,
+        phase_range: std::ops::RangeInclusive<f64>,
+    ) {
         let (phase, t) = rows
             .map(|r| (r.phase, torque(r)))
             .fold((0.0, f64::MAX), |b, x| if x.1 < b.1 { x } else { b });
-        (phase, -t / MASS)
+        let peak = -t / MASS;
+        println!("{what} peak {peak:.3} N·m/kg at phase {phase:.3}");
+        assert!(peak_range.contains(&peak), "{what}: {peak}");
+        assert!(phase_range.contains(&phase), "{what}: {phase}");
     }
 
     #[test]
@@ -477,13 +484,16 @@ mod tests {
 
     #[test]
     fn ankle_plantarflexor_peak_near_push_off() {
-        let rows = stride(2000);
-        let (phase, peak) = extension_peak(rows.iter(), |r| r.ankle);
-        println!("ankle plantarflexor peak {peak:.3} N·m/kg at phase {phase:.3}");
         // Winter 1.58 N·m/kg at frame 61 (phase 0.870; SPEC §4 ≈ 1.6); the estimate gives
         // 1.305 at 0.902 (1.270 with the per-angle harmonics): within 20 % and 0.05.
-        assert!((1.26..=1.90).contains(&peak), "{peak}");
-        assert!((0.82..=0.92).contains(&phase), "{phase}");
+        let rows = stride(2000);
+        assert_extension_peak(
+            "ankle plantarflexor",
+            rows.iter(),
+            |r| r.ankle,
+            1.26..=1.90,
+            0.82..=0.92,
+        );
     }
 
     #[test]
@@ -493,12 +503,15 @@ mod tests {
         let early = hc + 0.25 * (1.0 - hc);
         let rows = stride(2000);
         let early_stance = rows.iter().filter(|r| r.phase >= hc && r.phase <= early);
-        let (phase, peak) = extension_peak(early_stance, |r| r.knee);
-        println!("early-stance knee extensor peak {peak:.3} N·m/kg at phase {phase:.3}");
         // SPEC §4 ≈ 0.67 N·m/kg (Winter 0.667 at frame 37, phase 0.522); the estimate
         // gives 0.661 at 0.481, within 10 % and 3 frames.
-        assert!((0.60..=0.74).contains(&peak), "{peak}");
-        assert!((0.478..=0.566).contains(&phase), "{phase}");
+        assert_extension_peak(
+            "early-stance knee extensor",
+            early_stance,
+            |r| r.knee,
+            0.60..=0.74,
+            0.478..=0.566,
+        );
     }
 
     #[test]
