@@ -476,9 +476,11 @@ impl KafoModel {
                     .and_then(|mut h| {
                         share_at(
                             &mut h,
-                            &self.gait,
-                            &self.body,
-                            self.params.cycle_duration,
+                            &Walk {
+                                gait: &self.gait,
+                                body: &self.body,
+                                duration: self.params.cycle_duration,
+                            },
                             t0,
                             &self.knee_loop,
                             r,
@@ -521,9 +523,11 @@ impl KafoModel {
     pub fn reference_muscle_power(&self, t0: f64) -> Result<f64, String> {
         reference_muscle_power(
             self.params.human(&self.gait),
-            &self.gait,
-            &self.body,
-            self.params.cycle_duration,
+            &Walk {
+                gait: &self.gait,
+                body: &self.body,
+                duration: self.params.cycle_duration,
+            },
             t0,
         )
     }
@@ -626,11 +630,14 @@ impl KafoModel {
                 .knee_loop
                 .acceleration(reference, self.inputs.voltage_disturbance),
         };
+        let walk = Walk {
+            gait,
+            body: &self.body,
+            duration,
+        };
         let message = human_piece(
             human,
-            gait,
-            &self.body,
-            duration,
+            &walk,
             (a, b),
             &|t| knee.at(t),
             knee_b,
@@ -752,12 +759,9 @@ pub fn knee_sample(gait: &GaitTrajectory, duration: f64, t: f64) -> CoordinateSa
 /// Inverse dynamics at the actual kinematics (reference hip and ankle, the loop's knee)
 /// and the sharing of the result, at time t; `reference` is the knee reference the loop
 /// tracks at t (for the knee acceleration).
-#[allow(clippy::too_many_arguments)]
 fn share_at<'h>(
     human: &'h mut HumanModel,
-    gait: &ModelGait,
-    body: &BodyParameters,
-    duration: f64,
+    walk: &Walk,
     t: f64,
     knee_loop: &KneeLoop,
     reference: f64,
@@ -769,27 +773,40 @@ fn share_at<'h>(
         dq: state.velocity,
         ddq: knee_loop.acceleration(reference, inputs.voltage_disturbance),
     };
-    share_frame(human, gait, body, duration, t, knee)
+    walk.share_frame(human, t, knee)
 }
 
-/// Inverse dynamics at hip and ankle on the gait reference and the knee at `knee`
-/// (q, q̇, q̈), then the sharing of the net torques at time t (KafoOrthosis and
-/// PatientGait).
-pub fn share_frame<'h>(
-    human: &'h mut HumanModel,
-    gait: &ModelGait,
-    body: &BodyParameters,
-    duration: f64,
-    t: f64,
-    knee: CoordinateSample,
-) -> Result<&'h HumanFrame, String> {
-    let (hip, ankle) = hip_ankle(gait, duration, t);
-    let tq = joint_torques_at(&gait.geometry, gait, body, t, duration, Some(knee));
-    human.share(
-        [hip.q, knee.q, ankle.q],
-        [hip.dq, knee.dq, ankle.dq],
-        tq.torques(),
-    )
+/// What the human walks on (KafoOrthosis and PatientGait): the model's gait trajectory at
+/// a cycle of `duration` seconds, by a body of these segment parameters.
+#[derive(Clone, Copy)]
+pub struct Walk<'a> {
+    pub gait: &'a ModelGait,
+    pub body: &'a BodyParameters,
+    pub duration: f64,
+}
+
+impl Walk<'_> {
+    /// Inverse dynamics at hip and ankle on the gait reference and the knee at `knee`
+    /// (q, q̇, q̈), then the sharing of the net torques at time t.
+    pub fn share_frame<'h>(
+        &self,
+        human: &'h mut HumanModel,
+        t: f64,
+        knee: CoordinateSample,
+    ) -> Result<&'h HumanFrame, String> {
+        let Walk {
+            gait,
+            body,
+            duration,
+        } = *self;
+        let (hip, ankle) = hip_ankle(gait, duration, t);
+        let tq = joint_torques_at(&gait.geometry, gait, body, t, duration, Some(knee));
+        human.share(
+            [hip.q, knee.q, ankle.q],
+            [hip.dq, knee.dq, ankle.dq],
+            tq.torques(),
+        )
+    }
 }
 
 /// The human side of one piece [a, b] of a step (KafoOrthosis and PatientGait): the
@@ -799,9 +816,7 @@ pub fn share_frame<'h>(
 #[allow(clippy::too_many_arguments)]
 pub fn human_piece(
     human: &mut HumanModel,
-    gait: &ModelGait,
-    body: &BodyParameters,
-    duration: f64,
+    walk: &Walk,
     (a, b): (f64, f64),
     knee_path: &dyn Fn(f64) -> f64,
     knee_b: CoordinateSample,
@@ -819,10 +834,10 @@ pub fn human_piece(
     let p_before = human.frame().muscle_power;
     let s_before = sum_of_squares(human.frame());
     human.advance(a, b - a, &|t| {
-        let (hip, ankle) = hip_ankle(gait, duration, t);
+        let (hip, ankle) = hip_ankle(walk.gait, walk.duration, t);
         [hip.q, knee_path(t), ankle.q]
     });
-    let frame = share_frame(human, gait, body, duration, b, knee_b)?;
+    let frame = walk.share_frame(human, b, knee_b)?;
     let p = frame.muscle_power;
     *squared_power_integral += 0.5 * (b - a) * (p_before * p_before + p * p);
     if let Some(i) = squared_power_sum_integral {
@@ -840,11 +855,14 @@ pub fn human_piece(
 /// (SPEC §8's P_ref; KafoOrthosis and PatientGait).
 pub fn reference_muscle_power(
     params: HumanParameters,
-    gait: &ModelGait,
-    body: &BodyParameters,
-    duration: f64,
+    walk: &Walk,
     t0: f64,
 ) -> Result<f64, String> {
+    let Walk {
+        gait,
+        body,
+        duration,
+    } = *walk;
     let at = |t: f64| {
         let (hip, ankle) = hip_ankle(gait, duration, t);
         [hip, knee_sample(gait, duration, t), ankle]

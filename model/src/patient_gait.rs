@@ -43,8 +43,8 @@ use serde::{Deserialize, Serialize};
 use super::gait::{wrap_phase, CoordinateSample, GaitTrajectory};
 use super::human::{HumanFrame, HumanModel, InfeasibleEpisode};
 use super::kafo::{
-    hip_ankle, human_piece, knee_sample, reference_muscle_power, share_frame, Hermite,
-    KafoParameters, ModelGait, HUMAN_STEP,
+    hip_ankle, human_piece, knee_sample, reference_muscle_power, Hermite, KafoParameters,
+    ModelGait, Walk, HUMAN_STEP,
 };
 use super::mechanics::body_dimensions::BodyDimensions;
 use super::mechanics::segments::BodyParameters;
@@ -234,9 +234,14 @@ impl PatientGaitModel {
             let (hip, ankle) = hip_ankle(&self.gait, duration, t0);
             let body = self.body();
             let knee = self.inputs.at(0.0);
+            let walk = Walk {
+                gait: &self.gait,
+                body: &body,
+                duration,
+            };
             let built = HumanModel::new(self.params.human(&self.gait), [hip.q, knee.q, ankle.q])
                 .and_then(|mut h| {
-                    share_frame(&mut h, &self.gait, &body, duration, t0, knee)?;
+                    walk.share_frame(&mut h, t0, knee)?;
                     Ok(h)
                 });
             match built {
@@ -259,9 +264,11 @@ impl PatientGaitModel {
         } else {
             reference_muscle_power(
                 self.params.human(&self.gait),
-                &self.gait,
-                &self.body(),
-                self.params.cycle_duration,
+                &Walk {
+                    gait: &self.gait,
+                    body: &self.body(),
+                    duration: self.params.cycle_duration,
+                },
                 t0,
             )?
             .max(1e-9)
@@ -301,6 +308,11 @@ impl PatientGaitModel {
         let body = self.body();
         let end = inputs.at(0.0);
         let (gait, s) = (&self.gait, &mut self.state);
+        let walk = Walk {
+            gait,
+            body: &body,
+            duration,
+        };
         let result = match s.open {
             Some(open) if s.time > open.start && open.end != Some((end.q, end.dq)) => {
                 let t = s.time;
@@ -332,8 +344,7 @@ impl PatientGaitModel {
                     .human
                     .as_mut()
                     .map_or(Ok(()), |h| {
-                        let p =
-                            share_frame(h, gait, &body, duration, open.start, start)?.muscle_power;
+                        let p = walk.share_frame(h, open.start, start)?.muscle_power;
                         if let Some(left) = open.left {
                             s.squared_power_integral +=
                                 left.weight * (p * p - left.power * left.power);
@@ -343,9 +354,7 @@ impl PatientGaitModel {
                     .and_then(|()| {
                         integrate(
                             s,
-                            gait,
-                            &body,
-                            duration,
+                            &walk,
                             (open.start, t),
                             &|t| path.sample(t),
                             path.sample(t),
@@ -384,9 +393,9 @@ impl PatientGaitModel {
             _ => Ok(()),
         }
         .and_then(|()| {
-            s.human.as_mut().map_or(Ok(()), |h| {
-                share_frame(h, gait, &body, duration, s.time, end).map(|_| ())
-            })
+            s.human
+                .as_mut()
+                .map_or(Ok(()), |h| walk.share_frame(h, s.time, end).map(|_| ()))
         });
         self.refresh_outputs();
         result
@@ -435,15 +444,12 @@ impl PatientGaitModel {
         let pending = s.pending_message.take();
         let (from, to) = (s.time, s.time + h);
         let end = knee.at(to - t_c);
-        let (message, _) = integrate(
-            s,
-            &self.gait,
-            &body,
-            self.params.cycle_duration,
-            (from, to),
-            &|t| knee.at(t - t_c),
-            end,
-        )?;
+        let walk = Walk {
+            gait: &self.gait,
+            body: &body,
+            duration: self.params.cycle_duration,
+        };
+        let (message, _) = integrate(s, &walk, (from, to), &|t| knee.at(t - t_c), end)?;
         if let Some(open) = s.open.as_mut() {
             (open.reported, open.end) = (message.is_some(), None);
         }
@@ -555,9 +561,7 @@ impl PatientState {
 /// of the last piece.
 fn integrate(
     s: &mut PatientState,
-    gait: &ModelGait,
-    body: &BodyParameters,
-    duration: f64,
+    walk: &Walk,
     (from, to): (f64, f64),
     path: &dyn Fn(f64) -> CoordinateSample,
     end: CoordinateSample,
@@ -572,13 +576,11 @@ fn integrate(
         if b > to - snap {
             b = to;
         }
-        s.squared_error_integral += squared_error(gait, duration, &|t| path(t).q, a, b);
+        s.squared_error_integral += squared_error(walk.gait, walk.duration, &|t| path(t).q, a, b);
         if let Some(human) = s.human.as_mut() {
             let m = human_piece(
                 human,
-                gait,
-                body,
-                duration,
+                walk,
                 (a, b),
                 &|t| path(t).q,
                 if b == to { end } else { path(b) },
