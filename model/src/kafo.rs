@@ -1,6 +1,7 @@
 //! The `KafoOrthosis` model (SPEC §7–§8): gait reference → PI controller → knee motor →
 //! knee angle, with the running metrics. Plain Rust: the FMU layer maps its variables.
 
+use crate::check;
 use serde::{Deserialize, Serialize};
 
 use std::sync::Arc;
@@ -120,44 +121,17 @@ impl KafoParameters {
     pub fn validate(&self) -> Result<(), String> {
         self.controller().validate()?;
         self.motor.validate()?;
-        if !(self.beta.is_finite() && (0.0..=1.0).contains(&self.beta)) {
-            return Err(format!("cost.beta must be in [0, 1], got {}", self.beta));
-        }
-        if !(self.p_ref.is_finite() && self.p_ref >= 0.0) {
-            return Err(format!(
-                "cost.p_ref must be finite and >= 0 (0 = automatic), got {}",
-                self.p_ref
-            ));
-        }
+        check::fraction("cost.beta", self.beta)?;
+        check::non_negative_or_automatic("cost.p_ref", self.p_ref)?;
         for (k, t) in self.orthosis_max_torque.iter().enumerate() {
-            if !(t.is_finite() && *t >= 0.0) {
-                return Err(format!(
-                    "orthosis.max_torque[{}] must be finite and >= 0, got {t}",
-                    k + 1
-                ));
-            }
+            check::non_negative(&format!("orthosis.max_torque[{}]", k + 1), *t)?;
         }
-        if !(self.passive_scale.is_finite() && self.passive_scale >= 0.0) {
-            return Err(format!(
-                "passive.scale must be finite and >= 0, got {}",
-                self.passive_scale
-            ));
-        }
+        check::non_negative("passive.scale", self.passive_scale)?;
         self.sharing_weights
             .validate()
             .map_err(|e| format!("sharing weights: {e}"))?;
-        if !(self.e_ref.is_finite() && self.e_ref >= 0.0) {
-            return Err(format!(
-                "cost.e_ref must be finite and >= 0 (0 = automatic), got {}",
-                self.e_ref
-            ));
-        }
-        if !(self.muscle_b_r.is_finite() && self.muscle_b_r > 0.0) {
-            return Err(format!(
-                "muscle.b_r must be finite and > 0, got {}",
-                self.muscle_b_r
-            ));
-        }
+        check::non_negative_or_automatic("cost.e_ref", self.e_ref)?;
+        check::positive("muscle.b_r", self.muscle_b_r)?;
         if !(self.cycle_duration.is_finite()
             && self.cycle_duration > 0.0
             && self.cycle_duration <= MAX_CYCLE_DURATION)
@@ -167,32 +141,16 @@ impl KafoParameters {
                 self.cycle_duration
             ));
         }
-        if !(self.body_mass.is_finite() && self.body_mass > 0.0) {
-            return Err(format!(
-                "patient.body_mass must be finite and > 0, got {}",
-                self.body_mass
-            ));
-        }
+        check::positive("patient.body_mass", self.body_mass)?;
         self.body.validate()?;
         for (j, p) in self.weakness.iter().enumerate() {
-            if !(p.is_finite() && (0.0..=1.0).contains(p)) {
-                return Err(format!(
-                    "patient.weakness[{}] must be in [0, 1], got {p}",
-                    j + 1
-                ));
-            }
+            check::fraction(&format!("patient.weakness[{}]", j + 1), *p)?;
         }
-        for (name, v) in [
-            ("knee.angle_start_offset", self.knee_angle_start_offset),
-            (
-                "knee.velocity_start_offset",
-                self.knee_velocity_start_offset,
-            ),
-        ] {
-            if !v.is_finite() {
-                return Err(format!("{name} must be finite, got {v}"));
-            }
-        }
+        check::finite("knee.angle_start_offset", self.knee_angle_start_offset)?;
+        check::finite(
+            "knee.velocity_start_offset",
+            self.knee_velocity_start_offset,
+        )?;
         Ok(())
     }
 
@@ -518,9 +476,11 @@ impl KafoModel {
                     .and_then(|mut h| {
                         share_at(
                             &mut h,
-                            &self.gait,
-                            &self.body,
-                            self.params.cycle_duration,
+                            &Walk {
+                                gait: &self.gait,
+                                body: &self.body,
+                                duration: self.params.cycle_duration,
+                            },
                             t0,
                             &self.knee_loop,
                             r,
@@ -563,9 +523,11 @@ impl KafoModel {
     pub fn reference_muscle_power(&self, t0: f64) -> Result<f64, String> {
         reference_muscle_power(
             self.params.human(&self.gait),
-            &self.gait,
-            &self.body,
-            self.params.cycle_duration,
+            &Walk {
+                gait: &self.gait,
+                body: &self.body,
+                duration: self.params.cycle_duration,
+            },
             t0,
         )
     }
@@ -668,11 +630,14 @@ impl KafoModel {
                 .knee_loop
                 .acceleration(reference, self.inputs.voltage_disturbance),
         };
+        let walk = Walk {
+            gait,
+            body: &self.body,
+            duration,
+        };
         let message = human_piece(
             human,
-            gait,
-            &self.body,
-            duration,
+            &walk,
             (a, b),
             &|t| knee.at(t),
             knee_b,
@@ -794,12 +759,9 @@ pub fn knee_sample(gait: &GaitTrajectory, duration: f64, t: f64) -> CoordinateSa
 /// Inverse dynamics at the actual kinematics (reference hip and ankle, the loop's knee)
 /// and the sharing of the result, at time t; `reference` is the knee reference the loop
 /// tracks at t (for the knee acceleration).
-#[allow(clippy::too_many_arguments)]
 fn share_at<'h>(
     human: &'h mut HumanModel,
-    gait: &ModelGait,
-    body: &BodyParameters,
-    duration: f64,
+    walk: &Walk,
     t: f64,
     knee_loop: &KneeLoop,
     reference: f64,
@@ -811,27 +773,40 @@ fn share_at<'h>(
         dq: state.velocity,
         ddq: knee_loop.acceleration(reference, inputs.voltage_disturbance),
     };
-    share_frame(human, gait, body, duration, t, knee)
+    walk.share_frame(human, t, knee)
 }
 
-/// Inverse dynamics at hip and ankle on the gait reference and the knee at `knee`
-/// (q, q̇, q̈), then the sharing of the net torques at time t (KafoOrthosis and
-/// PatientGait).
-pub fn share_frame<'h>(
-    human: &'h mut HumanModel,
-    gait: &ModelGait,
-    body: &BodyParameters,
-    duration: f64,
-    t: f64,
-    knee: CoordinateSample,
-) -> Result<&'h HumanFrame, String> {
-    let (hip, ankle) = hip_ankle(gait, duration, t);
-    let tq = joint_torques_at(&gait.geometry, gait, body, t, duration, Some(knee));
-    human.share(
-        [hip.q, knee.q, ankle.q],
-        [hip.dq, knee.dq, ankle.dq],
-        tq.torques(),
-    )
+/// What the human walks on (KafoOrthosis and PatientGait): the model's gait trajectory at
+/// a cycle of `duration` seconds, by a body of these segment parameters.
+#[derive(Clone, Copy)]
+pub struct Walk<'a> {
+    pub gait: &'a ModelGait,
+    pub body: &'a BodyParameters,
+    pub duration: f64,
+}
+
+impl Walk<'_> {
+    /// Inverse dynamics at hip and ankle on the gait reference and the knee at `knee`
+    /// (q, q̇, q̈), then the sharing of the net torques at time t.
+    pub fn share_frame<'h>(
+        &self,
+        human: &'h mut HumanModel,
+        t: f64,
+        knee: CoordinateSample,
+    ) -> Result<&'h HumanFrame, String> {
+        let Walk {
+            gait,
+            body,
+            duration,
+        } = *self;
+        let (hip, ankle) = hip_ankle(gait, duration, t);
+        let tq = joint_torques_at(&gait.geometry, gait, body, t, duration, Some(knee));
+        human.share(
+            [hip.q, knee.q, ankle.q],
+            [hip.dq, knee.dq, ankle.dq],
+            tq.torques(),
+        )
+    }
 }
 
 /// The human side of one piece [a, b] of a step (KafoOrthosis and PatientGait): the
@@ -841,9 +816,7 @@ pub fn share_frame<'h>(
 #[allow(clippy::too_many_arguments)]
 pub fn human_piece(
     human: &mut HumanModel,
-    gait: &ModelGait,
-    body: &BodyParameters,
-    duration: f64,
+    walk: &Walk,
     (a, b): (f64, f64),
     knee_path: &dyn Fn(f64) -> f64,
     knee_b: CoordinateSample,
@@ -861,10 +834,10 @@ pub fn human_piece(
     let p_before = human.frame().muscle_power;
     let s_before = sum_of_squares(human.frame());
     human.advance(a, b - a, &|t| {
-        let (hip, ankle) = hip_ankle(gait, duration, t);
+        let (hip, ankle) = hip_ankle(walk.gait, walk.duration, t);
         [hip.q, knee_path(t), ankle.q]
     });
-    let frame = share_frame(human, gait, body, duration, b, knee_b)?;
+    let frame = walk.share_frame(human, b, knee_b)?;
     let p = frame.muscle_power;
     *squared_power_integral += 0.5 * (b - a) * (p_before * p_before + p * p);
     if let Some(i) = squared_power_sum_integral {
@@ -882,11 +855,14 @@ pub fn human_piece(
 /// (SPEC §8's P_ref; KafoOrthosis and PatientGait).
 pub fn reference_muscle_power(
     params: HumanParameters,
-    gait: &ModelGait,
-    body: &BodyParameters,
-    duration: f64,
+    walk: &Walk,
     t0: f64,
 ) -> Result<f64, String> {
+    let Walk {
+        gait,
+        body,
+        duration,
+    } = *walk;
     let at = |t: f64| {
         let (hip, ankle) = hip_ankle(gait, duration, t);
         [hip, knee_sample(gait, duration, t), ankle]
@@ -966,8 +942,9 @@ pub fn periodic_signals(params: &KafoParameters, t0: f64) -> Result<PeriodicSign
     })
 }
 
-/// Cubic Hermite interpolation of the knee angle between two loop states.
-struct Hermite {
+/// The cubic Hermite through (θ, θ̇) at both ends of [a, b]: the knee path between two
+/// loop states (here and in the PatientGait model).
+pub(crate) struct Hermite {
     a: f64,
     h: f64,
     q0: f64,
@@ -977,7 +954,7 @@ struct Hermite {
 }
 
 impl Hermite {
-    fn new(a: f64, b: f64, q0: f64, v0: f64, q1: f64, v1: f64) -> Self {
+    pub(crate) fn new(a: f64, b: f64, q0: f64, v0: f64, q1: f64, v1: f64) -> Self {
         let h = b - a;
         Hermite {
             a,
@@ -989,13 +966,38 @@ impl Hermite {
         }
     }
 
-    fn at(&self, t: f64) -> f64 {
-        let u = ((t - self.a) / self.h).clamp(0.0, 1.0);
+    /// u = (t − a)/h, clamped to [0, 1].
+    fn unit(&self, t: f64) -> f64 {
+        ((t - self.a) / self.h).clamp(0.0, 1.0)
+    }
+
+    fn angle_at_unit(&self, u: f64) -> f64 {
         let (u2, u3) = (u * u, u * u * u);
         (2.0 * u3 - 3.0 * u2 + 1.0) * self.q0
             + (u3 - 2.0 * u2 + u) * self.m0
             + (-2.0 * u3 + 3.0 * u2) * self.q1
             + (u3 - u2) * self.m1
+    }
+
+    /// θ(t).
+    pub(crate) fn at(&self, t: f64) -> f64 {
+        self.angle_at_unit(self.unit(t))
+    }
+
+    /// θ, θ̇ and θ̈ at t.
+    pub(crate) fn sample(&self, t: f64) -> CoordinateSample {
+        let u = self.unit(t);
+        let u2 = u * u;
+        let (q0, m0, q1, m1) = (self.q0, self.m0, self.q1, self.m1);
+        CoordinateSample {
+            q: self.angle_at_unit(u),
+            dq: ((6.0 * u2 - 6.0 * u) * (q0 - q1)
+                + (3.0 * u2 - 4.0 * u + 1.0) * m0
+                + (3.0 * u2 - 2.0 * u) * m1)
+                / self.h,
+            ddq: ((12.0 * u - 6.0) * (q0 - q1) + (6.0 * u - 4.0) * m0 + (6.0 * u - 2.0) * m1)
+                / (self.h * self.h),
+        }
     }
 }
 

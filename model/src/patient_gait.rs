@@ -43,8 +43,8 @@ use serde::{Deserialize, Serialize};
 use super::gait::{wrap_phase, CoordinateSample, GaitTrajectory};
 use super::human::{HumanFrame, HumanModel, InfeasibleEpisode};
 use super::kafo::{
-    hip_ankle, human_piece, knee_sample, reference_muscle_power, share_frame, KafoParameters,
-    ModelGait, HUMAN_STEP,
+    hip_ankle, human_piece, knee_sample, reference_muscle_power, Hermite, KafoParameters,
+    ModelGait, Walk, HUMAN_STEP,
 };
 use super::mechanics::body_dimensions::BodyDimensions;
 use super::mechanics::segments::BodyParameters;
@@ -234,9 +234,14 @@ impl PatientGaitModel {
             let (hip, ankle) = hip_ankle(&self.gait, duration, t0);
             let body = self.body();
             let knee = self.inputs.at(0.0);
+            let walk = Walk {
+                gait: &self.gait,
+                body: &body,
+                duration,
+            };
             let built = HumanModel::new(self.params.human(&self.gait), [hip.q, knee.q, ankle.q])
                 .and_then(|mut h| {
-                    share_frame(&mut h, &self.gait, &body, duration, t0, knee)?;
+                    walk.share_frame(&mut h, t0, knee)?;
                     Ok(h)
                 });
             match built {
@@ -259,9 +264,11 @@ impl PatientGaitModel {
         } else {
             reference_muscle_power(
                 self.params.human(&self.gait),
-                &self.gait,
-                &self.body(),
-                self.params.cycle_duration,
+                &Walk {
+                    gait: &self.gait,
+                    body: &self.body(),
+                    duration: self.params.cycle_duration,
+                },
                 t0,
             )?
             .max(1e-9)
@@ -301,6 +308,11 @@ impl PatientGaitModel {
         let body = self.body();
         let end = inputs.at(0.0);
         let (gait, s) = (&self.gait, &mut self.state);
+        let walk = Walk {
+            gait,
+            body: &body,
+            duration,
+        };
         let result = match s.open {
             Some(open) if s.time > open.start && open.end != Some((end.q, end.dq)) => {
                 let t = s.time;
@@ -321,10 +333,10 @@ impl PatientGaitModel {
                     }
                     None => open.knee.at(0.0),
                 };
-                let path = Hermite::new(open.start, t, knee0, end);
+                let path = Hermite::new(open.start, t, knee0.q, knee0.dq, end.q, end.dq);
                 // The start: the mean of the two one-sided accelerations there, and the
                 // previous step's end half-sample taken again with it.
-                let mut start = path.at(open.start);
+                let mut start = path.sample(open.start);
                 if let Some(left) = open.left {
                     start.ddq = 0.5 * (start.ddq + left.acceleration);
                 }
@@ -332,8 +344,7 @@ impl PatientGaitModel {
                     .human
                     .as_mut()
                     .map_or(Ok(()), |h| {
-                        let p =
-                            share_frame(h, gait, &body, duration, open.start, start)?.muscle_power;
+                        let p = walk.share_frame(h, open.start, start)?.muscle_power;
                         if let Some(left) = open.left {
                             s.squared_power_integral +=
                                 left.weight * (p * p - left.power * left.power);
@@ -343,18 +354,16 @@ impl PatientGaitModel {
                     .and_then(|()| {
                         integrate(
                             s,
-                            gait,
-                            &body,
-                            duration,
+                            &walk,
                             (open.start, t),
-                            &|t| path.at(t),
-                            path.at(t),
+                            &|t| path.sample(t),
+                            path.sample(t),
                         )
                     });
                 s.time = t;
                 s.node = match (&m, &s.human) {
                     (Ok((_, last)), Some(h)) => Some(NodeEnd {
-                        acceleration: path.at(t).ddq,
+                        acceleration: path.sample(t).ddq,
                         power: h.frame().muscle_power,
                         weight: 0.5 * last,
                     }),
@@ -384,9 +393,9 @@ impl PatientGaitModel {
             _ => Ok(()),
         }
         .and_then(|()| {
-            s.human.as_mut().map_or(Ok(()), |h| {
-                share_frame(h, gait, &body, duration, s.time, end).map(|_| ())
-            })
+            s.human
+                .as_mut()
+                .map_or(Ok(()), |h| walk.share_frame(h, s.time, end).map(|_| ()))
         });
         self.refresh_outputs();
         result
@@ -435,15 +444,12 @@ impl PatientGaitModel {
         let pending = s.pending_message.take();
         let (from, to) = (s.time, s.time + h);
         let end = knee.at(to - t_c);
-        let (message, _) = integrate(
-            s,
-            &self.gait,
-            &body,
-            self.params.cycle_duration,
-            (from, to),
-            &|t| knee.at(t - t_c),
-            end,
-        )?;
+        let walk = Walk {
+            gait: &self.gait,
+            body: &body,
+            duration: self.params.cycle_duration,
+        };
+        let (message, _) = integrate(s, &walk, (from, to), &|t| knee.at(t - t_c), end)?;
         if let Some(open) = s.open.as_mut() {
             (open.reported, open.end) = (message.is_some(), None);
         }
@@ -555,9 +561,7 @@ impl PatientState {
 /// of the last piece.
 fn integrate(
     s: &mut PatientState,
-    gait: &ModelGait,
-    body: &BodyParameters,
-    duration: f64,
+    walk: &Walk,
     (from, to): (f64, f64),
     path: &dyn Fn(f64) -> CoordinateSample,
     end: CoordinateSample,
@@ -572,13 +576,11 @@ fn integrate(
         if b > to - snap {
             b = to;
         }
-        s.squared_error_integral += squared_error(gait, duration, &|t| path(t).q, a, b);
+        s.squared_error_integral += squared_error(walk.gait, walk.duration, &|t| path(t).q, a, b);
         if let Some(human) = s.human.as_mut() {
             let m = human_piece(
                 human,
-                gait,
-                body,
-                duration,
+                walk,
                 (a, b),
                 &|t| path(t).q,
                 if b == to { end } else { path(b) },
@@ -611,48 +613,6 @@ fn first_knee(start: CoordinateSample, end: CoordinateSample, h: f64) -> Coordin
         q: end.q - end.dq * h + 0.5 * end.ddq * h * h,
         dq: end.dq - end.ddq * h,
         ddq: end.ddq,
-    }
-}
-
-/// The cubic Hermite through (θ, θ̇) at both ends of [a, b], with its derivatives.
-struct Hermite {
-    a: f64,
-    h: f64,
-    q0: f64,
-    m0: f64,
-    q1: f64,
-    m1: f64,
-}
-
-impl Hermite {
-    fn new(a: f64, b: f64, start: CoordinateSample, end: CoordinateSample) -> Self {
-        let h = b - a;
-        Hermite {
-            a,
-            h,
-            q0: start.q,
-            m0: start.dq * h,
-            q1: end.q,
-            m1: end.dq * h,
-        }
-    }
-
-    fn at(&self, t: f64) -> CoordinateSample {
-        let u = ((t - self.a) / self.h).clamp(0.0, 1.0);
-        let (u2, u3) = (u * u, u * u * u);
-        let (q0, m0, q1, m1) = (self.q0, self.m0, self.q1, self.m1);
-        CoordinateSample {
-            q: (2.0 * u3 - 3.0 * u2 + 1.0) * q0
-                + (u3 - 2.0 * u2 + u) * m0
-                + (-2.0 * u3 + 3.0 * u2) * q1
-                + (u3 - u2) * m1,
-            dq: ((6.0 * u2 - 6.0 * u) * (q0 - q1)
-                + (3.0 * u2 - 4.0 * u + 1.0) * m0
-                + (3.0 * u2 - 2.0 * u) * m1)
-                / self.h,
-            ddq: ((12.0 * u - 6.0) * (q0 - q1) + (6.0 * u - 4.0) * m0 + (6.0 * u - 2.0) * m1)
-                / (self.h * self.h),
-        }
     }
 }
 

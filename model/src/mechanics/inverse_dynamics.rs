@@ -306,14 +306,11 @@ pub fn stance_ranges(
     let n = samples.max(2);
     for k in 0..n {
         let s = k as f64 / n as f64;
-        let state = BodyState::from_gait(gait, s * d, d);
-        let kin = body_kinematics(&state, &geometry);
-        let mut grf = ground_reaction::estimate_with(
-            &kin,
-            body,
+        let (state, kin, mut grf) = ground_reaction::estimate_on_stride(
+            gait,
             &geometry,
-            state.phase,
-            hc,
+            body,
+            s * d,
             CopModel::FootRoll,
             horizontal,
         );
@@ -416,7 +413,7 @@ pub fn inverse_dynamics_csv_for(gait: &GaitTrajectory, body_mass: f64, frames: u
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mechanics::ground_reaction::{estimate, estimate_with};
+    use crate::mechanics::ground_reaction::estimate_on_stride;
 
     const MASS: f64 = 56.7;
 
@@ -451,6 +448,25 @@ mod tests {
         s
     }
 
+    /// Phase and size (N·m/kg, positive) of the most negative `torque` among `rows` (the
+    /// peak of an extensor or plantarflexor moment), printed and checked against the
+    /// accepted ranges.
+    fn assert_extension_peak<'a>(
+        what: &str,
+        rows: impl Iterator<Item = &'a JointTorques>,
+        torque: impl Fn(&JointTorques) -> f64,
+        peak_range: std::ops::RangeInclusive<f64>,
+        phase_range: std::ops::RangeInclusive<f64>,
+    ) {
+        let (phase, t) = rows
+            .map(|r| (r.phase, torque(r)))
+            .fold((0.0, f64::MAX), |b, x| if x.1 < b.1 { x } else { b });
+        let peak = -t / MASS;
+        println!("{what} peak {peak:.3} N·m/kg at phase {phase:.3}");
+        assert!(peak_range.contains(&peak), "{what}: {peak}");
+        assert!(phase_range.contains(&phase), "{what}: {phase}");
+    }
+
     #[test]
     fn vertical_grf_peaks_near_body_weight_in_stance_and_vanishes_in_swing() {
         let (gait, _) = winter();
@@ -468,17 +484,16 @@ mod tests {
 
     #[test]
     fn ankle_plantarflexor_peak_near_push_off() {
-        let rows = stride(2000);
-        let (phase, t) = rows
-            .iter()
-            .map(|r| (r.phase, r.ankle))
-            .fold((0.0, f64::MAX), |b, x| if x.1 < b.1 { x } else { b });
-        let peak = -t / MASS;
-        println!("ankle plantarflexor peak {peak:.3} N·m/kg at phase {phase:.3}");
         // Winter 1.58 N·m/kg at frame 61 (phase 0.870; SPEC §4 ≈ 1.6); the estimate gives
         // 1.305 at 0.902 (1.270 with the per-angle harmonics): within 20 % and 0.05.
-        assert!((1.26..=1.90).contains(&peak), "{peak}");
-        assert!((0.82..=0.92).contains(&phase), "{phase}");
+        let rows = stride(2000);
+        assert_extension_peak(
+            "ankle plantarflexor",
+            rows.iter(),
+            |r| r.ankle,
+            1.26..=1.90,
+            0.82..=0.92,
+        );
     }
 
     #[test]
@@ -487,17 +502,16 @@ mod tests {
         let hc = gait.heel_contact_phase;
         let early = hc + 0.25 * (1.0 - hc);
         let rows = stride(2000);
-        let (phase, t) = rows
-            .iter()
-            .filter(|r| r.phase >= hc && r.phase <= early)
-            .map(|r| (r.phase, r.knee))
-            .fold((0.0, f64::MAX), |b, x| if x.1 < b.1 { x } else { b });
-        let peak = -t / MASS;
-        println!("early-stance knee extensor peak {peak:.3} N·m/kg at phase {phase:.3}");
+        let early_stance = rows.iter().filter(|r| r.phase >= hc && r.phase <= early);
         // SPEC §4 ≈ 0.67 N·m/kg (Winter 0.667 at frame 37, phase 0.522); the estimate
         // gives 0.661 at 0.481, within 10 % and 3 frames.
-        assert!((0.60..=0.74).contains(&peak), "{peak}");
-        assert!((0.478..=0.566).contains(&phase), "{phase}");
+        assert_extension_peak(
+            "early-stance knee extensor",
+            early_stance,
+            |r| r.knee,
+            0.60..=0.74,
+            0.478..=0.566,
+        );
     }
 
     #[test]
@@ -532,14 +546,11 @@ mod tests {
         let d = gait.stride_duration;
         let g = Vector2::new(0.0, -GRAVITY);
         for k in 0..100 {
-            let state = BodyState::from_gait(&gait, d * k as f64 / 100.0, d);
-            let kin = body_kinematics(&state, &geometry);
-            let grf = estimate_with(
-                &kin,
-                &body,
+            let (state, kin, grf) = estimate_on_stride(
+                &gait,
                 &geometry,
-                state.phase,
-                gait.heel_contact_phase,
+                &body,
+                d * k as f64 / 100.0,
                 CopModel::MomentBalance,
                 HorizontalModel::WholeBody,
             );
@@ -594,15 +605,13 @@ mod tests {
         let hat = super::super::segments::HAT.inertia(body.mass, geometry.hat);
         let mut max_dfx = 0.0f64;
         for k in 0..200 {
-            let state = BodyState::from_gait(&gait, d * k as f64 / 200.0, d);
-            let kin = body_kinematics(&state, &geometry);
-            let grf = estimate(
-                &kin,
-                &body,
+            let (_, kin, grf) = estimate_on_stride(
+                &gait,
                 &geometry,
-                state.phase,
-                gait.heel_contact_phase,
+                &body,
+                d * k as f64 / 200.0,
                 CopModel::FootRoll,
+                HorizontalModel::default(),
             );
             let applied = grf.right.force + grf.left.force;
             // (i) vertical: F_y = Σ mᵢ(aᵢ,y + g) = F_ext,y
