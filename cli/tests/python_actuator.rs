@@ -6,6 +6,7 @@
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
+mod shared;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -21,32 +22,10 @@ fn scratch() -> PathBuf {
 }
 
 fn python_out(args: &[&str]) -> String {
-    let out = Command::new(common::python())
-        .args(args)
-        .output()
-        .expect("run python");
-    assert!(
-        out.status.success(),
-        "python {args:?}: {}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
-        .collect();
-    (header, rows)
+    shared::stdout_ok(
+        &format!("python {args:?}"),
+        Command::new(common::python()).args(args),
+    )
 }
 
 #[test]
@@ -73,19 +52,17 @@ fn pythonfmu_actuator_replaces_the_knee_motor() {
     s.name = "KafoSystemActuator".into();
     let motor = s.components.iter_mut().find(|c| c.name == "Motor").unwrap();
     motor.source = "resources/KneeActuator.fmu".into();
+    let resource = |dir: &Path, model: &str| {
+        let file = format!("{model}.fmu");
+        (
+            format!("resources/{file}"),
+            std::fs::read(dir.join(&file)).unwrap(),
+        )
+    };
     let mut files = vec![
-        (
-            "resources/KneeActuator.fmu".to_string(),
-            std::fs::read(dir.join("KneeActuator.fmu")).unwrap(),
-        ),
-        (
-            "resources/PatientGait.fmu".to_string(),
-            std::fs::read(fmus.join("PatientGait.fmu")).unwrap(),
-        ),
-        (
-            "resources/KneeController.fmu".to_string(),
-            std::fs::read(fmus.join("KneeController.fmu")).unwrap(),
-        ),
+        resource(&dir, "KneeActuator"),
+        resource(&fmus, "PatientGait"),
+        resource(&fmus, "KneeController"),
     ];
     for p in &PRESETS {
         files.extend(ssv_files(p).unwrap());
@@ -110,8 +87,8 @@ fn pythonfmu_actuator_replaces_the_knee_motor() {
         "{libpython}: Python without a shared libpython"
     );
     let rust = |package: &Path, out: &Path| {
-        let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
-            .args(["simulate", "--ssp", package.to_str().unwrap()])
+        let mut o = Command::new(env!("CARGO_BIN_EXE_kafo"));
+        o.args(["simulate", "--ssp", package.to_str().unwrap()])
             .args([
                 "--variant",
                 "fair",
@@ -123,11 +100,8 @@ fn pythonfmu_actuator_replaces_the_knee_motor() {
             .args(["--algorithm", "fmpy", "--out", out.to_str().unwrap()])
             .env("LD_PRELOAD", &libpython)
             .env("PYTHONHOME", &home)
-            .env("PYTHONPATH", &site)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        println!("{}", String::from_utf8_lossy(&o.stdout).trim());
+            .env("PYTHONPATH", &site);
+        println!("{}", shared::stdout_ok("kafo simulate", &mut o).trim());
     };
     let script = root.join("cli/tests/python/fmpy_ssp.py");
     let fmpy_csv = dir.join("fmpy.csv");
@@ -146,9 +120,9 @@ fn pythonfmu_actuator_replaces_the_knee_motor() {
     let motor_csv = dir.join("motor.csv");
     rust(&reference_ssp, &motor_csv);
 
-    let (names, f) = read_csv(&fmpy_csv);
-    let (names_r, r) = read_csv(&rust_csv);
-    let (names_m, m) = read_csv(&motor_csv);
+    let (names, f) = shared::read_csv(&fmpy_csv);
+    let (names_r, r) = shared::read_csv(&rust_csv);
+    let (names_m, m) = shared::read_csv(&motor_csv);
     assert_eq!(names, names_r);
     assert_eq!(names, names_m);
     assert_eq!(f.len(), r.len());

@@ -7,6 +7,7 @@
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
+mod shared;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -17,6 +18,7 @@ use kafo::ssp::{
     system_structure, system_structure_of, write_kafo_system, DEFAULT_PATIENT,
 };
 use kafo_fmu::model::kafo::{periodic_start, KafoParameters};
+use kafo_fmu::model::knee_loop::LoopState;
 use kafo_fmu::model::patient::{Patient, PRESETS};
 use kafo_master::ssp::{read_ssd, read_ssv, write_ssd, write_ssv, ParameterValue};
 use kafo_master::system::{Algorithm, SspPackage, SystemOptions, DEFAULT_SSD};
@@ -46,10 +48,28 @@ fn package_of(p: &Patient) -> PathBuf {
         .unwrap_or_else(|| panic!("{want} not written"))
 }
 
-fn script(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/python")
-        .join(name)
+/// `python cli/tests/python/<name>`.
+fn python_script(name: &str) -> Command {
+    let mut cmd = Command::new(common::python());
+    cmd.arg(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/python")
+            .join(name),
+    );
+    cmd
+}
+
+/// The periodic start KafoOrthosis starts from with the patient's gains.
+fn periodic_start_of(p: &Patient) -> LoopState {
+    periodic_start(
+        &KafoParameters {
+            kp: p.kp,
+            ki: p.ki,
+            ..KafoParameters::default()
+        },
+        0.0,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -58,16 +78,9 @@ fn every_ssd_and_ssv_validates_against_the_ssp_schemas() {
     let ssp = packages();
     assert_eq!(ssp.len(), PRESETS.len(), "{ssp:?}");
     for (k, file) in ssp.iter().enumerate() {
-        let out = Command::new(common::python())
-            .arg(script("fmpy_ssp.py"))
-            .arg(file)
-            .output()
-            .expect("run python");
-        let text = String::from_utf8_lossy(&out.stdout);
-        assert!(
-            out.status.success(),
-            "{text}{}",
-            String::from_utf8_lossy(&out.stderr)
+        let text = shared::stdout_ok(
+            &format!("fmpy_ssp.py {}", file.display()),
+            python_script("fmpy_ssp.py").arg(file),
         );
         // KafoSystem.ssp: every patient; KafoSystem-<patient>.ssp: that patient alone.
         let inside: Vec<&Patient> = if k == 0 {
@@ -162,15 +175,7 @@ fn each_system_description_binds_one_patient_and_reads_back_as_written() {
     for p in &PRESETS {
         let set = parameter_set(p).unwrap();
         // The periodic start is the one KafoOrthosis starts from with these gains.
-        let start = periodic_start(
-            &KafoParameters {
-                kp: p.kp,
-                ki: p.ki,
-                ..KafoParameters::default()
-            },
-            0.0,
-        )
-        .unwrap();
+        let start = periodic_start_of(p);
         let value = |n: &str| match set.parameters.iter().find(|(m, _)| m == n) {
             Some((_, ParameterValue::Real { value, .. })) => *value,
             _ => panic!("{n} missing"),
@@ -259,16 +264,9 @@ fn package_of_or_default(p: &Patient) -> PathBuf {
 
 /// `key value` lines of cosim_ssp.py.
 fn python_master(args: &[&str]) -> HashMap<String, String> {
-    let out = Command::new(common::python())
-        .arg(script("cosim_ssp.py"))
-        .args(args)
-        .output()
-        .expect("run python");
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(
-        out.status.success(),
-        "{args:?}: {text}{}",
-        String::from_utf8_lossy(&out.stderr)
+    let text = shared::stdout_ok(
+        &format!("cosim_ssp.py {args:?}"),
+        python_script("cosim_ssp.py").args(args),
     );
     text.lines()
         .filter_map(|l| l.split_once(' '))
@@ -278,15 +276,7 @@ fn python_master(args: &[&str]) -> HashMap<String, String> {
 
 /// What every master must have given the components: `<Component>.<variable>` = value.
 fn expected_patient(p: &Patient) -> Vec<(String, f64)> {
-    let start = periodic_start(
-        &KafoParameters {
-            kp: p.kp,
-            ki: p.ki,
-            ..KafoParameters::default()
-        },
-        0.0,
-    )
-    .unwrap();
+    let start = periodic_start_of(p);
     let mut v = vec![
         ("Controller.controller.kp".to_string(), p.kp),
         ("Controller.controller.ki".to_string(), p.ki),
@@ -297,6 +287,18 @@ fn expected_patient(p: &Patient) -> Vec<(String, f64)> {
         v.push((format!("Patient.patient.weakness[{}]", j + 1), *w));
     }
     v
+}
+
+/// Two masters' (label, final MISE, final J) agree to 1e-12 relative to `want`'s.
+fn assert_same_metrics(got: (&str, f64, f64), want: (&str, f64, f64)) {
+    assert!(
+        (got.1 - want.1).abs() <= 1e-12 * want.1,
+        "MISE: {got:?} {want:?}"
+    );
+    assert!(
+        (got.2 - want.2).abs() <= 1e-12 * want.2,
+        "J: {got:?} {want:?}"
+    );
 }
 
 /// Final MISE and J of the monolithic KafoOrthosis preset at a 1 ms step.
@@ -368,14 +370,7 @@ fn every_master_runs_the_same_patient_from_each_ssd_and_reproduces_the_preset() 
         // values, which the .ssv files put on the periodic orbit: Jacobi exactly. Without
         // those bindings (the FMUs' default inputs) it does not.
         let (jacobi, no_exchange) = (rows[1], rows[3]);
-        assert!(
-            (no_exchange.1 - jacobi.1).abs() <= 1e-12 * jacobi.1,
-            "{jacobi:?} {no_exchange:?}"
-        );
-        assert!(
-            (no_exchange.2 - jacobi.2).abs() <= 1e-12 * jacobi.2,
-            "{jacobi:?} {no_exchange:?}"
-        );
+        assert_same_metrics(no_exchange, jacobi);
         let inputs = [
             "Controller.knee.angle_ref",
             "Controller.knee.angle",
@@ -470,30 +465,8 @@ fn every_master_runs_the_same_patient_from_each_ssd_and_reproduces_the_preset() 
         }
         // fmpy's simulate_ssp and the Rust master's fmpy mode are the same algorithm.
         let (rust, fmpy) = (rows[2], rows[4]);
-        assert!(
-            (rust.1 - fmpy.1).abs() <= 1e-12 * fmpy.1,
-            "{rust:?} {fmpy:?}"
-        );
-        assert!(
-            (rust.2 - fmpy.2).abs() <= 1e-12 * fmpy.2,
-            "{rust:?} {fmpy:?}"
-        );
+        assert_same_metrics(rust, fmpy);
     }
-}
-
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
-        .collect();
-    (header, rows)
 }
 
 #[test]
@@ -508,18 +481,12 @@ fn fmpy_simulate_ssp_and_the_rust_master_in_fmpy_mode_agree() {
         let system = package.system().unwrap();
         let (stop, step) = (CYCLE, STEP);
         let fmpy_csv = dir.join(format!("fmpy-ssp-{set}.csv"));
-        let out = Command::new(common::python())
-            .arg(script("fmpy_ssp.py"))
-            .arg(&ssp)
-            .args(["--simulate", set, &stop.to_string(), &step.to_string()])
-            .arg(&fmpy_csv)
-            .output()
-            .expect("run python");
-        assert!(
-            out.status.success(),
-            "{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
+        let out = shared::stdout_ok(
+            &format!("fmpy_ssp.py --simulate {set}"),
+            python_script("fmpy_ssp.py")
+                .arg(&ssp)
+                .args(["--simulate", set, &stop.to_string(), &step.to_string()])
+                .arg(&fmpy_csv),
         );
         let started = std::time::Instant::now();
         let rust = system
@@ -534,12 +501,9 @@ fn fmpy_simulate_ssp_and_the_rust_master_in_fmpy_mode_agree() {
         println!(
             "{set}: Rust master {:.3} s, {}",
             started.elapsed().as_secs_f64(),
-            String::from_utf8_lossy(&out.stdout)
-                .lines()
-                .last()
-                .unwrap_or("")
+            out.lines().last().unwrap_or("")
         );
-        let (names, rows) = read_csv(&fmpy_csv);
+        let (names, rows) = shared::read_csv(&fmpy_csv);
         assert_eq!(names[0], "time");
         assert_eq!(&names[1..], rust.names.as_slice());
         assert_eq!(rows.len(), rust.time.len());
