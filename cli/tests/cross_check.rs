@@ -6,31 +6,62 @@
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
+mod shared;
 
-use std::path::Path;
-use std::process::Command;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 use kafo::cross_check::{fmu_dir, result_dir, MODELS};
+
+/// `kafo cross-check` into a fresh `<target tmp>/<name>-<pid>` with this build's FMI 2.0
+/// FMUs, and its FMI 3.0 ones too with `fmi3`; returns the tree's root.
+fn write_tree(name: &str, fmi3: bool) -> PathBuf {
+    let root =
+        Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_kafo"));
+    cmd.args(["cross-check", "--out"])
+        .arg(&root)
+        .arg("--fmu-dir")
+        .arg(common::fmu_dir());
+    if fmi3 {
+        cmd.arg("--fmi3-fmu-dir").arg(common::fmi3_fmu_dir());
+    }
+    shared::run_ok("kafo cross-check", &mut cmd);
+    root
+}
+
+/// `python -W ignore <args> <root>`: one of fmpy's checkers on the tree.
+fn validate(args: &[&str], root: &Path) -> Output {
+    Command::new(common::python())
+        .args(["-W", "ignore"])
+        .args(args)
+        .arg(root)
+        .output()
+        .expect("python runs")
+}
+
+/// Moves the first output column of a result's _out.csv off the reference (1.5 x + 1).
+fn tamper(out_csv: &Path) {
+    let text = std::fs::read_to_string(out_csv).unwrap();
+    let mut lines = text.lines();
+    let mut tampered = format!("{}\n", lines.next().unwrap());
+    for l in lines {
+        let mut v: Vec<String> = l.split(',').map(str::to_string).collect();
+        let x: f64 = v[1].parse().unwrap();
+        v[1] = format!("{:?}", 1.5 * x + 1.0);
+        tampered.push_str(&v.join(","));
+        tampered.push('\n');
+    }
+    std::fs::write(out_csv, tampered).unwrap();
+}
+
+const VALIDATE_VENDOR_REPO: [&str; 2] = ["-m", "fmpy.cross_check.validate_vendor_repo"];
 
 #[test]
 #[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn cross_check_tree_passes_fmpy_validation() {
-    let root =
-        Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cross-check-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
-    let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
-        .args(["cross-check", "--out"])
-        .arg(&root)
-        .arg("--fmu-dir")
-        .arg(common::fmu_dir())
-        .output()
-        .expect("kafo runs");
-    assert!(
-        o.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let root = write_tree("cross-check", false);
 
     for model in MODELS {
         let d = fmu_dir(&root, model);
@@ -88,16 +119,7 @@ fn cross_check_tree_passes_fmpy_validation() {
     assert_eq!(row.len(), 10, "{input}");
     assert!(row[1..].iter().all(|x| *x != 0.0), "{input}");
 
-    let o = Command::new(common::python())
-        .args([
-            "-W",
-            "ignore",
-            "-m",
-            "fmpy.cross_check.validate_vendor_repo",
-        ])
-        .arg(&root)
-        .output()
-        .expect("python runs");
+    let o = validate(&VALIDATE_VENDOR_REPO, &root);
     let out = String::from_utf8_lossy(&o.stdout);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "fmpy validation failed:\n{out}\n{err}");
@@ -115,27 +137,8 @@ fn cross_check_tree_passes_fmpy_validation() {
 
     // The check has teeth: a result off the reference fails it.
     let out_csv = result_dir(&root, "LoadSharing").join("LoadSharing_out.csv");
-    let text = std::fs::read_to_string(&out_csv).unwrap();
-    let mut lines = text.lines();
-    let mut tampered = format!("{}\n", lines.next().unwrap());
-    for l in lines {
-        let mut v: Vec<String> = l.split(',').map(str::to_string).collect();
-        let x: f64 = v[1].parse().unwrap();
-        v[1] = format!("{:?}", 1.5 * x + 1.0);
-        tampered.push_str(&v.join(","));
-        tampered.push('\n');
-    }
-    std::fs::write(&out_csv, tampered).unwrap();
-    let o = Command::new(common::python())
-        .args([
-            "-W",
-            "ignore",
-            "-m",
-            "fmpy.cross_check.validate_vendor_repo",
-        ])
-        .arg(&root)
-        .output()
-        .expect("python runs");
+    tamper(&out_csv);
+    let o = validate(&VALIDATE_VENDOR_REPO, &root);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(!o.status.success(), "{out}");
     assert!(out.contains("1 problems found"), "{out}");
@@ -182,24 +185,7 @@ print('%d problems in %d FMUs and %d results' % (len(problems), len(fmus), len(r
 #[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmi3_cross_check_tree_passes_fmpy_validation() {
     use kafo::cross_check::{tree_fmu_dir, tree_result_dir, Tree};
-    let root = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("cross-check-fmi3-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
-    let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
-        .args(["cross-check", "--out"])
-        .arg(&root)
-        .arg("--fmu-dir")
-        .arg(common::fmu_dir())
-        .arg("--fmi3-fmu-dir")
-        .arg(common::fmi3_fmu_dir())
-        .output()
-        .expect("kafo runs");
-    assert!(
-        o.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let root = write_tree("cross-check-fmi3", true);
     for model in MODELS {
         let d = tree_fmu_dir(&root, Tree::Fmi3, model);
         assert!(
@@ -220,11 +206,7 @@ fn fmi3_cross_check_tree_passes_fmpy_validation() {
         let readme = std::fs::read_to_string(d.join("ReadMe.txt")).unwrap();
         assert!(readme.contains("FMI 3.0 co-simulation FMU"), "{readme}");
     }
-    let o = Command::new(common::python())
-        .args(["-W", "ignore", "-c", VALIDATE_FMI3])
-        .arg(&root)
-        .output()
-        .expect("python runs");
+    let o = validate(&["-c", VALIDATE_FMI3], &root);
     let out = String::from_utf8_lossy(&o.stdout);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "fmpy validation failed:\n{out}\n{err}");
@@ -233,22 +215,8 @@ fn fmi3_cross_check_tree_passes_fmpy_validation() {
 
     // The check has teeth: a 3.0 result off the reference fails it.
     let out_csv = tree_result_dir(&root, Tree::Fmi3, "LoadSharing").join("LoadSharing_out.csv");
-    let text = std::fs::read_to_string(&out_csv).unwrap();
-    let mut lines = text.lines();
-    let mut tampered = format!("{}\n", lines.next().unwrap());
-    for l in lines {
-        let mut v: Vec<String> = l.split(',').map(str::to_string).collect();
-        let x: f64 = v[1].parse().unwrap();
-        v[1] = format!("{:?}", 1.5 * x + 1.0);
-        tampered.push_str(&v.join(","));
-        tampered.push('\n');
-    }
-    std::fs::write(&out_csv, tampered).unwrap();
-    let o = Command::new(common::python())
-        .args(["-W", "ignore", "-c", VALIDATE_FMI3])
-        .arg(&root)
-        .output()
-        .expect("python runs");
+    tamper(&out_csv);
+    let o = validate(&["-c", VALIDATE_FMI3], &root);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("1 problems in"), "{out}");
 }
