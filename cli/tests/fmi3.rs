@@ -6,6 +6,7 @@
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
+mod shared;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -125,21 +126,16 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn kafo_simulate(fmu: &Path, out: &Path) {
-    let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
-        .arg("simulate")
-        .arg("--fmu")
-        .arg(fmu)
-        .args(["--stop-time", "0.987", "--step", "0.001"])
-        .args(["--set", "controller.kp=40", "--set", "controller.ki=45"])
-        .arg("--out")
-        .arg(out)
-        .output()
-        .expect("the kafo binary runs");
-    assert!(
-        o.status.success(),
-        "kafo simulate --fmu {}: {}",
-        fmu.display(),
-        String::from_utf8_lossy(&o.stderr)
+    shared::run_ok(
+        &format!("kafo simulate --fmu {}", fmu.display()),
+        Command::new(env!("CARGO_BIN_EXE_kafo"))
+            .arg("simulate")
+            .arg("--fmu")
+            .arg(fmu)
+            .args(["--stop-time", "0.987", "--step", "0.001"])
+            .args(["--set", "controller.kp=40", "--set", "controller.ki=45"])
+            .arg("--out")
+            .arg(out),
     );
 }
 
@@ -305,17 +301,13 @@ fn rust_fmi_steps_kafo_orthosis_and_load_sharing_like_the_project_master() {
     for model in ["KafoOrthosis", "LoadSharing"] {
         let path = fmi3_fmu(model);
         let out = dir.join(format!("{model}.rust-fmi.csv"));
-        let o = Command::new(&check)
-            .arg(&path)
-            .arg(CYCLE.to_string())
-            .arg(STEP.to_string())
-            .arg(&out)
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "rust-fmi on {model}: {}",
-            String::from_utf8_lossy(&o.stderr)
+        shared::run_ok(
+            &format!("rust-fmi on {model}"),
+            Command::new(&check)
+                .arg(&path)
+                .arg(CYCLE.to_string())
+                .arg(STEP.to_string())
+                .arg(&out),
         );
         let fmu = Fmu3::open(&path).unwrap();
         let opts = SimulationOptions {

@@ -9,6 +9,7 @@
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
+mod shared;
 
 use std::path::{Path, PathBuf};
 
@@ -18,20 +19,20 @@ use kafo::opensim::{import, ImportOpensimArgs, Imported};
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
-fn data_dir(test: &str) -> Option<PathBuf> {
+/// The subject01 data; fails `test` when they are missing.
+fn data_dir(test: &str) -> PathBuf {
     // $KAFO_DATA_DIR/opensim-subject01, else the workspace's ../shared/data.
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
     let d = std::env::var_os("KAFO_DATA_DIR")
         .map(PathBuf::from)
         .unwrap_or(root)
         .join("opensim-subject01");
-    if d.join("subject01.osim").is_file() {
-        return Some(d);
-    }
-    panic!(
+    assert!(
+        d.join("subject01.osim").is_file(),
         "{test}: {} not found (the OpenSim subject01 data are required)",
         d.display()
     );
+    d
 }
 
 fn args(d: &Path, no_grf: bool) -> ImportOpensimArgs {
@@ -47,10 +48,32 @@ fn args(d: &Path, no_grf: bool) -> ImportOpensimArgs {
     }
 }
 
-fn subject01(test: &str) -> Option<(PathBuf, Imported)> {
-    let d = data_dir(test)?;
+/// Imports with one input file replaced by `text` (written to `tmp/name` and put into the
+/// arguments by `put`) and asserts that the error starts with that file's path and then
+/// `after_path`; returns the error.
+fn assert_import_error(
+    d: &Path,
+    tmp: &Path,
+    (name, text): (&str, String),
+    put: fn(&mut ImportOpensimArgs, PathBuf),
+    after_path: &str,
+) -> String {
+    let p = tmp.join(name);
+    std::fs::write(&p, text).unwrap();
+    let mut a = args(d, false);
+    put(&mut a, p.clone());
+    let e = import(&a).unwrap_err();
+    assert!(
+        e.starts_with(&format!("{}: {after_path}", p.display())),
+        "{e}"
+    );
+    e
+}
+
+fn subject01(test: &str) -> (PathBuf, Imported) {
+    let d = data_dir(test);
     let imported = import(&args(&d, false)).expect("import subject01");
-    Some((d, imported))
+    (d, imported)
 }
 
 /// The events are SOURCES.md's (20 N, interpolated) within 1 ms; the body mass is the sum
@@ -62,9 +85,7 @@ fn subject01(test: &str) -> Option<(PathBuf, Imported)> {
 // The knots are the .osim's printed values, not fractions of π.
 #[allow(clippy::approx_constant)]
 fn subject01_events_body_and_lengths() {
-    let Some((d, im)) = subject01("subject01_events_body_and_lengths") else {
-        return;
-    };
+    let (d, im) = subject01("subject01_events_body_and_lengths");
     let e = im.events;
     for (got, want) in [
         (e.toe_off, 0.16481),
@@ -148,9 +169,7 @@ fn subject01_events_body_and_lengths() {
 #[test]
 #[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 fn subject01_angles_reproduce_the_joint_centres() {
-    let Some((_, im)) = subject01("subject01_angles_reproduce_the_joint_centres") else {
-        return;
-    };
+    let (_, im) = subject01("subject01_angles_reproduce_the_joint_centres");
     let mut worst = 0.0f64;
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for r in &im.rows {
@@ -235,9 +254,7 @@ fn report(name: &str, c: &Comparison) {
 #[test]
 #[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 fn subject01_moments_against_opensim_id() {
-    let Some(d) = data_dir("subject01_moments_against_opensim_id") else {
-        return;
-    };
+    let d = data_dir("subject01_moments_against_opensim_id");
     let (m, e) = comparisons(&d);
     report("measured GRF", &m);
     report("estimated GRF", &e);
@@ -432,9 +449,7 @@ fn subject01_moments_against_opensim_id() {
 #[test]
 #[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 fn subject01_errors_name_file_line_and_cause() {
-    let Some(d) = data_dir("subject01_errors_name_file_line_and_cause") else {
-        return;
-    };
+    let d = data_dir("subject01_errors_name_file_line_and_cause");
     let tmp = tempfile::tempdir().unwrap();
     let osim = std::fs::read_to_string(d.join("subject01.osim")).unwrap();
     // An unsupported function in the right knee (its first SimmSpline).
@@ -444,35 +459,26 @@ fn subject01_errors_name_file_line_and_cause() {
         1,
     );
     let line = bad.lines().position(|l| l.contains("<GCVSpline>")).unwrap() + 1;
-    let p = tmp.path().join("bad.osim");
-    std::fs::write(&p, bad).unwrap();
-    let mut a = args(&d, false);
-    a.model = p.clone();
-    let e = import(&a).unwrap_err();
-    assert!(
-        e.starts_with(&format!(
-            "{}: line {line}: <GCVSpline>: unsupported function 'GCVSpline'",
-            p.display()
-        )),
-        "{e}"
+    assert_import_error(
+        &d,
+        tmp.path(),
+        ("bad.osim", bad),
+        |a, p| a.model = p,
+        &format!("line {line}: <GCVSpline>: unsupported function 'GCVSpline'"),
     );
     // An IK column the model does not have.
     let ik = std::fs::read_to_string(d.join("subject01_walk_IK.mot"))
         .unwrap()
         .replacen("knee_angle_r", "knee_angle_x", 1);
     let line = ik.lines().position(|l| l.starts_with("time")).unwrap() + 1;
-    let p = tmp.path().join("bad.mot");
-    std::fs::write(&p, ik).unwrap();
-    let mut a = args(&d, false);
-    a.ik = p.clone();
-    let e = import(&a).unwrap_err();
-    assert!(
-        e.starts_with(&format!(
-            "{}: line {line}: column 'knee_angle_x':",
-            p.display()
-        )) && e.contains("unknown coordinate 'knee_angle_x'"),
-        "{e}"
+    let e = assert_import_error(
+        &d,
+        tmp.path(),
+        ("bad.mot", ik),
+        |a, p| a.ik = p,
+        &format!("line {line}: column 'knee_angle_x':"),
     );
+    assert!(e.contains("unknown coordinate 'knee_angle_x'"), "{e}");
     // A plate prefix the force file does not have.
     let mut a = args(&d, false);
     a.external_loads = None;
@@ -486,17 +492,12 @@ fn subject01_errors_name_file_line_and_cause() {
         )
     );
     // A model without the right knee's coordinate.
-    let p = tmp.path().join("noknee.osim");
-    std::fs::write(&p, osim.replace("knee_angle_r", "knee_r_angle")).unwrap();
-    let mut a = args(&d, false);
-    a.model = p.clone();
-    let e = import(&a).unwrap_err();
-    assert!(
-        e.starts_with(&format!(
-            "{}: unknown coordinate 'knee_angle_r' (the model has: ",
-            p.display()
-        )),
-        "{e}"
+    assert_import_error(
+        &d,
+        tmp.path(),
+        ("noknee.osim", osim.replace("knee_angle_r", "knee_r_angle")),
+        |a, p| a.model = p,
+        "unknown coordinate 'knee_angle_r' (the model has: ",
     );
 }
 
@@ -505,28 +506,21 @@ fn subject01_errors_name_file_line_and_cause() {
 #[test]
 #[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 fn subject01_through_the_cli() {
-    let Some(d) = data_dir("subject01_through_the_cli") else {
-        return;
-    };
+    let d = data_dir("subject01_through_the_cli");
     let tmp = tempfile::tempdir().unwrap();
     let trial = tmp.path().join("subject01.csv");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_kafo"))
-        .arg("import-opensim")
-        .args(["--model", d.join("subject01.osim").to_str().unwrap()])
-        .args(["--ik", d.join("subject01_walk_IK.mot").to_str().unwrap()])
-        .args(["--grf", d.join("subject01_walk_grf.mot").to_str().unwrap()])
-        .args([
-            "--external-loads",
-            d.join("subject01_walk_grf.xml").to_str().unwrap(),
-        ])
-        .args(["--height", "1.803", "--out", trial.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let stdout = shared::stdout_ok(
+        "kafo import-opensim",
+        std::process::Command::new(env!("CARGO_BIN_EXE_kafo"))
+            .arg("import-opensim")
+            .args(["--model", d.join("subject01.osim").to_str().unwrap()])
+            .args(["--ik", d.join("subject01_walk_IK.mot").to_str().unwrap()])
+            .args(["--grf", d.join("subject01_walk_grf.mot").to_str().unwrap()])
+            .args([
+                "--external-loads",
+                d.join("subject01_walk_grf.xml").to_str().unwrap(),
+            ])
+            .args(["--height", "1.803", "--out", trial.to_str().unwrap()]),
     );
     assert!(
         stdout.starts_with(
@@ -539,8 +533,9 @@ fn subject01_through_the_cli() {
         text.contains("\n# leg_line_offset = 0\n") && text.contains("\n# body_mass = 72.600000\n")
     );
     let id = tmp.path().join("id.csv");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_kafo"))
-        .args([
+    let stdout = shared::stdout_ok(
+        "kafo inverse-dynamics",
+        std::process::Command::new(env!("CARGO_BIN_EXE_kafo")).args([
             "inverse-dynamics",
             "--trial",
             trial.to_str().unwrap(),
@@ -548,18 +543,12 @@ fn subject01_through_the_cli() {
             "72.6",
             "--out",
             id.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        ]),
     );
     // One row per sample of the stride plus the next toe-off: the rows with
     // 0.16481 ≤ t < 1.40865 at the plate's 600 Hz.
     let rows = std::fs::read_to_string(&id).unwrap().lines().count() - 1;
-    assert_eq!(rows, 748, "{}", String::from_utf8_lossy(&out.stdout));
+    assert_eq!(rows, 748, "{stdout}");
 }
 
 /// The converted trial through KafoOrthosis.fmu (the Rust master): the FMU takes the
@@ -568,9 +557,7 @@ fn subject01_through_the_cli() {
 #[test]
 #[ignore = "needs ../shared/data/opensim-subject01 (the test command runs it)"]
 fn subject01_through_the_fmu() {
-    let Some(d) = data_dir("subject01_through_the_fmu") else {
-        return;
-    };
+    let d = data_dir("subject01_through_the_fmu");
     let im = import(&args(&d, false)).expect("import");
     let trial = Path::new(env!("CARGO_TARGET_TMPDIR")).join("opensim_subject01_fmu.csv");
     std::fs::write(&trial, &im.csv).unwrap();
