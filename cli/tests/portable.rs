@@ -10,6 +10,7 @@ use std::process::Command;
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
+mod shared;
 
 /// target/ of this build (the test executable is target/<profile>/deps/<test>).
 fn target_dir() -> PathBuf {
@@ -20,8 +21,30 @@ fn target_dir() -> PathBuf {
         .to_path_buf()
 }
 
-/// `path`; fails the test when it is missing.
-fn built(path: PathBuf, what: &str) -> PathBuf {
+/// A file of the portable build: its path under target/ and what it is.
+type Artifact = (&'static str, &'static str);
+
+const LINUX64_FMU: Artifact = (
+    "x86_64-unknown-linux-gnu/dist/libkafo_fmu.so",
+    "the glibc-2.17 FMU binary",
+);
+const WIN64_FMU: Artifact = (
+    "win/x86_64-win7-windows-gnu/dist/kafo_fmu.dll",
+    "the win64 FMU binary",
+);
+const WIN64_KAFO: Artifact = (
+    "win/x86_64-win7-windows-gnu/release/kafo.exe",
+    "the win64 kafo.exe",
+);
+const AARCH64_FMU: Artifact = (
+    "aarch64-unknown-linux-gnu/dist/libkafo_fmu.so",
+    "the aarch64-linux FMU binary",
+);
+const AARCH64_KAFO: Artifact = ("aarch64-unknown-linux-gnu/release/kafo", "the aarch64 kafo");
+
+/// The artifact's path; fails the test when it is missing.
+fn built((path, what): Artifact) -> PathBuf {
+    let path = target_dir().join(path);
     assert!(
         path.is_file(),
         "{what} not built ({} missing): run `cargo run --release -- dist --install-tools --windows-cli --arm-cli`",
@@ -70,6 +93,13 @@ fn highest_glibc(so: &Path) -> (u32, u32) {
 }
 
 /// The fmi2* and fmi3* functions the host build exports (the reference set).
+/// The FMI functions this host's library exports: the 34 of FMI 2.0 and the 75 of FMI 3.0.
+fn host_fmi_exports() -> Vec<String> {
+    let expected = exported_fmi_functions_elf(&common::host_library());
+    assert_eq!(expected.len(), 34 + 75, "{expected:?}");
+    expected
+}
+
 fn exported_fmi_functions_elf(so: &Path) -> Vec<String> {
     let mut v: Vec<String> = objdump(&["-T"], so)
         .lines()
@@ -103,6 +133,26 @@ fn exported_dll(dll: &Path) -> Vec<String> {
 
 fn package(dir: &Path, binaries: &[(kafo_master::package::Platform, PathBuf)]) {
     package_version(false, dir, binaries)
+}
+
+/// A fresh directory with the FMI 2.0 archives of every FMU holding this host's linux64
+/// binary and `binary` for `platform`.
+fn package_beside_host(
+    platform: kafo_master::package::Platform,
+    binary: PathBuf,
+) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    package(
+        dir.path(),
+        &[
+            (
+                kafo_master::package::Platform::Linux64,
+                common::host_library(),
+            ),
+            (platform, binary),
+        ],
+    );
+    dir
 }
 
 /// The FMI 2.0 (`fmi3` false) or FMI 3.0 archives of every FMU with `binaries`.
@@ -162,32 +212,10 @@ fn cycle_args(model: &str) -> Vec<String> {
     a
 }
 
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| {
-            l.split(',')
-                .map(|x| x.trim().parse::<f64>().expect("number"))
-                .collect()
-        })
-        .collect();
-    (header, rows)
-}
-
 #[test]
 #[ignore = "needs the portable build: cargo run --release -- dist --install-tools"]
 fn linux64_needs_at_most_glibc_2_17_and_matches_the_native_build_bit_for_bit() {
-    let portable = built(
-        target_dir().join("x86_64-unknown-linux-gnu/dist/libkafo_fmu.so"),
-        "the glibc-2.17 FMU binary",
-    );
+    let portable = built(LINUX64_FMU);
     let (major, minor) = highest_glibc(&portable);
     eprintln!("highest GLIBC version required: {major}.{minor}");
     assert!((major, minor) <= (2, 17), "needs GLIBC_{major}.{minor}");
@@ -202,12 +230,7 @@ fn linux64_needs_at_most_glibc_2_17_and_matches_the_native_build_bit_for_bit() {
     );
     for model in ["KafoOrthosis", "LoadSharing"] {
         let run = |fmu_dir: &Path, out: &Path| {
-            let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
-                .current_dir(fmu_dir)
-                .args(cycle_args(model))
-                .output()
-                .unwrap();
-            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            host_cycle(fmu_dir, model);
             std::fs::rename(fmu_dir.join(format!("{model}.csv")), out).unwrap();
         };
         let native_dir = common::fmu_dir();
@@ -215,8 +238,8 @@ fn linux64_needs_at_most_glibc_2_17_and_matches_the_native_build_bit_for_bit() {
         let b = dir.path().join(format!("{model}-native.csv"));
         run(dir.path(), &a);
         run(&native_dir, &b);
-        let (ha, ra) = read_csv(&a);
-        let (hb, rb) = read_csv(&b);
+        let (ha, ra) = shared::read_csv(&a);
+        let (hb, rb) = shared::read_csv(&b);
         assert_eq!(ha, hb);
         assert_eq!(ra.len(), 988);
         for (x, y) in ra.iter().zip(&rb) {
@@ -230,34 +253,22 @@ fn linux64_needs_at_most_glibc_2_17_and_matches_the_native_build_bit_for_bit() {
 #[test]
 #[ignore = "needs the portable build (cargo run --release -- dist --install-tools --windows-cli) and wine64 (Debian package)"]
 fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
-    let win = target_dir().join("win/x86_64-win7-windows-gnu");
-    let dll = built(win.join("dist/kafo_fmu.dll"), "the win64 FMU binary");
-    let exe = built(win.join("release/kafo.exe"), "the win64 kafo.exe");
+    let dll = built(WIN64_FMU);
+    let exe = built(WIN64_KAFO);
     let wine = Path::new("/usr/lib/wine/wine64").to_path_buf();
     assert!(
         wine.is_file(),
         "{} missing: apt-get install wine64",
         wine.display()
     );
-    let expected = exported_fmi_functions_elf(&common::host_library());
-    assert_eq!(expected.len(), 34 + 75, "{expected:?}");
+    let expected = host_fmi_exports();
     assert_eq!(
         exported_dll(&dll),
         expected,
         "the DLL exports exactly the FMI functions"
     );
 
-    let dir = tempfile::tempdir().unwrap();
-    package(
-        dir.path(),
-        &[
-            (
-                kafo_master::package::Platform::Linux64,
-                common::host_library(),
-            ),
-            (kafo_master::package::Platform::Win64, dll),
-        ],
-    );
+    let dir = package_beside_host(kafo_master::package::Platform::Win64, dll);
     std::fs::copy(&exe, dir.path().join("kafo.exe")).unwrap();
     let prefix = tempfile::tempdir().unwrap();
     assert_cycles_match_host("win64", dir.path(), |args| {
@@ -271,6 +282,16 @@ fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
     });
 }
 
+/// This host's kafo: one cycle of `model` ([`cycle_args`]) in `dir`, to `dir/<model>.csv`.
+fn host_cycle(dir: &Path, model: &str) {
+    shared::run_ok(
+        &format!("kafo {:?}", cycle_args(model)),
+        Command::new(env!("CARGO_BIN_EXE_kafo"))
+            .current_dir(dir)
+            .args(cycle_args(model)),
+    );
+}
+
 /// Runs one cycle of KafoOrthosis and of LoadSharing ([`cycle_args`]) in `dir` with the
 /// cross-built master (`foreign`: the command for the given `kafo` arguments) and with this
 /// host's kafo, and asserts that every output agrees within 1e-12 of its largest magnitude
@@ -281,26 +302,15 @@ fn assert_cycles_match_host(label: &str, dir: &Path, foreign: impl Fn(&[String])
     let mut identical = 0usize;
     let mut total = 0usize;
     for model in ["KafoOrthosis", "LoadSharing"] {
-        let o = foreign(&cycle_args(model))
-            .current_dir(dir)
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "{label} kafo: {}\n{}",
-            String::from_utf8_lossy(&o.stdout),
-            String::from_utf8_lossy(&o.stderr)
+        shared::run_ok(
+            &format!("{label} kafo"),
+            foreign(&cycle_args(model)).current_dir(dir),
         );
         let w = dir.join(format!("{model}-{label}.csv"));
         std::fs::rename(dir.join(format!("{model}.csv")), &w).unwrap();
-        let o = Command::new(env!("CARGO_BIN_EXE_kafo"))
-            .current_dir(dir)
-            .args(cycle_args(model))
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let (hw, rw) = read_csv(&w);
-        let (hl, rl) = read_csv(&dir.join(format!("{model}.csv")));
+        host_cycle(dir, model);
+        let (hw, rw) = shared::read_csv(&w);
+        let (hl, rl) = shared::read_csv(&dir.join(format!("{model}.csv")));
         assert_eq!(hw, hl);
         assert_eq!(rw.len(), 988, "{model}: one cycle");
         // Relative to each output's largest magnitude over the cycle: the runs first differ
@@ -335,12 +345,8 @@ fn assert_cycles_match_host(label: &str, dir: &Path, foreign: impl Fn(&[String])
 #[test]
 #[ignore = "needs the portable build (cargo run --release -- dist --install-tools --arm-cli) and qemu-user (Debian package)"]
 fn aarch64_linux_runs_under_qemu_like_linux64() {
-    let aarch64 = target_dir().join("aarch64-unknown-linux-gnu");
-    let so = built(
-        aarch64.join("dist/libkafo_fmu.so"),
-        "the aarch64-linux FMU binary",
-    );
-    let exe = built(aarch64.join("release/kafo"), "the aarch64 kafo");
+    let so = built(AARCH64_FMU);
+    let exe = built(AARCH64_KAFO);
     let sysroot = Path::new("/usr/aarch64-linux-gnu");
     assert!(
         sysroot.join("lib/ld-linux-aarch64.so.1").exists(),
@@ -360,8 +366,7 @@ fn aarch64_linux_runs_under_qemu_like_linux64() {
             f.display()
         );
     }
-    let expected = exported_fmi_functions_elf(&common::host_library());
-    assert_eq!(expected.len(), 34 + 75, "{expected:?}");
+    let expected = host_fmi_exports();
     assert_eq!(exported_fmi_functions_elf(&so), expected);
     eprintln!(
         "aarch64-linux libkafo_fmu.so: {} bytes",
@@ -371,17 +376,7 @@ fn aarch64_linux_runs_under_qemu_like_linux64() {
     // An FMI 2.0-layout archive with the host's linux64 and the aarch64 binary in
     // binaries/aarch64-linux/, the folder the aarch64 master looks for (non-standard in
     // FMI 2.0, FMI 3.0's platform tuple).
-    let dir = tempfile::tempdir().unwrap();
-    package(
-        dir.path(),
-        &[
-            (
-                kafo_master::package::Platform::Linux64,
-                common::host_library(),
-            ),
-            (kafo_master::package::Platform::Aarch64Linux, so),
-        ],
-    );
+    let dir = package_beside_host(kafo_master::package::Platform::Aarch64Linux, so);
     assert_cycles_match_host("aarch64-linux", dir.path(), |args| {
         let mut c = Command::new("qemu-aarch64");
         c.arg("-L").arg(sysroot).arg(&exe).args(args);
@@ -394,14 +389,8 @@ fn aarch64_linux_runs_under_qemu_like_linux64() {
 #[test]
 #[ignore = "needs the portable build: cargo run --release -- dist --install-tools"]
 fn every_fmu_with_linux64_and_win64_is_at_most_1_mb() {
-    let so = built(
-        target_dir().join("x86_64-unknown-linux-gnu/dist/libkafo_fmu.so"),
-        "the glibc-2.17 FMU binary",
-    );
-    let dll = built(
-        target_dir().join("win/x86_64-win7-windows-gnu/dist/kafo_fmu.dll"),
-        "the win64 FMU binary",
-    );
+    let so = built(LINUX64_FMU);
+    let dll = built(WIN64_FMU);
     let dir = tempfile::tempdir().unwrap();
     package(
         dir.path(),
@@ -431,27 +420,14 @@ fn every_fmu_with_linux64_and_win64_is_at_most_1_mb() {
 #[ignore = "needs the portable build (cargo run --release -- dist --install-tools --windows-cli --arm-cli), wine64 and qemu-user (Debian packages)"]
 fn fmi3_archives_with_three_platforms_run_under_wine_and_qemu_like_the_host() {
     use kafo_master::package::Platform;
-    let t = target_dir();
-    let linux = built(
-        t.join("x86_64-unknown-linux-gnu/dist/libkafo_fmu.so"),
-        "the glibc-2.17 FMU binary",
-    );
-    let dll = built(
-        t.join("win/x86_64-win7-windows-gnu/dist/kafo_fmu.dll"),
-        "the win64 FMU binary",
-    );
-    let arm = built(
-        t.join("aarch64-unknown-linux-gnu/dist/libkafo_fmu.so"),
-        "the aarch64-linux FMU binary",
-    );
-    let exe = built(
-        t.join("win/x86_64-win7-windows-gnu/release/kafo.exe"),
-        "the win64 kafo.exe",
-    );
-    let arm_exe = built(
-        t.join("aarch64-unknown-linux-gnu/release/kafo"),
-        "the aarch64 kafo",
-    );
+    let [linux, dll, arm, exe, arm_exe] = [
+        LINUX64_FMU,
+        WIN64_FMU,
+        AARCH64_FMU,
+        WIN64_KAFO,
+        AARCH64_KAFO,
+    ]
+    .map(built);
     let dir = tempfile::tempdir().unwrap();
     package_version(
         true,
