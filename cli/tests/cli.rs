@@ -1,6 +1,6 @@
 //! The `kafo` command line: runs the built binary.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn kafo(args: &[&str]) -> Output {
@@ -8,6 +8,42 @@ fn kafo(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("the kafo binary runs")
+}
+
+/// `kafo args`, which must exit 0.
+fn kafo_ok(args: &[&str]) -> Output {
+    let o = kafo(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    o
+}
+
+fn utf8(path: &Path) -> &str {
+    path.to_str().expect("utf-8 path")
+}
+
+/// What `kafo inverse-dynamics --out <out> <extra>` writes (it must exit 0).
+fn inverse_dynamics_with(out: &Path, extra: &[&str]) -> String {
+    let mut args = vec!["inverse-dynamics", "--out", utf8(out)];
+    args.extend_from_slice(extra);
+    kafo_ok(&args);
+    std::fs::read_to_string(out).expect("csv written")
+}
+
+/// `kafo inverse-dynamics --trial <trial> --out <out>`.
+fn inverse_dynamics_of(trial: &Path, out: &Path) -> Output {
+    kafo(&[
+        "inverse-dynamics",
+        "--trial",
+        utf8(trial),
+        "--out",
+        utf8(out),
+    ])
+}
+
+/// Winter's stride as `kafo export-trial --out <path>` writes it.
+fn export_trial(path: &Path) -> String {
+    kafo_ok(&["export-trial", "--out", utf8(path)]);
+    std::fs::read_to_string(path).expect("trial")
 }
 
 fn stderr(o: &Output) -> String {
@@ -25,15 +61,7 @@ fn scratch(name: &str) -> PathBuf {
 #[test]
 fn inverse_dynamics_writes_the_trial_frames() {
     let out = scratch("id").join("id.csv");
-    let o = kafo(&[
-        "inverse-dynamics",
-        "--body-mass",
-        "56.7",
-        "--out",
-        out.to_str().expect("utf-8 path"),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let csv = std::fs::read_to_string(&out).expect("csv written");
+    let csv = inverse_dynamics_with(&out, &["--body-mass", "56.7"]);
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(
         lines[0],
@@ -52,9 +80,7 @@ fn inverse_dynamics_writes_the_trial_frames() {
 #[test]
 fn inverse_dynamics_default_mass_and_missing_out() {
     let out = scratch("id-default").join("id.csv");
-    let o = kafo(&["inverse-dynamics", "--out", out.to_str().expect("utf-8")]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let csv = std::fs::read_to_string(&out).expect("csv written");
+    let csv = inverse_dynamics_with(&out, &[]);
     assert_eq!(
         csv,
         kafo_fmu::model::mechanics::inverse_dynamics_csv(
@@ -167,8 +193,7 @@ fn tune_help_documents_beta() {
 
 #[test]
 fn version_prints_the_package_version() {
-    let o = kafo(&["--version"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = kafo_ok(&["--version"]);
     assert_eq!(
         stdout(&o).trim(),
         format!("kafo {}", env!("CARGO_PKG_VERSION"))
@@ -237,17 +262,7 @@ fn usage_errors_exit_non_zero_and_name_the_problem() {
 #[test]
 fn repeated_options_keep_the_last_value() {
     let out = scratch("id-repeat").join("id.csv");
-    let o = kafo(&[
-        "inverse-dynamics",
-        "--body-mass",
-        "-1",
-        "--body-mass",
-        "60",
-        "--out",
-        out.to_str().expect("utf-8"),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let csv = std::fs::read_to_string(&out).expect("csv written");
+    let csv = inverse_dynamics_with(&out, &["--body-mass", "-1", "--body-mass", "60"]);
     assert_eq!(csv, kafo_fmu::model::mechanics::inverse_dynamics_csv(60.0));
 }
 
@@ -258,7 +273,7 @@ fn repeated_options_keep_the_last_value() {
 fn export_trial_round_trips_through_inverse_dynamics() {
     let dir = scratch("trial");
     let trial = dir.join("winter.csv");
-    let o = kafo(&[
+    kafo_ok(&[
         "export-trial",
         "--grf",
         "--samples",
@@ -266,19 +281,12 @@ fn export_trial_round_trips_through_inverse_dynamics() {
         "--out",
         trial.to_str().expect("utf-8 path"),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&trial).expect("trial written");
     assert!(text.contains(
         "time [s],hip [deg],knee [deg],ankle [deg],hip_x [m],hip_y [m],hat [deg],grf_x [N],grf_y [N],cop_x [m]"
     ));
     let out = dir.join("id.csv");
-    let o = kafo(&[
-        "inverse-dynamics",
-        "--trial",
-        trial.to_str().expect("utf-8 path"),
-        "--out",
-        out.to_str().expect("utf-8 path"),
-    ]);
+    let o = inverse_dynamics_of(&trial, &out);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
         stdout(&o).contains("measured GRF used in stance"),
@@ -290,13 +298,7 @@ fn export_trial_round_trips_through_inverse_dynamics() {
 
     let bad = dir.join("bad.csv");
     std::fs::write(&bad, text.replace("ankle [deg]", "ankle [degrees]")).expect("write");
-    let o = kafo(&[
-        "inverse-dynamics",
-        "--trial",
-        bad.to_str().expect("utf-8 path"),
-        "--out",
-        out.to_str().expect("utf-8 path"),
-    ]);
+    let o = inverse_dynamics_of(&bad, &out);
     assert_eq!(o.status.code(), Some(1));
     assert!(
         stderr(&o).contains("line 4, column 4 (ankle): unknown unit 'degrees'"),
@@ -309,9 +311,7 @@ fn export_trial_round_trips_through_inverse_dynamics() {
 /// would come.
 fn negated_knee_trial(dir: &std::path::Path) -> PathBuf {
     let plain = dir.join("winter.csv");
-    let o = kafo(&["export-trial", "--out", plain.to_str().expect("utf-8")]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = std::fs::read_to_string(&plain).expect("trial");
+    let text = export_trial(&plain);
     let negated: Vec<String> = text
         .lines()
         .map(|l| {
@@ -337,13 +337,7 @@ fn trial_warnings_go_to_stderr_with_exit_0() {
     let dir = scratch("warn");
     let trial = negated_knee_trial(&dir);
     let out = dir.join("id.csv");
-    let o = kafo(&[
-        "inverse-dynamics",
-        "--trial",
-        trial.to_str().expect("utf-8"),
-        "--out",
-        out.to_str().expect("utf-8"),
-    ]);
+    let o = inverse_dynamics_of(&trial, &out);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(
@@ -353,13 +347,7 @@ fn trial_warnings_go_to_stderr_with_exit_0() {
         "{e}"
     );
     assert!(!stdout(&o).contains("warning"), "{}", stdout(&o));
-    let o = kafo(&[
-        "inverse-dynamics",
-        "--trial",
-        dir.join("winter.csv").to_str().expect("utf-8"),
-        "--out",
-        out.to_str().expect("utf-8"),
-    ]);
+    let o = inverse_dynamics_of(&dir.join("winter.csv"), &out);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
 
@@ -392,19 +380,11 @@ fn trial_warnings_go_to_stderr_with_exit_0() {
 fn unit_mistakes_name_the_unit_to_write() {
     let dir = scratch("units");
     let plain = dir.join("winter.csv");
-    let o = kafo(&["export-trial", "--out", plain.to_str().expect("utf-8")]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = std::fs::read_to_string(&plain).expect("trial");
+    let text = export_trial(&plain);
     let bad = dir.join("rad.csv");
     std::fs::write(&bad, text.replace("knee [deg]", "knee [rad]")).expect("write");
     let out = dir.join("id.csv");
-    let o = kafo(&[
-        "inverse-dynamics",
-        "--trial",
-        bad.to_str().expect("utf-8"),
-        "--out",
-        out.to_str().expect("utf-8"),
-    ]);
+    let o = inverse_dynamics_of(&bad, &out);
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
     assert!(
@@ -420,14 +400,7 @@ fn unit_mistakes_name_the_unit_to_write() {
 #[test]
 fn inverse_dynamics_takes_the_body_without_a_trial() {
     let dir = scratch("id-body");
-    let run = |name: &str, extra: &[&str]| {
-        let out = dir.join(name);
-        let mut args = vec!["inverse-dynamics", "--out", out.to_str().expect("utf-8")];
-        args.extend_from_slice(extra);
-        let o = kafo(&args);
-        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
-        std::fs::read_to_string(out).expect("written")
-    };
+    let run = |name: &str, extra: &[&str]| inverse_dynamics_with(&dir.join(name), extra);
     let default = run("default.csv", &[]);
     let winter_thigh = format!(
         "thigh={}",

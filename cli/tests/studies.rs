@@ -456,16 +456,21 @@ fn slower_trial(name: &str) -> (std::path::PathBuf, f64) {
 #[test]
 fn tune_on_a_trial_uses_its_duration_body_and_reference_in_the_summary() {
     let (trial, stride) = slower_trial("tune-trial");
-    let t = json(&kafo(&[
-        "tune",
-        "--beta",
-        "0.5",
-        "--grid",
-        "2",
-        "--trial",
-        trial.to_str().expect("utf-8"),
-        "--json",
-    ]));
+    // `kafo tune --beta 0.5 --grid 2 --trial <trial> <extra>`
+    let tune_on_trial = |extra: &[&str]| {
+        let mut args = vec![
+            "tune",
+            "--beta",
+            "0.5",
+            "--grid",
+            "2",
+            "--trial",
+            trial.to_str().expect("utf-8"),
+        ];
+        args.extend_from_slice(extra);
+        kafo(&args)
+    };
+    let t = json(&tune_on_trial(&["--json"]));
     let duration = t["duration"].as_f64().expect("duration");
     assert!((duration - stride).abs() < 1e-9, "{t}");
     assert_eq!(t["body_mass"], 65.0, "{t}");
@@ -521,17 +526,7 @@ fn tune_on_a_trial_uses_its_duration_body_and_reference_in_the_summary() {
     );
     // The text says where the cycle and the mass came from; --duration and --body-mass
     // win over the trial's.
-    let o = kafo(&[
-        "tune",
-        "--beta",
-        "0.5",
-        "--grid",
-        "2",
-        "--trial",
-        trial.to_str().expect("utf-8"),
-        "--duration",
-        "0.9",
-    ]);
+    let o = tune_on_trial(&["--duration", "0.9"]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(
