@@ -7,7 +7,7 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 use kafo_master::types::*;
-use kafo_master::{simulate, Fmu, MasterError, SimulationOptions, Status, Value};
+use kafo_master::{simulate, Fmu, Instance, MasterError, SimulationOptions, Status, Value};
 
 const MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="testfmu" guid="{kafo-master-test-0001}">
@@ -68,6 +68,23 @@ fn load() -> Fmu {
     Fmu::from_parts(so, MD, &res).unwrap()
 }
 
+/// `name` instantiated from `fmu`, its experiment set up at t = 0 without a stop time, in
+/// initialization mode.
+fn in_initialization_mode(fmu: &Fmu, name: &str, logging_on: bool) -> Instance {
+    let mut inst = fmu.instantiate(name, false, logging_on).unwrap();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst
+}
+
+/// `name` instantiated from the test FMU ([`load`]), [`in_initialization_mode`] and out of
+/// it: ready to step from t = 0. (The instance keeps the library loaded.)
+fn initialized(name: &str, logging_on: bool) -> Instance {
+    let mut inst = in_initialization_mode(&load(), name, logging_on);
+    inst.exit_initialization_mode().unwrap();
+    inst
+}
+
 #[test]
 #[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn load_instantiate_step_get_free() {
@@ -113,11 +130,7 @@ fn load_instantiate_step_get_free() {
 #[test]
 #[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn logging_off_and_long_messages() {
-    let fmu = load();
-    let mut inst = fmu.instantiate("quiet", false, false).unwrap();
-    inst.setup_experiment(None, 0.0, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
+    let mut inst = initialized("quiet", false);
     inst.do_step(0.0, 0.5, true).unwrap();
     assert!(inst.take_log().is_empty());
     // Longer than the shim's stack buffer: formatted on the heap, not truncated.
@@ -135,10 +148,7 @@ fn logging_off_and_long_messages() {
 #[test]
 #[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn errors_carry_status_and_log() {
-    let fmu = load();
-    let mut inst = fmu.instantiate("e", false, true).unwrap();
-    inst.setup_experiment(None, 0.0, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
+    let mut inst = in_initialization_mode(&load(), "e", true);
     let mut out = [0.0];
     let err = inst.get_real(&[99], &mut out).unwrap_err();
     assert_eq!(err.status(), Some(fmi2Error));
@@ -225,11 +235,7 @@ fn instantiate_rejects_wrong_guid_and_type() {
 #[test]
 #[ignore = "needs the official fmi2Functions.h that fmpy installs (.venv or KAFO_PYTHON; bash tests/run-all.sh)"]
 fn fmu_state_get_set_serialize() {
-    let fmu = load();
-    let mut inst = fmu.instantiate("s", false, false).unwrap();
-    inst.setup_experiment(None, 0.0, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
+    let mut inst = initialized("s", false);
     inst.do_step(0.0, 0.25, false).unwrap();
     let saved = inst.get_fmu_state().unwrap();
     let bytes = inst.serialize_fmu_state(&saved).unwrap();
@@ -377,11 +383,9 @@ fn eight_threads_two_instances_each() {
             let fmu = &fmu;
             s.spawn(move || {
                 let mut insts: Vec<_> = (0..2)
-                    .map(|i| fmu.instantiate(&format!("t{t}i{i}"), false, true).unwrap())
+                    .map(|i| in_initialization_mode(fmu, &format!("t{t}i{i}"), true))
                     .collect();
                 for (i, inst) in insts.iter_mut().enumerate() {
-                    inst.setup_experiment(None, 0.0, None).unwrap();
-                    inst.enter_initialization_mode().unwrap();
                     inst.set_real_by_name("k", (t * 2 + i) as f64).unwrap();
                     inst.exit_initialization_mode().unwrap();
                 }

@@ -124,22 +124,18 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
     }
     return fmi2OK;
 }
-fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
-    Comp *c = (Comp *)comp;
-    for (size_t i = 0; i < n; i++) {
-        if (vr[i] != VR_N) return bad_vr(c, vr[i]);
-        v[i] = c->s.n;
+/* The getter of a type with a single variable: value reference VR, held in c->s.FIELD. */
+#define GET_SINGLE(NAME, TYPE, VR, FIELD)                                                   \
+    fmi2Status NAME(fmi2Component comp, const fmi2ValueReference vr[], size_t n, TYPE v[]) { \
+        Comp *c = (Comp *)comp;                                                             \
+        for (size_t i = 0; i < n; i++) {                                                    \
+            if (vr[i] != VR) return bad_vr(c, vr[i]);                                       \
+            v[i] = c->s.FIELD;                                                              \
+        }                                                                                   \
+        return fmi2OK;                                                                      \
     }
-    return fmi2OK;
-}
-fmi2Status fmi2GetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {
-    Comp *c = (Comp *)comp;
-    for (size_t i = 0; i < n; i++) {
-        if (vr[i] != VR_FLAG) return bad_vr(c, vr[i]);
-        v[i] = c->s.flag;
-    }
-    return fmi2OK;
-}
+GET_SINGLE(fmi2GetInteger, fmi2Integer, VR_N, n)
+GET_SINGLE(fmi2GetBoolean, fmi2Boolean, VR_FLAG, flag)
 fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {
     Comp *c = (Comp *)comp;
     for (size_t i = 0; i < n; i++) {
