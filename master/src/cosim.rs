@@ -9,7 +9,7 @@ use crate::fmi3::{Fmu3, Instance3};
 use crate::instance::{LogRecord, Status};
 use crate::model_description::{FmiVersion, ModelDescription, ScalarVariable, VarType};
 use crate::value::{coerce, Value};
-use crate::{ExtractedFmu, Fmu, Instance, MasterError, Result};
+use crate::{Fmu, Instance, MasterError, Result};
 
 /// An imported Co-Simulation FMU of either FMI version.
 pub trait CoSimFmu {
@@ -300,8 +300,7 @@ pub enum AnyFmu {
 impl AnyFmu {
     /// Unpack the .fmu at `path` and load it as FMI 2.0 or 3.0 by its fmiVersion.
     pub fn open(path: impl AsRef<Path>) -> Result<AnyFmu> {
-        let extracted = ExtractedFmu::extract(path.as_ref())?;
-        let md = ModelDescription::from_file(&extracted.model_description_path()?)?;
+        let (extracted, md) = crate::binding::extract(path.as_ref())?;
         Ok(match md.version {
             FmiVersion::Fmi2 => AnyFmu::Fmi2(Fmu::from_extracted(extracted, md)?),
             FmiVersion::Fmi3 => AnyFmu::Fmi3(Fmu3::from_extracted(extracted, md)?),

@@ -1,7 +1,7 @@
 //! One FMU instance: safe wrappers around every FMI 2.0 function, log collection,
 //! and raw entry points for tests that call the FMU wrongly on purpose.
 
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, c_int, c_void, CString};
 use std::io::Write;
 use std::ptr;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -9,8 +9,12 @@ use std::sync::{Arc, Mutex, MutexGuard};
 
 use kafo_fmi2_types::*;
 
+use super::binding::{
+    c_string, c_strings, copy_strings, fmu_state_methods, instance_common, lossy, pointers,
+    same_len, Loaded,
+};
 use super::cosim::CoSimInstance;
-use super::library::{Fmi2Functions, Fmu, Loaded};
+use super::library::{Fmi2, Fmi2Functions, Fmu};
 use super::value::Value;
 use super::{MasterError, Result};
 
@@ -109,15 +113,6 @@ impl LogCollector {
     }
 }
 
-pub(crate) fn lossy(p: *const c_char) -> String {
-    if p.is_null() {
-        String::new()
-    } else {
-        // SAFETY: non-null; the FMU passes NUL-terminated strings (standard).
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
-
 extern "C" fn collect_log(
     user: *mut c_void,
     instance: *const c_char,
@@ -182,16 +177,12 @@ pub struct Instance {
     _sink: Box<LogSink>,
     log: Arc<LogCollector>,
     // Last: the library stays loaded until everything above is gone.
-    pub(crate) fmu: Arc<Loaded>,
+    pub(crate) fmu: Arc<Loaded<Fmi2>>,
 }
 
 // SAFETY: FMI 2.0 lets an instance be used from any thread, one call at a time,
 // which `&mut self` on every call guarantees; the log is behind a Mutex.
 unsafe impl Send for Instance {}
-
-pub(crate) fn c_string(s: &str, what: &str) -> Result<CString> {
-    CString::new(s).map_err(|_| MasterError::InvalidArgument(format!("{what} contains a NUL byte")))
-}
 
 fn env_echo() -> bool {
     std::env::var_os("KAFO_MASTER_ECHO_LOG").is_some_and(|v| !v.is_empty() && v != "0")
@@ -287,21 +278,9 @@ fn to_fmi_bool(b: bool) -> fmi2Boolean {
     }
 }
 
-pub(crate) fn same_len(a: usize, b: usize, what: &str) -> Result<()> {
-    if a == b {
-        Ok(())
-    } else {
-        Err(MasterError::InvalidArgument(format!(
-            "{what}: {a} value references but {b} values"
-        )))
-    }
-}
+instance_common!(Instance, component: fmi2Component, Fmi2Functions, fmi2FreeInstance);
 
 impl Instance {
-    pub fn name(&self) -> &str {
-        &self.name
-    }
-
     /// The FMU this instance belongs to.
     pub fn fmu(&self) -> Fmu {
         Fmu {
@@ -314,68 +293,12 @@ impl Instance {
         self.component
     }
 
-    pub fn functions(&self) -> &Fmi2Functions {
-        &self.fmu.functions
-    }
-
-    /// Remove and return everything logged so far.
-    pub fn take_log(&self) -> Vec<LogRecord> {
-        std::mem::take(&mut *self.log.lock())
-    }
-
-    /// A copy of everything logged and not yet taken.
-    pub fn log_records(&self) -> Vec<LogRecord> {
-        self.log.since(0)
-    }
-
-    /// Echo log records to stderr as they arrive.
-    pub fn set_log_echo(&self, on: bool) {
-        self.log.echo.store(on, Ordering::Relaxed);
-    }
-
-    /// fmi2FreeInstance now (dropping does the same).
-    pub fn free(mut self) {
-        self.free_now();
-    }
-
-    fn free_now(&mut self) {
-        let c = std::mem::replace(&mut self.component, ptr::null_mut());
-        if !c.is_null() {
-            // SAFETY: `c` came from fmi2Instantiate and is freed only here, once.
-            unsafe { (self.fmu.functions.fmi2FreeInstance)(c) }
-        }
-    }
-
-    /// Run one FMI call and turn its status into a Result carrying what it logged.
-    fn call(
-        &mut self,
-        function: &'static str,
-        f: impl FnOnce(&Fmi2Functions, fmi2Component) -> fmi2Status,
-    ) -> Result<Status> {
-        let mark = self.log.len();
-        let status = f(&self.fmu.functions, self.component);
-        if status == fmi2OK {
-            Ok(Status::Ok)
-        } else if status == fmi2Warning {
-            Ok(Status::Warning)
-        } else {
-            Err(MasterError::Status {
-                function,
-                status,
-                log: self.log.since(mark),
-            })
-        }
-    }
-
     // ---- lifecycle -------------------------------------------------------------
 
     /// fmi2SetDebugLogging; an empty `categories` means all categories.
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Result<Status> {
-        let owned = categories
-            .iter()
-            .map(|c| c_string(c, "log category"))
-            .collect::<Result<Vec<_>>>()?;
-        let ptrs: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        let owned = c_strings(categories, "log category")?;
+        let ptrs = pointers(&owned);
         let p = if ptrs.is_empty() {
             ptr::null()
         } else {
@@ -484,14 +407,7 @@ impl Instance {
             // SAFETY: both buffers hold vrs.len() elements.
             (f.fmi2GetString)(c, vrs.as_ptr(), vrs.len(), raw.as_mut_ptr())
         })?;
-        for ((v, r), vr) in values.iter_mut().zip(&raw).zip(vrs) {
-            if r.is_null() {
-                return Err(MasterError::Library(format!(
-                    "fmi2GetString returned a NULL string for value reference {vr}"
-                )));
-            }
-            *v = lossy(*r);
-        }
+        copy_strings(&raw, vrs, values, "fmi2GetString")?;
         Ok(st)
     }
 
@@ -509,11 +425,8 @@ impl Instance {
 
     pub fn set_string(&mut self, vrs: &[fmi2ValueReference], values: &[&str]) -> Result<Status> {
         same_len(vrs.len(), values.len(), "fmi2SetString")?;
-        let owned = values
-            .iter()
-            .map(|s| c_string(s, "string value"))
-            .collect::<Result<Vec<_>>>()?;
-        let ptrs: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        let owned = c_strings(values, "string value")?;
+        let ptrs = pointers(&owned);
         self.call("fmi2SetString", |f, c| unsafe {
             // SAFETY: both buffers hold vrs.len() elements; the strings outlive the call.
             (f.fmi2SetString)(c, vrs.as_ptr(), vrs.len(), ptrs.as_ptr())
@@ -571,64 +484,14 @@ impl Instance {
 
     // ---- FMU state -------------------------------------------------------------
 
-    pub fn get_fmu_state(&mut self) -> Result<FmuState> {
-        let mut state: fmi2FMUstate = ptr::null_mut();
-        self.call("fmi2GetFMUstate", |f, c| unsafe {
-            // SAFETY: `state` is a valid out-pointer (NULL asks for a new state).
-            (f.fmi2GetFMUstate)(c, &mut state)
-        })?;
-        Ok(FmuState(state))
-    }
-
-    pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<Status> {
-        self.call("fmi2SetFMUstate", |f, c| unsafe {
-            // SAFETY: the handle came from this FMU (FmuState::from_raw is unsafe).
-            (f.fmi2SetFMUstate)(c, state.0)
-        })
-    }
-
-    pub fn free_fmu_state(&mut self, state: FmuState) -> Result<Status> {
-        let mut raw = state.0;
-        self.call("fmi2FreeFMUstate", |f, c| unsafe {
-            // SAFETY: a handle from this FMU, passed by pointer as the standard wants.
-            (f.fmi2FreeFMUstate)(c, &mut raw)
-        })
-    }
-
-    pub fn serialized_fmu_state_size(&mut self, state: &FmuState) -> Result<usize> {
-        let mut size = 0usize;
-        self.call("fmi2SerializedFMUstateSize", |f, c| unsafe {
-            // SAFETY: valid handle and out-pointer.
-            (f.fmi2SerializedFMUstateSize)(c, state.0, &mut size)
-        })?;
-        Ok(size)
-    }
-
-    /// fmi2SerializedFMUstateSize followed by fmi2SerializeFMUstate.
-    pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>> {
-        let size = self.serialized_fmu_state_size(state)?;
-        let mut bytes = vec![0u8; size];
-        self.call("fmi2SerializeFMUstate", |f, c| unsafe {
-            // SAFETY: `bytes` holds exactly `size` bytes.
-            (f.fmi2SerializeFMUstate)(c, state.0, bytes.as_mut_ptr() as *mut fmi2Byte, size)
-        })?;
-        Ok(bytes)
-    }
-
-    /// fmi2DeSerializeFMUstate into a new state.
-    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState> {
-        let mut state: fmi2FMUstate = ptr::null_mut();
-        self.call("fmi2DeSerializeFMUstate", |f, c| unsafe {
-            // SAFETY: `bytes` is valid for its length; `state` is a valid out-pointer.
-            (f.fmi2DeSerializeFMUstate)(
-                c,
-                bytes.as_ptr() as *const fmi2Byte,
-                bytes.len(),
-                &mut state,
-            )
-        })?;
-        Ok(FmuState(state))
-    }
+    fmu_state_methods!(
+        fmi2GetFMUstate,
+        fmi2SetFMUstate,
+        fmi2FreeFMUstate,
+        fmi2SerializedFMUstateSize,
+        fmi2SerializeFMUstate,
+        fmi2DeSerializeFMUstate
+    );
 
     // ---- derivatives -------------------------------------------------------
 
@@ -713,42 +576,46 @@ impl Instance {
 
     // ---- status queries ----------------------------------------------------
 
+    /// One fmi2Get*Status query: the value it writes to its out-argument.
+    fn query<T>(
+        &mut self,
+        function: &'static str,
+        mut value: T,
+        f: impl FnOnce(&Fmi2Functions, fmi2Component, &mut T) -> fmi2Status,
+    ) -> Result<T> {
+        // SAFETY (all queries below): a live component and a valid out-pointer.
+        self.call(function, |fs, c| f(fs, c, &mut value))?;
+        Ok(value)
+    }
+
     pub fn get_status(&mut self, kind: fmi2StatusKind) -> Result<fmi2Status> {
-        let mut v: fmi2Status = fmi2OK;
-        self.call("fmi2GetStatus", |f, c| unsafe {
-            (f.fmi2GetStatus)(c, kind, &mut v)
-        })?;
-        Ok(v)
+        self.query("fmi2GetStatus", fmi2OK, |f, c, v| unsafe {
+            (f.fmi2GetStatus)(c, kind, v)
+        })
     }
 
     pub fn get_real_status(&mut self, kind: fmi2StatusKind) -> Result<f64> {
-        let mut v = 0.0;
-        self.call("fmi2GetRealStatus", |f, c| unsafe {
-            (f.fmi2GetRealStatus)(c, kind, &mut v)
-        })?;
-        Ok(v)
+        self.query("fmi2GetRealStatus", 0.0, |f, c, v| unsafe {
+            (f.fmi2GetRealStatus)(c, kind, v)
+        })
     }
 
     pub fn get_integer_status(&mut self, kind: fmi2StatusKind) -> Result<i32> {
-        let mut v = 0;
-        self.call("fmi2GetIntegerStatus", |f, c| unsafe {
-            (f.fmi2GetIntegerStatus)(c, kind, &mut v)
-        })?;
-        Ok(v)
+        self.query("fmi2GetIntegerStatus", 0, |f, c, v| unsafe {
+            (f.fmi2GetIntegerStatus)(c, kind, v)
+        })
     }
 
     pub fn get_boolean_status(&mut self, kind: fmi2StatusKind) -> Result<bool> {
-        let mut v = fmi2False;
-        self.call("fmi2GetBooleanStatus", |f, c| unsafe {
-            (f.fmi2GetBooleanStatus)(c, kind, &mut v)
+        let v = self.query("fmi2GetBooleanStatus", fmi2False, |f, c, v| unsafe {
+            (f.fmi2GetBooleanStatus)(c, kind, v)
         })?;
         Ok(v != fmi2False)
     }
 
     pub fn get_string_status(&mut self, kind: fmi2StatusKind) -> Result<String> {
-        let mut v: fmi2String = ptr::null();
-        self.call("fmi2GetStringStatus", |f, c| unsafe {
-            (f.fmi2GetStringStatus)(c, kind, &mut v)
+        let v = self.query("fmi2GetStringStatus", ptr::null(), |f, c, v| unsafe {
+            (f.fmi2GetStringStatus)(c, kind, v)
         })?;
         Ok(lossy(v))
     }
@@ -798,7 +665,7 @@ impl Instance {
     pub fn raw_set_string(
         &mut self,
         vrs: &[fmi2ValueReference],
-        values: &[Option<&CStr>],
+        values: &[Option<&std::ffi::CStr>],
     ) -> fmi2Status {
         if values.len() < vrs.len() {
             return fmi2Error;
@@ -865,20 +732,5 @@ impl Instance {
                 stop_time,
             )
         }
-    }
-}
-
-impl Drop for Instance {
-    fn drop(&mut self) {
-        self.free_now();
-    }
-}
-
-impl std::fmt::Debug for Instance {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Instance")
-            .field("name", &self.name)
-            .field("component", &self.component)
-            .finish_non_exhaustive()
     }
 }

@@ -8,6 +8,7 @@
 //! [`CoSimFmu`]/[`CoSimInstance`] traits (cosim.rs), which also hold the by-name helpers.
 
 pub mod archive;
+mod binding;
 pub mod cosim;
 pub mod fmi3;
 pub mod instance;

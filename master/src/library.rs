@@ -1,12 +1,12 @@
 //! Loading an FMU's shared library and resolving the FMI 2.0 functions.
 
-use std::ffi::CStr;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use kafo_fmi2_types::*;
 
 use super::archive::{resource_uri, ExtractedFmu};
+use super::binding::{extract, function_table, require_prefix, static_string, FmiApi, Loaded};
 use super::model_description::{FmiVersion, ModelDescription};
 use super::{MasterError, Result};
 
@@ -142,192 +142,100 @@ mod fn_types {
 }
 pub use fn_types::*;
 
-/// Names of every FMI 2.0 common and co-simulation function, as resolved by [`Fmu`].
-pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
-
-/// The resolved FMI 2.0 functions of one loaded library. The library stays loaded as
-/// long as this table lives, so the pointers in it stay valid.
-#[allow(non_snake_case)]
-pub struct Fmi2Functions {
-    pub fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE,
-    pub fmi2GetVersion: fmi2GetVersionTYPE,
-    pub fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE,
-    pub fmi2Instantiate: fmi2InstantiateTYPE,
-    pub fmi2FreeInstance: fmi2FreeInstanceTYPE,
-    pub fmi2SetupExperiment: fmi2SetupExperimentTYPE,
-    pub fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE,
-    pub fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE,
-    pub fmi2Terminate: fmi2TerminateTYPE,
-    pub fmi2Reset: fmi2ResetTYPE,
-    pub fmi2GetReal: fmi2GetRealTYPE,
-    pub fmi2GetInteger: fmi2GetIntegerTYPE,
-    pub fmi2GetBoolean: fmi2GetBooleanTYPE,
-    pub fmi2GetString: fmi2GetStringTYPE,
-    pub fmi2SetReal: fmi2SetRealTYPE,
-    pub fmi2SetInteger: fmi2SetIntegerTYPE,
-    pub fmi2SetBoolean: fmi2SetBooleanTYPE,
-    pub fmi2SetString: fmi2SetStringTYPE,
-    pub fmi2GetFMUstate: fmi2GetFMUstateTYPE,
-    pub fmi2SetFMUstate: fmi2SetFMUstateTYPE,
-    pub fmi2FreeFMUstate: fmi2FreeFMUstateTYPE,
-    pub fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE,
-    pub fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE,
-    pub fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE,
-    pub fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE,
-    pub fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE,
-    pub fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE,
-    pub fmi2DoStep: fmi2DoStepTYPE,
-    pub fmi2CancelStep: fmi2CancelStepTYPE,
-    pub fmi2GetStatus: fmi2GetStatusTYPE,
-    pub fmi2GetRealStatus: fmi2GetRealStatusTYPE,
-    pub fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE,
-    pub fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE,
-    pub fmi2GetStringStatus: fmi2GetStringStatusTYPE,
-    // Last field: dropped (unloaded) after nothing else here can be called.
-    _library: libloading::Library,
-}
-
-pub(crate) fn sym<T: Copy>(
-    lib: &libloading::Library,
-    name: &'static str,
-    path: &Path,
-) -> Result<T> {
-    // SAFETY: T is the standard's signature for `name`; the symbol's lifetime is tied to
-    // `lib`, which the function table keeps alive alongside the copied pointer.
-    unsafe { lib.get::<T>(name) }
-        .map(|s| *s)
-        .map_err(|_| MasterError::MissingSymbol {
-            symbol: name,
-            library: path.display().to_string(),
-        })
-}
-
-impl Fmi2Functions {
-    /// dlopen `path` and resolve all 34 functions; a missing one is an error naming it.
-    pub fn load(path: &Path) -> Result<Fmi2Functions> {
-        // SAFETY: loading runs the library's initialisers; an FMU binary is trusted
-        // to be a shared library for this platform (that is what importing means).
-        let library = unsafe { libloading::Library::new(path) }
-            .map_err(|e| MasterError::Library(format!("{}: {e}", path.display())))?;
-        let lib = &library;
-        Ok(Fmi2Functions {
-            fmi2GetTypesPlatform: sym(lib, "fmi2GetTypesPlatform", path)?,
-            fmi2GetVersion: sym(lib, "fmi2GetVersion", path)?,
-            fmi2SetDebugLogging: sym(lib, "fmi2SetDebugLogging", path)?,
-            fmi2Instantiate: sym(lib, "fmi2Instantiate", path)?,
-            fmi2FreeInstance: sym(lib, "fmi2FreeInstance", path)?,
-            fmi2SetupExperiment: sym(lib, "fmi2SetupExperiment", path)?,
-            fmi2EnterInitializationMode: sym(lib, "fmi2EnterInitializationMode", path)?,
-            fmi2ExitInitializationMode: sym(lib, "fmi2ExitInitializationMode", path)?,
-            fmi2Terminate: sym(lib, "fmi2Terminate", path)?,
-            fmi2Reset: sym(lib, "fmi2Reset", path)?,
-            fmi2GetReal: sym(lib, "fmi2GetReal", path)?,
-            fmi2GetInteger: sym(lib, "fmi2GetInteger", path)?,
-            fmi2GetBoolean: sym(lib, "fmi2GetBoolean", path)?,
-            fmi2GetString: sym(lib, "fmi2GetString", path)?,
-            fmi2SetReal: sym(lib, "fmi2SetReal", path)?,
-            fmi2SetInteger: sym(lib, "fmi2SetInteger", path)?,
-            fmi2SetBoolean: sym(lib, "fmi2SetBoolean", path)?,
-            fmi2SetString: sym(lib, "fmi2SetString", path)?,
-            fmi2GetFMUstate: sym(lib, "fmi2GetFMUstate", path)?,
-            fmi2SetFMUstate: sym(lib, "fmi2SetFMUstate", path)?,
-            fmi2FreeFMUstate: sym(lib, "fmi2FreeFMUstate", path)?,
-            fmi2SerializedFMUstateSize: sym(lib, "fmi2SerializedFMUstateSize", path)?,
-            fmi2SerializeFMUstate: sym(lib, "fmi2SerializeFMUstate", path)?,
-            fmi2DeSerializeFMUstate: sym(lib, "fmi2DeSerializeFMUstate", path)?,
-            fmi2GetDirectionalDerivative: sym(lib, "fmi2GetDirectionalDerivative", path)?,
-            fmi2SetRealInputDerivatives: sym(lib, "fmi2SetRealInputDerivatives", path)?,
-            fmi2GetRealOutputDerivatives: sym(lib, "fmi2GetRealOutputDerivatives", path)?,
-            fmi2DoStep: sym(lib, "fmi2DoStep", path)?,
-            fmi2CancelStep: sym(lib, "fmi2CancelStep", path)?,
-            fmi2GetStatus: sym(lib, "fmi2GetStatus", path)?,
-            fmi2GetRealStatus: sym(lib, "fmi2GetRealStatus", path)?,
-            fmi2GetIntegerStatus: sym(lib, "fmi2GetIntegerStatus", path)?,
-            fmi2GetBooleanStatus: sym(lib, "fmi2GetBooleanStatus", path)?,
-            fmi2GetStringStatus: sym(lib, "fmi2GetStringStatus", path)?,
-            _library: library,
-        })
+function_table! {
+    /// The resolved FMI 2.0 common and co-simulation functions of one loaded library. The
+    /// library stays loaded as long as this table lives, so the pointers in it stay valid.
+    Fmi2Functions, FMI2_CS_FUNCTIONS {
+        fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE,
+        fmi2GetVersion: fmi2GetVersionTYPE,
+        fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE,
+        fmi2Instantiate: fmi2InstantiateTYPE,
+        fmi2FreeInstance: fmi2FreeInstanceTYPE,
+        fmi2SetupExperiment: fmi2SetupExperimentTYPE,
+        fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE,
+        fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE,
+        fmi2Terminate: fmi2TerminateTYPE,
+        fmi2Reset: fmi2ResetTYPE,
+        fmi2GetReal: fmi2GetRealTYPE,
+        fmi2GetInteger: fmi2GetIntegerTYPE,
+        fmi2GetBoolean: fmi2GetBooleanTYPE,
+        fmi2GetString: fmi2GetStringTYPE,
+        fmi2SetReal: fmi2SetRealTYPE,
+        fmi2SetInteger: fmi2SetIntegerTYPE,
+        fmi2SetBoolean: fmi2SetBooleanTYPE,
+        fmi2SetString: fmi2SetStringTYPE,
+        fmi2GetFMUstate: fmi2GetFMUstateTYPE,
+        fmi2SetFMUstate: fmi2SetFMUstateTYPE,
+        fmi2FreeFMUstate: fmi2FreeFMUstateTYPE,
+        fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE,
+        fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE,
+        fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE,
+        fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE,
+        fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE,
+        fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE,
+        fmi2DoStep: fmi2DoStepTYPE,
+        fmi2CancelStep: fmi2CancelStepTYPE,
+        fmi2GetStatus: fmi2GetStatusTYPE,
+        fmi2GetRealStatus: fmi2GetRealStatusTYPE,
+        fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE,
+        fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE,
+        fmi2GetStringStatus: fmi2GetStringStatusTYPE,
     }
 }
 
-/// The loaded part of an FMU, shared (via Arc) by the `Fmu` handle and its instances.
-pub(crate) struct Loaded {
-    pub(crate) functions: Fmi2Functions,
-    pub(crate) model_description: ModelDescription,
-    pub(crate) resource_uri: String,
-    pub(crate) library_path: PathBuf,
-    // Dropped after `functions`, so the library is unloaded before its file goes.
-    pub(crate) extracted: Option<ExtractedFmu>,
+/// FMI 2.0 as [`Loaded`] needs it: a resource URI, GetTypesPlatform "default", 2.x.
+pub(crate) struct Fmi2;
+
+impl FmiApi for Fmi2 {
+    type Functions = Fmi2Functions;
+    type Resource = String;
+    const VERSION: FmiVersion = FmiVersion::Fmi2;
+    const SERIES: &'static str = "2.";
+    const OTHER: &'static str = "an FMI 3.0 FMU (Fmu3, or AnyFmu)";
+    fn load(library_path: &Path) -> Result<Fmi2Functions> {
+        Fmi2Functions::load(library_path)
+    }
+    fn binary_path(extracted: &ExtractedFmu, model_identifier: &str) -> Result<PathBuf> {
+        extracted.binary_path(model_identifier)
+    }
+    fn resource(dir: &Path) -> Result<String> {
+        resource_uri(dir)
+    }
+    fn check(loaded: &Loaded<Fmi2>) -> Result<()> {
+        let platform = types_platform(&loaded.functions)?;
+        if platform != "default" {
+            return Err(MasterError::Library(format!(
+                "fmi2GetTypesPlatform returned '{platform}', expected 'default'"
+            )));
+        }
+        require_prefix(version(&loaded.functions)?, Self::SERIES, "fmi2GetVersion")
+    }
+}
+
+fn types_platform(functions: &Fmi2Functions) -> Result<String> {
+    // SAFETY: takes no arguments; allowed in every state.
+    static_string(
+        unsafe { (functions.fmi2GetTypesPlatform)() },
+        "fmi2GetTypesPlatform",
+    )
+}
+
+fn version(functions: &Fmi2Functions) -> Result<String> {
+    // SAFETY: takes no arguments; allowed in every state.
+    static_string(unsafe { (functions.fmi2GetVersion)() }, "fmi2GetVersion")
 }
 
 /// An imported FMU: parsed description plus loaded binary. Cheap to share between
 /// threads; each [`super::Instance`] keeps the library loaded while it lives.
 #[derive(Clone)]
 pub struct Fmu {
-    pub(crate) inner: Arc<Loaded>,
+    pub(crate) inner: Arc<Loaded<Fmi2>>,
 }
 
 impl std::fmt::Debug for Fmu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Fmu")
-            .field("model_name", &self.inner.model_description.model_name)
-            .field("library", &self.inner.library_path)
-            .finish_non_exhaustive()
+        self.inner.debug("Fmu", f)
     }
-}
-
-fn require_fmi2(md: &ModelDescription) -> Result<()> {
-    if md.version == FmiVersion::Fmi2 {
-        Ok(())
-    } else {
-        Err(MasterError::ModelDescription(format!(
-            "fmiVersion is '{}', not 2.x: open it as an FMI 3.0 FMU (Fmu3, or AnyFmu)",
-            md.fmi_version
-        )))
-    }
-}
-
-fn c_string_result(p: *const fmi2Char, function: &'static str) -> Result<String> {
-    if p.is_null() {
-        return Err(MasterError::Library(format!("{function} returned NULL")));
-    }
-    // SAFETY: non-null; the standard says it is a static NUL-terminated string.
-    Ok(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
 }
 
 impl Fmu {
@@ -335,17 +243,14 @@ impl Fmu {
     /// `binaries/linux64/<modelIdentifier>.so` with every FMI 2.0 CS function.
     /// An FMI 3.0 archive is refused with a pointer to [`crate::AnyFmu`].
     pub fn open(path: impl AsRef<Path>) -> Result<Fmu> {
-        let extracted = ExtractedFmu::extract(path.as_ref())?;
-        let md = ModelDescription::from_file(&extracted.model_description_path()?)?;
+        let (extracted, md) = extract(path.as_ref())?;
         Self::from_extracted(extracted, md)
     }
 
     /// Load an unpacked archive whose description is already parsed.
     pub(crate) fn from_extracted(extracted: ExtractedFmu, md: ModelDescription) -> Result<Fmu> {
-        require_fmi2(&md)?;
-        let binary = extracted.binary_path(&md.co_simulation()?.model_identifier)?;
-        let resources = extracted.resources_dir()?;
-        Self::assemble(&binary, md, &resources, Some(extracted))
+        let inner = Arc::new(Loaded::from_extracted(extracted, md)?);
+        Ok(Fmu { inner })
     }
 
     /// Load an unpackaged FMU: a shared library, the text of its modelDescription.xml
@@ -355,41 +260,9 @@ impl Fmu {
         model_description_xml: &str,
         resource_dir: impl AsRef<Path>,
     ) -> Result<Fmu> {
-        let md = ModelDescription::parse(model_description_xml)?;
-        require_fmi2(&md)?;
-        md.co_simulation()?;
-        Self::assemble(library_path.as_ref(), md, resource_dir.as_ref(), None)
-    }
-
-    fn assemble(
-        library_path: &Path,
-        model_description: ModelDescription,
-        resource_dir: &Path,
-        extracted: Option<ExtractedFmu>,
-    ) -> Result<Fmu> {
-        let functions = Fmi2Functions::load(library_path)?;
-        let fmu = Fmu {
-            inner: Arc::new(Loaded {
-                functions,
-                model_description,
-                resource_uri: resource_uri(resource_dir)?,
-                library_path: library_path.to_path_buf(),
-                extracted,
-            }),
-        };
-        let platform = fmu.types_platform()?;
-        if platform != "default" {
-            return Err(MasterError::Library(format!(
-                "fmi2GetTypesPlatform returned '{platform}', expected 'default'"
-            )));
-        }
-        let version = fmu.version()?;
-        if !version.starts_with("2.") {
-            return Err(MasterError::Library(format!(
-                "fmi2GetVersion returned '{version}', expected 2.x"
-            )));
-        }
-        Ok(fmu)
+        let (library, dir) = (library_path.as_ref(), resource_dir.as_ref());
+        let inner = Arc::new(Loaded::from_parts(library, model_description_xml, dir)?);
+        Ok(Fmu { inner })
     }
 
     pub fn model_description(&self) -> &ModelDescription {
@@ -398,7 +271,7 @@ impl Fmu {
 
     /// The resource location passed to fmi2Instantiate (`file:///.../resources/`).
     pub fn resource_uri(&self) -> &str {
-        &self.inner.resource_uri
+        &self.inner.resource
     }
 
     pub fn library_path(&self) -> &Path {
@@ -407,7 +280,7 @@ impl Fmu {
 
     /// Where the archive was unpacked (None for [`Fmu::from_parts`]).
     pub fn unpacked_dir(&self) -> Option<&Path> {
-        self.inner.extracted.as_ref().map(ExtractedFmu::root)
+        self.inner.unpacked_dir()
     }
 
     /// The raw function table, for tests that must make deliberately wrong calls.
@@ -417,16 +290,12 @@ impl Fmu {
 
     /// fmi2GetTypesPlatform.
     pub fn types_platform(&self) -> Result<String> {
-        // SAFETY: takes no arguments; allowed in every state.
-        let p = unsafe { (self.inner.functions.fmi2GetTypesPlatform)() };
-        c_string_result(p, "fmi2GetTypesPlatform")
+        types_platform(&self.inner.functions)
     }
 
     /// fmi2GetVersion.
     pub fn version(&self) -> Result<String> {
-        // SAFETY: takes no arguments; allowed in every state.
-        let p = unsafe { (self.inner.functions.fmi2GetVersion)() };
-        c_string_result(p, "fmi2GetVersion")
+        version(&self.inner.functions)
     }
 }
 

@@ -7,8 +7,12 @@ use std::sync::Arc;
 
 use kafo_fmi3_types::*;
 
-use super::library::{Fmi3Functions, Fmu3, Loaded3};
-use crate::instance::{c_string, lossy, same_len, FmuState, LogCollector, LogRecord, Status};
+use super::library::{Fmi3, Fmi3Functions, Fmu3};
+use crate::binding::{
+    c_string, c_strings, copy_strings, fmu_state_methods, instance_common, lossy, pointers,
+    same_len, Loaded,
+};
+use crate::instance::{FmuState, LogCollector, LogRecord, Status};
 use crate::{MasterError, Result};
 
 /// What the FMU passes back to the logger as its instance environment.
@@ -57,7 +61,7 @@ pub struct Instance3 {
     _env: Box<Env3>,
     log: Arc<LogCollector>,
     // Last: the library stays loaded until everything above is gone.
-    fmu: Arc<Loaded3>,
+    fmu: Arc<Loaded<Fmi3>>,
 }
 
 // SAFETY: FMI 3.0 lets an instance be used from any thread, one call at a time, which
@@ -161,11 +165,9 @@ macro_rules! typed {
     };
 }
 
-impl Instance3 {
-    pub fn name(&self) -> &str {
-        &self.name
-    }
+instance_common!(Instance3, instance: fmi3Instance, Fmi3Functions, fmi3FreeInstance);
 
+impl Instance3 {
     /// The FMU this instance belongs to.
     pub fn fmu(&self) -> Fmu3 {
         Fmu3 {
@@ -182,68 +184,12 @@ impl Instance3 {
         self.instance
     }
 
-    pub fn functions(&self) -> &Fmi3Functions {
-        &self.fmu.functions
-    }
-
-    /// Remove and return everything logged so far.
-    pub fn take_log(&self) -> Vec<LogRecord> {
-        self.log.take()
-    }
-
-    /// A copy of everything logged and not yet taken.
-    pub fn log_records(&self) -> Vec<LogRecord> {
-        self.log.since(0)
-    }
-
-    /// Echo log records to stderr as they arrive.
-    pub fn set_log_echo(&self, on: bool) {
-        self.log.set_echo(on);
-    }
-
-    /// fmi3FreeInstance now (dropping does the same).
-    pub fn free(mut self) {
-        self.free_now();
-    }
-
-    fn free_now(&mut self) {
-        let c = std::mem::replace(&mut self.instance, ptr::null_mut());
-        if !c.is_null() {
-            // SAFETY: `c` came from fmi3InstantiateCoSimulation and is freed only here.
-            unsafe { (self.fmu.functions.fmi3FreeInstance)(c) }
-        }
-    }
-
-    /// Run one FMI call and turn its status into a Result carrying what it logged.
-    fn call(
-        &mut self,
-        function: &'static str,
-        f: impl FnOnce(&Fmi3Functions, fmi3Instance) -> fmi3Status,
-    ) -> Result<Status> {
-        let mark = self.log.len();
-        let status = f(&self.fmu.functions, self.instance);
-        if status == fmi3OK {
-            Ok(Status::Ok)
-        } else if status == fmi3Warning {
-            Ok(Status::Warning)
-        } else {
-            Err(MasterError::Status {
-                function,
-                status,
-                log: self.log.since(mark),
-            })
-        }
-    }
-
     // ---- life cycle ------------------------------------------------------------
 
     /// fmi3SetDebugLogging; an empty `categories` means all categories.
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Result<Status> {
-        let owned = categories
-            .iter()
-            .map(|c| c_string(c, "log category"))
-            .collect::<Result<Vec<_>>>()?;
-        let ptrs: Vec<fmi3String> = owned.iter().map(|c| c.as_ptr()).collect();
+        let owned = c_strings(categories, "log category")?;
+        let ptrs = pointers(&owned);
         let p = if ptrs.is_empty() {
             ptr::null()
         } else {
@@ -361,24 +307,14 @@ impl Instance3 {
             // SAFETY: both buffers hold vrs.len() elements.
             (f.fmi3GetString)(c, vrs.as_ptr(), vrs.len(), raw.as_mut_ptr(), vrs.len())
         })?;
-        for ((v, r), vr) in values.iter_mut().zip(&raw).zip(vrs) {
-            if r.is_null() {
-                return Err(MasterError::Library(format!(
-                    "fmi3GetString returned a NULL string for value reference {vr}"
-                )));
-            }
-            *v = lossy(*r);
-        }
+        copy_strings(&raw, vrs, values, "fmi3GetString")?;
         Ok(st)
     }
 
     pub fn set_string(&mut self, vrs: &[fmi3ValueReference], values: &[&str]) -> Result<Status> {
         same_len(vrs.len(), values.len(), "fmi3SetString")?;
-        let owned = values
-            .iter()
-            .map(|s| c_string(s, "string value"))
-            .collect::<Result<Vec<_>>>()?;
-        let ptrs: Vec<fmi3String> = owned.iter().map(|c| c.as_ptr()).collect();
+        let owned = c_strings(values, "string value")?;
+        let ptrs = pointers(&owned);
         self.call("fmi3SetString", |f, c| unsafe {
             // SAFETY: both buffers hold vrs.len() elements; the strings outlive the call.
             (f.fmi3SetString)(c, vrs.as_ptr(), vrs.len(), ptrs.as_ptr(), vrs.len())
@@ -387,14 +323,14 @@ impl Instance3 {
 
     // ---- FMU state -------------------------------------------------------------
 
-    pub fn get_fmu_state(&mut self) -> Result<FmuState> {
-        let mut state: fmi3FMUState = ptr::null_mut();
-        self.call("fmi3GetFMUState", |f, c| unsafe {
-            // SAFETY: `state` is a valid out-pointer (NULL asks for a new state).
-            (f.fmi3GetFMUState)(c, &mut state)
-        })?;
-        Ok(FmuState(state))
-    }
+    fmu_state_methods!(
+        fmi3GetFMUState,
+        fmi3SetFMUState,
+        fmi3FreeFMUState,
+        fmi3SerializedFMUStateSize,
+        fmi3SerializeFMUState,
+        fmi3DeserializeFMUState
+    );
 
     /// fmi3GetFMUState into an existing state (the FMU overwrites it).
     pub fn update_fmu_state(&mut self, state: &mut FmuState) -> Result<Status> {
@@ -402,65 +338,5 @@ impl Instance3 {
             // SAFETY: a handle from this FMU, passed by pointer.
             (f.fmi3GetFMUState)(c, &mut state.0)
         })
-    }
-
-    pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<Status> {
-        self.call("fmi3SetFMUState", |f, c| unsafe {
-            // SAFETY: the handle came from this FMU (FmuState::from_raw is unsafe).
-            (f.fmi3SetFMUState)(c, state.0)
-        })
-    }
-
-    pub fn free_fmu_state(&mut self, state: FmuState) -> Result<Status> {
-        let mut raw = state.0;
-        self.call("fmi3FreeFMUState", |f, c| unsafe {
-            // SAFETY: a handle from this FMU, passed by pointer as the standard wants.
-            (f.fmi3FreeFMUState)(c, &mut raw)
-        })
-    }
-
-    pub fn serialized_fmu_state_size(&mut self, state: &FmuState) -> Result<usize> {
-        let mut size = 0usize;
-        self.call("fmi3SerializedFMUStateSize", |f, c| unsafe {
-            // SAFETY: valid handle and out-pointer.
-            (f.fmi3SerializedFMUStateSize)(c, state.0, &mut size)
-        })?;
-        Ok(size)
-    }
-
-    /// fmi3SerializedFMUStateSize followed by fmi3SerializeFMUState.
-    pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>> {
-        let size = self.serialized_fmu_state_size(state)?;
-        let mut bytes = vec![0u8; size];
-        self.call("fmi3SerializeFMUState", |f, c| unsafe {
-            // SAFETY: `bytes` holds exactly `size` bytes.
-            (f.fmi3SerializeFMUState)(c, state.0, bytes.as_mut_ptr(), size)
-        })?;
-        Ok(bytes)
-    }
-
-    /// fmi3DeserializeFMUState into a new state.
-    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState> {
-        let mut state: fmi3FMUState = ptr::null_mut();
-        self.call("fmi3DeserializeFMUState", |f, c| unsafe {
-            // SAFETY: `bytes` is valid for its length; `state` is a valid out-pointer.
-            (f.fmi3DeserializeFMUState)(c, bytes.as_ptr(), bytes.len(), &mut state)
-        })?;
-        Ok(FmuState(state))
-    }
-}
-
-impl Drop for Instance3 {
-    fn drop(&mut self) {
-        self.free_now();
-    }
-}
-
-impl std::fmt::Debug for Instance3 {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Instance3")
-            .field("name", &self.name)
-            .field("instance", &self.instance)
-            .finish_non_exhaustive()
     }
 }

@@ -1,16 +1,16 @@
 //! Loading an FMI 3.0 Co-Simulation binary and resolving the functions a CS importer
 //! calls (the ME/SE-only and array/clock functions are not resolved).
 
-use std::ffi::CStr;
+use std::ffi::{CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use kafo_fmi3_types::*;
 
 use crate::archive::{resource_path, ExtractedFmu};
-use crate::library::sym;
+use crate::binding::{extract, function_table, require_prefix, static_string, FmiApi, Loaded};
 use crate::model_description::{FmiVersion, ModelDescription};
-use crate::{MasterError, Result};
+use crate::Result;
 
 /// Function pointer types with the signatures of fmi3FunctionTypes.h. Booleans the FMU
 /// writes (GetBoolean, DoStep's out-arguments) are taken as bytes, so that a value other
@@ -83,125 +83,74 @@ mod fn_types {
 }
 pub use fn_types::*;
 
-/// The FMI 3.0 functions of one loaded library that a Co-Simulation importer calls. The
-/// library stays loaded as long as this table lives, so the pointers stay valid.
-#[allow(non_snake_case)]
-pub struct Fmi3Functions {
-    pub fmi3GetVersion: fmi3GetVersionTYPE,
-    pub fmi3SetDebugLogging: fmi3SetDebugLoggingTYPE,
-    pub fmi3InstantiateCoSimulation: fmi3InstantiateCoSimulationTYPE,
-    pub fmi3FreeInstance: fmi3FreeInstanceTYPE,
-    pub fmi3EnterInitializationMode: fmi3EnterInitializationModeTYPE,
-    pub fmi3ExitInitializationMode: fmi3NoArgTYPE,
-    pub fmi3Terminate: fmi3NoArgTYPE,
-    pub fmi3Reset: fmi3NoArgTYPE,
-    pub fmi3GetFloat64: fmi3GetTYPE<fmi3Float64>,
-    pub fmi3GetInt32: fmi3GetTYPE<fmi3Int32>,
-    pub fmi3GetBoolean: fmi3GetTYPE<u8>,
-    pub fmi3GetString: fmi3GetTYPE<fmi3String>,
-    pub fmi3SetFloat64: fmi3SetTYPE<fmi3Float64>,
-    pub fmi3SetInt32: fmi3SetTYPE<fmi3Int32>,
-    pub fmi3SetBoolean: fmi3SetTYPE<fmi3Boolean>,
-    pub fmi3SetString: fmi3SetTYPE<fmi3String>,
-    pub fmi3GetFMUState: fmi3GetFMUStateTYPE,
-    pub fmi3SetFMUState: fmi3SetFMUStateTYPE,
-    pub fmi3FreeFMUState: fmi3FreeFMUStateTYPE,
-    pub fmi3SerializedFMUStateSize: fmi3SerializedFMUStateSizeTYPE,
-    pub fmi3SerializeFMUState: fmi3SerializeFMUStateTYPE,
-    pub fmi3DeserializeFMUState: fmi3DeserializeFMUStateTYPE,
-    pub fmi3DoStep: fmi3DoStepTYPE,
-    // Last field: dropped (unloaded) after nothing else here can be called.
-    _library: libloading::Library,
-}
-
-/// Names of the functions [`Fmi3Functions`] resolves.
-pub const FMI3_CS_FUNCTIONS: [&str; 23] = [
-    "fmi3GetVersion",
-    "fmi3SetDebugLogging",
-    "fmi3InstantiateCoSimulation",
-    "fmi3FreeInstance",
-    "fmi3EnterInitializationMode",
-    "fmi3ExitInitializationMode",
-    "fmi3Terminate",
-    "fmi3Reset",
-    "fmi3GetFloat64",
-    "fmi3GetInt32",
-    "fmi3GetBoolean",
-    "fmi3GetString",
-    "fmi3SetFloat64",
-    "fmi3SetInt32",
-    "fmi3SetBoolean",
-    "fmi3SetString",
-    "fmi3GetFMUState",
-    "fmi3SetFMUState",
-    "fmi3FreeFMUState",
-    "fmi3SerializedFMUStateSize",
-    "fmi3SerializeFMUState",
-    "fmi3DeserializeFMUState",
-    "fmi3DoStep",
-];
-
-impl Fmi3Functions {
-    /// dlopen `path` and resolve every function of [`FMI3_CS_FUNCTIONS`]; a missing one
-    /// is an error naming it.
-    pub fn load(path: &Path) -> Result<Fmi3Functions> {
-        // SAFETY: loading runs the library's initialisers; an FMU binary is trusted
-        // to be a shared library for this platform (that is what importing means).
-        let library = unsafe { libloading::Library::new(path) }
-            .map_err(|e| MasterError::Library(format!("{}: {e}", path.display())))?;
-        let lib = &library;
-        Ok(Fmi3Functions {
-            fmi3GetVersion: sym(lib, "fmi3GetVersion", path)?,
-            fmi3SetDebugLogging: sym(lib, "fmi3SetDebugLogging", path)?,
-            fmi3InstantiateCoSimulation: sym(lib, "fmi3InstantiateCoSimulation", path)?,
-            fmi3FreeInstance: sym(lib, "fmi3FreeInstance", path)?,
-            fmi3EnterInitializationMode: sym(lib, "fmi3EnterInitializationMode", path)?,
-            fmi3ExitInitializationMode: sym(lib, "fmi3ExitInitializationMode", path)?,
-            fmi3Terminate: sym(lib, "fmi3Terminate", path)?,
-            fmi3Reset: sym(lib, "fmi3Reset", path)?,
-            fmi3GetFloat64: sym(lib, "fmi3GetFloat64", path)?,
-            fmi3GetInt32: sym(lib, "fmi3GetInt32", path)?,
-            fmi3GetBoolean: sym(lib, "fmi3GetBoolean", path)?,
-            fmi3GetString: sym(lib, "fmi3GetString", path)?,
-            fmi3SetFloat64: sym(lib, "fmi3SetFloat64", path)?,
-            fmi3SetInt32: sym(lib, "fmi3SetInt32", path)?,
-            fmi3SetBoolean: sym(lib, "fmi3SetBoolean", path)?,
-            fmi3SetString: sym(lib, "fmi3SetString", path)?,
-            fmi3GetFMUState: sym(lib, "fmi3GetFMUState", path)?,
-            fmi3SetFMUState: sym(lib, "fmi3SetFMUState", path)?,
-            fmi3FreeFMUState: sym(lib, "fmi3FreeFMUState", path)?,
-            fmi3SerializedFMUStateSize: sym(lib, "fmi3SerializedFMUStateSize", path)?,
-            fmi3SerializeFMUState: sym(lib, "fmi3SerializeFMUState", path)?,
-            fmi3DeserializeFMUState: sym(lib, "fmi3DeserializeFMUState", path)?,
-            fmi3DoStep: sym(lib, "fmi3DoStep", path)?,
-            _library: library,
-        })
+function_table! {
+    /// The FMI 3.0 functions of one loaded library that a Co-Simulation importer calls.
+    /// The library stays loaded as long as this table lives, so the pointers stay valid.
+    Fmi3Functions, FMI3_CS_FUNCTIONS {
+        fmi3GetVersion: fmi3GetVersionTYPE,
+        fmi3SetDebugLogging: fmi3SetDebugLoggingTYPE,
+        fmi3InstantiateCoSimulation: fmi3InstantiateCoSimulationTYPE,
+        fmi3FreeInstance: fmi3FreeInstanceTYPE,
+        fmi3EnterInitializationMode: fmi3EnterInitializationModeTYPE,
+        fmi3ExitInitializationMode: fmi3NoArgTYPE,
+        fmi3Terminate: fmi3NoArgTYPE,
+        fmi3Reset: fmi3NoArgTYPE,
+        fmi3GetFloat64: fmi3GetTYPE<fmi3Float64>,
+        fmi3GetInt32: fmi3GetTYPE<fmi3Int32>,
+        fmi3GetBoolean: fmi3GetTYPE<u8>,
+        fmi3GetString: fmi3GetTYPE<fmi3String>,
+        fmi3SetFloat64: fmi3SetTYPE<fmi3Float64>,
+        fmi3SetInt32: fmi3SetTYPE<fmi3Int32>,
+        fmi3SetBoolean: fmi3SetTYPE<fmi3Boolean>,
+        fmi3SetString: fmi3SetTYPE<fmi3String>,
+        fmi3GetFMUState: fmi3GetFMUStateTYPE,
+        fmi3SetFMUState: fmi3SetFMUStateTYPE,
+        fmi3FreeFMUState: fmi3FreeFMUStateTYPE,
+        fmi3SerializedFMUStateSize: fmi3SerializedFMUStateSizeTYPE,
+        fmi3SerializeFMUState: fmi3SerializeFMUStateTYPE,
+        fmi3DeserializeFMUState: fmi3DeserializeFMUStateTYPE,
+        fmi3DoStep: fmi3DoStepTYPE,
     }
 }
 
-/// The loaded part of an FMI 3.0 FMU, shared (via Arc) by [`Fmu3`] and its instances.
-pub(crate) struct Loaded3 {
-    pub(crate) functions: Fmi3Functions,
-    pub(crate) model_description: ModelDescription,
-    pub(crate) resource_path: std::ffi::CString,
-    pub(crate) library_path: PathBuf,
-    // Dropped after `functions`, so the library is unloaded before its file goes.
-    pub(crate) extracted: Option<ExtractedFmu>,
+/// FMI 3.0 as [`Loaded`] needs it: a native resource path and fmi3GetVersion 3.x.
+pub(crate) struct Fmi3;
+
+impl FmiApi for Fmi3 {
+    type Functions = Fmi3Functions;
+    type Resource = CString;
+    const VERSION: FmiVersion = FmiVersion::Fmi3;
+    const SERIES: &'static str = "3.";
+    const OTHER: &'static str = "an FMI 2.0 FMU (Fmu, or AnyFmu)";
+    fn load(library_path: &Path) -> Result<Fmi3Functions> {
+        Fmi3Functions::load(library_path)
+    }
+    fn binary_path(extracted: &ExtractedFmu, model_identifier: &str) -> Result<PathBuf> {
+        extracted.fmi3_binary_path(model_identifier)
+    }
+    fn resource(dir: &Path) -> Result<CString> {
+        resource_path(dir)
+    }
+    fn check(loaded: &Loaded<Fmi3>) -> Result<()> {
+        require_prefix(version(&loaded.functions)?, Self::SERIES, "fmi3GetVersion")
+    }
+}
+
+fn version(functions: &Fmi3Functions) -> Result<String> {
+    // SAFETY: takes no arguments; allowed in every state.
+    static_string(unsafe { (functions.fmi3GetVersion)() }, "fmi3GetVersion")
 }
 
 /// An imported FMI 3.0 Co-Simulation FMU: parsed description plus loaded binary. Cheap
 /// to share between threads; each [`super::Instance3`] keeps the library loaded.
 #[derive(Clone)]
 pub struct Fmu3 {
-    pub(crate) inner: Arc<Loaded3>,
+    pub(crate) inner: Arc<Loaded<Fmi3>>,
 }
 
 impl std::fmt::Debug for Fmu3 {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Fmu3")
-            .field("model_name", &self.inner.model_description.model_name)
-            .field("library", &self.inner.library_path)
-            .finish_non_exhaustive()
+        self.inner.debug("Fmu3", f)
     }
 }
 
@@ -209,17 +158,14 @@ impl Fmu3 {
     /// Unpack the .fmu at `path`, parse its modelDescription.xml (fmiVersion 3.x), and
     /// load `binaries/<this platform>/<modelIdentifier>.<ext>`.
     pub fn open(path: impl AsRef<Path>) -> Result<Fmu3> {
-        let extracted = ExtractedFmu::extract(path.as_ref())?;
-        let md = ModelDescription::from_file(&extracted.model_description_path()?)?;
+        let (extracted, md) = extract(path.as_ref())?;
         Self::from_extracted(extracted, md)
     }
 
     /// Load an unpacked archive whose description is already parsed.
     pub(crate) fn from_extracted(extracted: ExtractedFmu, md: ModelDescription) -> Result<Fmu3> {
-        require_fmi3(&md)?;
-        let binary = extracted.fmi3_binary_path(&md.co_simulation()?.model_identifier)?;
-        let resources = extracted.resources_dir()?;
-        Self::assemble(&binary, md, &resources, Some(extracted))
+        let inner = Arc::new(Loaded::from_extracted(extracted, md)?);
+        Ok(Fmu3 { inner })
     }
 
     /// Load an unpackaged FMU: a shared library, the text of its modelDescription.xml
@@ -229,35 +175,9 @@ impl Fmu3 {
         model_description_xml: &str,
         resource_dir: impl AsRef<Path>,
     ) -> Result<Fmu3> {
-        let md = ModelDescription::parse(model_description_xml)?;
-        require_fmi3(&md)?;
-        md.co_simulation()?;
-        Self::assemble(library_path.as_ref(), md, resource_dir.as_ref(), None)
-    }
-
-    fn assemble(
-        library_path: &Path,
-        model_description: ModelDescription,
-        resource_dir: &Path,
-        extracted: Option<ExtractedFmu>,
-    ) -> Result<Fmu3> {
-        let functions = Fmi3Functions::load(library_path)?;
-        let fmu = Fmu3 {
-            inner: Arc::new(Loaded3 {
-                functions,
-                model_description,
-                resource_path: resource_path(resource_dir)?,
-                library_path: library_path.to_path_buf(),
-                extracted,
-            }),
-        };
-        let version = fmu.version()?;
-        if !version.starts_with("3.") {
-            return Err(MasterError::Library(format!(
-                "fmi3GetVersion returned '{version}', expected 3.x"
-            )));
-        }
-        Ok(fmu)
+        let (library, dir) = (library_path.as_ref(), resource_dir.as_ref());
+        let inner = Arc::new(Loaded::from_parts(library, model_description_xml, dir)?);
+        Ok(Fmu3 { inner })
     }
 
     pub fn model_description(&self) -> &ModelDescription {
@@ -266,7 +186,7 @@ impl Fmu3 {
 
     /// The resourcePath passed to fmi3InstantiateCoSimulation (native, trailing separator).
     pub fn resource_path(&self) -> &CStr {
-        &self.inner.resource_path
+        &self.inner.resource
     }
 
     pub fn library_path(&self) -> &Path {
@@ -275,7 +195,7 @@ impl Fmu3 {
 
     /// Where the archive was unpacked (None for [`Fmu3::from_parts`]).
     pub fn unpacked_dir(&self) -> Option<&Path> {
-        self.inner.extracted.as_ref().map(ExtractedFmu::root)
+        self.inner.unpacked_dir()
     }
 
     /// The raw function table, for tests that must make deliberately wrong calls.
@@ -285,24 +205,7 @@ impl Fmu3 {
 
     /// fmi3GetVersion.
     pub fn version(&self) -> Result<String> {
-        // SAFETY: takes no arguments; allowed in every state.
-        let p = unsafe { (self.inner.functions.fmi3GetVersion)() };
-        if p.is_null() {
-            return Err(MasterError::Library("fmi3GetVersion returned NULL".into()));
-        }
-        // SAFETY: non-null; the standard says it is a static NUL-terminated string.
-        Ok(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
-    }
-}
-
-fn require_fmi3(md: &ModelDescription) -> Result<()> {
-    if md.version == FmiVersion::Fmi3 {
-        Ok(())
-    } else {
-        Err(MasterError::ModelDescription(format!(
-            "fmiVersion is '{}', not 3.x: open it as an FMI 2.0 FMU (Fmu, or AnyFmu)",
-            md.fmi_version
-        )))
+        version(&self.inner.functions)
     }
 }
 
