@@ -146,18 +146,6 @@ impl<A: FmiApi> Loaded<A> {
             )))
         }
     }
-
-    pub(crate) fn unpacked_dir(&self) -> Option<&Path> {
-        self.extracted.as_ref().map(ExtractedFmu::root)
-    }
-
-    /// The handle's Debug output: its type name, model and library.
-    pub(crate) fn debug(&self, name: &str, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct(name)
-            .field("model_name", &self.model_description.model_name)
-            .field("library", &self.library_path)
-            .finish_non_exhaustive()
-    }
 }
 
 /// The static string a no-argument query such as fmi2GetVersion returned.
@@ -381,3 +369,73 @@ macro_rules! fmu_state_methods {
     };
 }
 pub(crate) use fmu_state_methods;
+
+/// Methods that call an FMI function taking nothing but the instance.
+macro_rules! no_argument_calls {
+    ($($name:ident: $function:ident),* $(,)?) => {
+        $(pub fn $name(&mut self) -> Result<Status> {
+            // SAFETY: a live instance is all the function takes.
+            self.call(stringify!($function), |f, c| unsafe { (f.$function)(c) })
+        })*
+    };
+}
+pub(crate) use no_argument_calls;
+
+/// The methods of an FMU handle (`Fmu`, `Fmu3`: an `inner: Arc<Loaded<$api>>`) that do
+/// not depend on the FMI version.
+macro_rules! fmu_handle_common {
+    ($fmu:ident, $api:ty, $functions:ty) => {
+        impl $fmu {
+            /// Load an unpacked archive whose description is already parsed.
+            pub(crate) fn from_extracted(
+                extracted: ExtractedFmu,
+                md: ModelDescription,
+            ) -> Result<$fmu> {
+                let inner = Arc::new(Loaded::<$api>::from_extracted(extracted, md)?);
+                Ok($fmu { inner })
+            }
+
+            /// Load an unpackaged FMU: a shared library, the text of its
+            /// modelDescription.xml and the directory to pass as its resources (for tests
+            /// of a fresh build).
+            pub fn from_parts(
+                library_path: impl AsRef<Path>,
+                model_description_xml: &str,
+                resource_dir: impl AsRef<Path>,
+            ) -> Result<$fmu> {
+                let (library, dir) = (library_path.as_ref(), resource_dir.as_ref());
+                let md = model_description_xml;
+                let inner = Arc::new(Loaded::<$api>::from_parts(library, md, dir)?);
+                Ok($fmu { inner })
+            }
+
+            pub fn model_description(&self) -> &ModelDescription {
+                &self.inner.model_description
+            }
+
+            pub fn library_path(&self) -> &Path {
+                &self.inner.library_path
+            }
+
+            #[doc = concat!("Where the archive was unpacked (None for [`", stringify!($fmu), "::from_parts`]).")]
+            pub fn unpacked_dir(&self) -> Option<&Path> {
+                self.inner.extracted.as_ref().map(ExtractedFmu::root)
+            }
+
+            /// The raw function table, for tests that must make deliberately wrong calls.
+            pub fn functions(&self) -> &$functions {
+                &self.inner.functions
+            }
+        }
+
+        impl std::fmt::Debug for $fmu {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.debug_struct(stringify!($fmu))
+                    .field("model_name", &self.inner.model_description.model_name)
+                    .field("library", &self.inner.library_path)
+                    .finish_non_exhaustive()
+            }
+        }
+    };
+}
+pub(crate) use fmu_handle_common;

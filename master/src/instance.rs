@@ -10,8 +10,8 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use kafo_fmi2_types::*;
 
 use super::binding::{
-    c_string, c_strings, copy_strings, fmu_state_methods, instance_common, lossy, pointers,
-    same_len, Loaded,
+    c_string, c_strings, copy_strings, fmu_state_methods, instance_common, lossy,
+    no_argument_calls, pointers, same_len, Loaded,
 };
 use super::cosim::CoSimInstance;
 use super::library::{Fmi2, Fmi2Functions, Fmu};
@@ -332,26 +332,13 @@ impl Instance {
         })
     }
 
-    pub fn enter_initialization_mode(&mut self) -> Result<Status> {
-        // SAFETY (all no-argument calls below): a live component from fmi2Instantiate.
-        self.call("fmi2EnterInitializationMode", |f, c| unsafe {
-            (f.fmi2EnterInitializationMode)(c)
-        })
-    }
-
-    pub fn exit_initialization_mode(&mut self) -> Result<Status> {
-        self.call("fmi2ExitInitializationMode", |f, c| unsafe {
-            (f.fmi2ExitInitializationMode)(c)
-        })
-    }
-
-    pub fn terminate(&mut self) -> Result<Status> {
-        self.call("fmi2Terminate", |f, c| unsafe { (f.fmi2Terminate)(c) })
-    }
-
-    pub fn reset(&mut self) -> Result<Status> {
-        self.call("fmi2Reset", |f, c| unsafe { (f.fmi2Reset)(c) })
-    }
+    no_argument_calls!(
+        enter_initialization_mode: fmi2EnterInitializationMode,
+        exit_initialization_mode: fmi2ExitInitializationMode,
+        terminate: fmi2Terminate,
+        reset: fmi2Reset,
+        cancel_step: fmi2CancelStep,
+    );
 
     pub fn do_step(
         &mut self,
@@ -367,10 +354,6 @@ impl Instance {
                 to_fmi_bool(no_set_fmu_state_prior_to_current_point),
             )
         })
-    }
-
-    pub fn cancel_step(&mut self) -> Result<Status> {
-        self.call("fmi2CancelStep", |f, c| unsafe { (f.fmi2CancelStep)(c) })
     }
 
     // ---- get / set by value reference ------------------------------------------

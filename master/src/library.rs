@@ -6,7 +6,9 @@ use std::sync::Arc;
 use kafo_fmi2_types::*;
 
 use super::archive::{resource_uri, ExtractedFmu};
-use super::binding::{extract, function_table, require_prefix, static_string, FmiApi, Loaded};
+use super::binding::{
+    extract, fmu_handle_common, function_table, require_prefix, static_string, FmiApi, Loaded,
+};
 use super::model_description::{FmiVersion, ModelDescription};
 use super::{MasterError, Result};
 
@@ -36,58 +38,30 @@ mod fn_types {
         fmi2Boolean,
         fmi2Real,
     ) -> fmi2Status;
-    pub type fmi2EnterInitializationModeTYPE = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-    pub type fmi2ExitInitializationModeTYPE = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-    pub type fmi2TerminateTYPE = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-    pub type fmi2ResetTYPE = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-    pub type fmi2GetRealTYPE = unsafe extern "C" fn(
+    /// A function of the instance alone.
+    pub type fmi2NoArgTYPE = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
+    pub type fmi2EnterInitializationModeTYPE = fmi2NoArgTYPE;
+    pub type fmi2ExitInitializationModeTYPE = fmi2NoArgTYPE;
+    pub type fmi2TerminateTYPE = fmi2NoArgTYPE;
+    pub type fmi2ResetTYPE = fmi2NoArgTYPE;
+    /// fmi2Get{Real,Integer,Boolean,String}: values of type T.
+    pub type fmi2GetTYPE<T> =
+        unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut T) -> fmi2Status;
+    /// fmi2Set{Real,Integer,Boolean,String}: values of type T.
+    pub type fmi2SetTYPE<T> = unsafe extern "C" fn(
         fmi2Component,
         *const fmi2ValueReference,
         usize,
-        *mut fmi2Real,
+        *const T,
     ) -> fmi2Status;
-    pub type fmi2GetIntegerTYPE = unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *mut fmi2Integer,
-    ) -> fmi2Status;
-    pub type fmi2GetBooleanTYPE = unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *mut fmi2Boolean,
-    ) -> fmi2Status;
-    pub type fmi2GetStringTYPE = unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *mut fmi2String,
-    ) -> fmi2Status;
-    pub type fmi2SetRealTYPE = unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Real,
-    ) -> fmi2Status;
-    pub type fmi2SetIntegerTYPE = unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Integer,
-    ) -> fmi2Status;
-    pub type fmi2SetBooleanTYPE = unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Boolean,
-    ) -> fmi2Status;
-    pub type fmi2SetStringTYPE = unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2String,
-    ) -> fmi2Status;
+    pub type fmi2GetRealTYPE = fmi2GetTYPE<fmi2Real>;
+    pub type fmi2GetIntegerTYPE = fmi2GetTYPE<fmi2Integer>;
+    pub type fmi2GetBooleanTYPE = fmi2GetTYPE<fmi2Boolean>;
+    pub type fmi2GetStringTYPE = fmi2GetTYPE<fmi2String>;
+    pub type fmi2SetRealTYPE = fmi2SetTYPE<fmi2Real>;
+    pub type fmi2SetIntegerTYPE = fmi2SetTYPE<fmi2Integer>;
+    pub type fmi2SetBooleanTYPE = fmi2SetTYPE<fmi2Boolean>;
+    pub type fmi2SetStringTYPE = fmi2SetTYPE<fmi2String>;
     pub type fmi2GetFMUstateTYPE =
         unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
     pub type fmi2SetFMUstateTYPE = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status;
@@ -128,17 +102,15 @@ mod fn_types {
     ) -> fmi2Status;
     pub type fmi2DoStepTYPE =
         unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
-    pub type fmi2CancelStepTYPE = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-    pub type fmi2GetStatusTYPE =
-        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Status) -> fmi2Status;
-    pub type fmi2GetRealStatusTYPE =
-        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status;
-    pub type fmi2GetIntegerStatusTYPE =
-        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status;
-    pub type fmi2GetBooleanStatusTYPE =
-        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
-    pub type fmi2GetStringStatusTYPE =
-        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status;
+    pub type fmi2CancelStepTYPE = fmi2NoArgTYPE;
+    /// fmi2Get{,Real,Integer,Boolean,String}Status: one value of type T.
+    pub type fmi2GetStatusOfTYPE<T> =
+        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut T) -> fmi2Status;
+    pub type fmi2GetStatusTYPE = fmi2GetStatusOfTYPE<fmi2Status>;
+    pub type fmi2GetRealStatusTYPE = fmi2GetStatusOfTYPE<fmi2Real>;
+    pub type fmi2GetIntegerStatusTYPE = fmi2GetStatusOfTYPE<fmi2Integer>;
+    pub type fmi2GetBooleanStatusTYPE = fmi2GetStatusOfTYPE<fmi2Boolean>;
+    pub type fmi2GetStringStatusTYPE = fmi2GetStatusOfTYPE<fmi2String>;
 }
 pub use fn_types::*;
 
@@ -232,11 +204,7 @@ pub struct Fmu {
     pub(crate) inner: Arc<Loaded<Fmi2>>,
 }
 
-impl std::fmt::Debug for Fmu {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        self.inner.debug("Fmu", f)
-    }
-}
+fmu_handle_common!(Fmu, Fmi2, Fmi2Functions);
 
 impl Fmu {
     /// Unpack the .fmu at `path`, parse its modelDescription.xml, and load
@@ -247,45 +215,9 @@ impl Fmu {
         Self::from_extracted(extracted, md)
     }
 
-    /// Load an unpacked archive whose description is already parsed.
-    pub(crate) fn from_extracted(extracted: ExtractedFmu, md: ModelDescription) -> Result<Fmu> {
-        let inner = Arc::new(Loaded::from_extracted(extracted, md)?);
-        Ok(Fmu { inner })
-    }
-
-    /// Load an unpackaged FMU: a shared library, the text of its modelDescription.xml
-    /// and the directory to announce as its resources (for tests of a fresh build).
-    pub fn from_parts(
-        library_path: impl AsRef<Path>,
-        model_description_xml: &str,
-        resource_dir: impl AsRef<Path>,
-    ) -> Result<Fmu> {
-        let (library, dir) = (library_path.as_ref(), resource_dir.as_ref());
-        let inner = Arc::new(Loaded::from_parts(library, model_description_xml, dir)?);
-        Ok(Fmu { inner })
-    }
-
-    pub fn model_description(&self) -> &ModelDescription {
-        &self.inner.model_description
-    }
-
     /// The resource location passed to fmi2Instantiate (`file:///.../resources/`).
     pub fn resource_uri(&self) -> &str {
         &self.inner.resource
-    }
-
-    pub fn library_path(&self) -> &Path {
-        &self.inner.library_path
-    }
-
-    /// Where the archive was unpacked (None for [`Fmu::from_parts`]).
-    pub fn unpacked_dir(&self) -> Option<&Path> {
-        self.inner.unpacked_dir()
-    }
-
-    /// The raw function table, for tests that must make deliberately wrong calls.
-    pub fn functions(&self) -> &Fmi2Functions {
-        &self.inner.functions
     }
 
     /// fmi2GetTypesPlatform.

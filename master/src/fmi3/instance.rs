@@ -9,8 +9,8 @@ use kafo_fmi3_types::*;
 
 use super::library::{Fmi3, Fmi3Functions, Fmu3};
 use crate::binding::{
-    c_string, c_strings, copy_strings, fmu_state_methods, instance_common, lossy, pointers,
-    same_len, Loaded,
+    c_string, c_strings, copy_strings, fmu_state_methods, instance_common, lossy,
+    no_argument_calls, pointers, same_len, Loaded,
 };
 use crate::instance::{FmuState, LogCollector, LogRecord, Status};
 use crate::{MasterError, Result};
@@ -223,20 +223,11 @@ impl Instance3 {
         })
     }
 
-    pub fn exit_initialization_mode(&mut self) -> Result<Status> {
-        // SAFETY (all no-argument calls below): a live instance.
-        self.call("fmi3ExitInitializationMode", |f, c| unsafe {
-            (f.fmi3ExitInitializationMode)(c)
-        })
-    }
-
-    pub fn terminate(&mut self) -> Result<Status> {
-        self.call("fmi3Terminate", |f, c| unsafe { (f.fmi3Terminate)(c) })
-    }
-
-    pub fn reset(&mut self) -> Result<Status> {
-        self.call("fmi3Reset", |f, c| unsafe { (f.fmi3Reset)(c) })
-    }
+    no_argument_calls!(
+        exit_initialization_mode: fmi3ExitInitializationMode,
+        terminate: fmi3Terminate,
+        reset: fmi3Reset,
+    );
 
     /// fmi3DoStep with its four out-arguments.
     pub fn do_step(

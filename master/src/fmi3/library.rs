@@ -8,7 +8,9 @@ use std::sync::Arc;
 use kafo_fmi3_types::*;
 
 use crate::archive::{resource_path, ExtractedFmu};
-use crate::binding::{extract, function_table, require_prefix, static_string, FmiApi, Loaded};
+use crate::binding::{
+    extract, fmu_handle_common, function_table, require_prefix, static_string, FmiApi, Loaded,
+};
 use crate::model_description::{FmiVersion, ModelDescription};
 use crate::Result;
 
@@ -148,11 +150,7 @@ pub struct Fmu3 {
     pub(crate) inner: Arc<Loaded<Fmi3>>,
 }
 
-impl std::fmt::Debug for Fmu3 {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        self.inner.debug("Fmu3", f)
-    }
-}
+fmu_handle_common!(Fmu3, Fmi3, Fmi3Functions);
 
 impl Fmu3 {
     /// Unpack the .fmu at `path`, parse its modelDescription.xml (fmiVersion 3.x), and
@@ -162,45 +160,9 @@ impl Fmu3 {
         Self::from_extracted(extracted, md)
     }
 
-    /// Load an unpacked archive whose description is already parsed.
-    pub(crate) fn from_extracted(extracted: ExtractedFmu, md: ModelDescription) -> Result<Fmu3> {
-        let inner = Arc::new(Loaded::from_extracted(extracted, md)?);
-        Ok(Fmu3 { inner })
-    }
-
-    /// Load an unpackaged FMU: a shared library, the text of its modelDescription.xml
-    /// and the directory to pass as its resources.
-    pub fn from_parts(
-        library_path: impl AsRef<Path>,
-        model_description_xml: &str,
-        resource_dir: impl AsRef<Path>,
-    ) -> Result<Fmu3> {
-        let (library, dir) = (library_path.as_ref(), resource_dir.as_ref());
-        let inner = Arc::new(Loaded::from_parts(library, model_description_xml, dir)?);
-        Ok(Fmu3 { inner })
-    }
-
-    pub fn model_description(&self) -> &ModelDescription {
-        &self.inner.model_description
-    }
-
     /// The resourcePath passed to fmi3InstantiateCoSimulation (native, trailing separator).
     pub fn resource_path(&self) -> &CStr {
         &self.inner.resource
-    }
-
-    pub fn library_path(&self) -> &Path {
-        &self.inner.library_path
-    }
-
-    /// Where the archive was unpacked (None for [`Fmu3::from_parts`]).
-    pub fn unpacked_dir(&self) -> Option<&Path> {
-        self.inner.unpacked_dir()
-    }
-
-    /// The raw function table, for tests that must make deliberately wrong calls.
-    pub fn functions(&self) -> &Fmi3Functions {
-        &self.inner.functions
     }
 
     /// fmi3GetVersion.
