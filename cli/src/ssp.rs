@@ -414,14 +414,7 @@ pub fn simulate_command(run: &SspRun) -> Result<(), String> {
         .ok_or("simulate needs --step H")?;
     let algorithm: Algorithm = run.algorithm.unwrap_or("gauss-seidel").parse()?;
     let parameters = package.bound_parameters();
-    let mut sets: Vec<&str> = package
-        .parameter_sets
-        .iter()
-        .chain(package.component_parameter_sets.iter().map(|(_, p)| p))
-        .map(|p| p.name.as_str())
-        .collect();
-    sets.dedup();
-    let sets = sets.join(", ");
+    let sets = package.parameter_set_names().join(", ");
     let system = package.system().map_err(|e| e.to_string())?;
     let started = std::time::Instant::now();
     let r = system

@@ -44,7 +44,7 @@ impl SimulationOptions {
     }
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct SimulationResult {
     pub names: Vec<String>,
     pub time: Vec<f64>,

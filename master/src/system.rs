@@ -74,29 +74,9 @@ pub struct SystemOptions {
     pub parameters: Vec<(String, Value)>,
 }
 
-/// Recorded connectors: one column per `<Component>.<connector>`.
-#[derive(Clone, Debug, Default)]
-pub struct SystemResult {
-    pub names: Vec<String>,
-    pub time: Vec<f64>,
-    pub columns: Vec<Vec<f64>>,
-}
-
-impl SystemResult {
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
-        let i = self.names.iter().position(|n| n == name)?;
-        Some(&self.columns[i])
-    }
-
-    /// time and every column, full precision (shortest round-trip form).
-    pub fn write_csv(&self, path: impl AsRef<Path>) -> Result<()> {
-        let path = path.as_ref();
-        let mut out = Vec::new();
-        crate::simulate::write_results_csv(&mut out, &self.time, &self.names, &self.columns)
-            .and_then(|()| std::fs::write(path, out))
-            .map_err(|e| MasterError::io(format!("cannot write {}", path.display()), e))
-    }
-}
+/// Recorded connectors: one column per `<Component>.<connector>` (the same table, CSV
+/// included, as a single FMU's simulation).
+pub type SystemResult = crate::SimulationResult;
 
 /// A connector's slot: its component, value reference, kind and current value.
 struct Slot {
@@ -620,6 +600,19 @@ impl SspPackage {
         out
     }
 
+    /// The names of the parameter sets bound to the system, then to components (a
+    /// name repeated next to itself listed once).
+    pub fn parameter_set_names(&self) -> Vec<&str> {
+        let mut names: Vec<&str> = self
+            .parameter_sets
+            .iter()
+            .chain(self.component_parameter_sets.iter().map(|(_, p)| p))
+            .map(|p| p.name.as_str())
+            .collect();
+        names.dedup();
+        names
+    }
+
     pub fn root(&self) -> &Path {
         self.dir.path()
     }
@@ -649,16 +642,9 @@ impl SspPackage {
             }
         }
         if found == 0 {
-            let mut names: Vec<&str> = self
-                .parameter_sets
-                .iter()
-                .chain(self.component_parameter_sets.iter().map(|(_, p)| p))
-                .map(|p| p.name.as_str())
-                .collect();
-            names.dedup();
             return Err(MasterError::InvalidArgument(format!(
                 "no parameter set '{set}' (the system description binds: {})",
-                names.join(", ")
+                self.parameter_set_names().join(", ")
             )));
         }
         Ok(out)
