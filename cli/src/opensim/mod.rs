@@ -37,6 +37,20 @@ use function::{CubicSpline, SplineEnds};
 use model::Model;
 use storage::Storage;
 
+/// The text of an OpenSim file, or the error naming it.
+fn read_text(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+}
+
+/// The 1-based line of `text` that byte offset `pos` (an XML reader's position) is on.
+fn line_at(text: &str, pos: u64) -> usize {
+    text.as_bytes()[..(pos as usize).min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
 /// Vertical force threshold of the gait events (N).
 pub const EVENT_THRESHOLD: f64 = 20.0;
 
@@ -169,15 +183,8 @@ fn external_loads_columns(
     foot_bodies: &[usize],
 ) -> Result<([String; 4], Option<usize>), String> {
     use quick_xml::events::Event;
-    let text =
-        std::fs::read_to_string(xml).map_err(|e| format!("cannot read {}: {e}", xml.display()))?;
-    let line_of = |pos: u64| {
-        text.as_bytes()[..(pos as usize).min(text.len())]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1
-    };
+    let text = read_text(xml)?;
+    let line_of = |pos: u64| line_at(&text, pos);
     let mut reader = quick_xml::Reader::from_str(&text);
     // Per ExternalForce: name, line, and its fields.
     let mut forces: Vec<(String, usize, std::collections::HashMap<String, String>)> = Vec::new();

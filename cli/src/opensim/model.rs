@@ -87,13 +87,7 @@ impl Node {
 }
 
 fn parse_xml(text: &str, path: &Path) -> Result<Node, String> {
-    let line_of = |pos: u64| {
-        text.as_bytes()[..(pos as usize).min(text.len())]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1
-    };
+    let line_of = |pos: u64| super::line_at(text, pos);
     let mut reader = Reader::from_str(text);
     let mut stack: Vec<Node> = vec![Node {
         name: String::new(),
@@ -338,9 +332,7 @@ fn last_component(s: &str) -> &str {
 
 impl Model {
     pub fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        Self::parse(&text, path)
+        Self::parse(&super::read_text(path)?, path)
     }
 
     pub fn parse(text: &str, path: &Path) -> Result<Self, String> {

@@ -20,9 +20,7 @@ pub struct Storage {
 
 impl Storage {
     pub fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        Self::parse(&text, path)
+        Self::parse(&super::read_text(path)?, path)
     }
 
     /// Parses the text of a Storage file; `path` is only used in the messages.
