@@ -1014,13 +1014,7 @@ fn main_job() -> Result<(), String> {
         .iter()
         .flat_map(|&b| PRESETS.iter().map(move |p| (p, b)))
     {
-        let mut parameters: Vec<(String, Value)> = p
-            .fmu_parameters()
-            .into_iter()
-            .map(|(n, v)| (n, Value::Real(v)))
-            .collect();
-        parameters.push(("gait.duration".into(), Value::Real(duration)));
-        parameters.push(("controller.periodic_start".into(), Value::Boolean(periodic)));
+        let parameters = study::report::cycle_assignments(p.fmu_parameters(), duration, periodic);
         let outputs = [
             "knee.error",
             "metrics.mise",

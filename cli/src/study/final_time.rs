@@ -39,7 +39,9 @@
 
 use rayon::prelude::*;
 
-use super::{CycleRunner, EvaluationCache, Fmu, StudyError, StudyPatient, StudyResult};
+use super::{
+    require_positive, CycleRunner, EvaluationCache, Fmu, StudyError, StudyPatient, StudyResult,
+};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct FinalTimeOptions {
@@ -90,12 +92,7 @@ impl FinalTimeOptions {
     fn validate(&self) -> StudyResult<()> {
         let bad = |m: String| Err(StudyError::Invalid(m));
         let (t0, t1) = self.range;
-        if !(self.threshold.is_finite() && self.threshold > 0.0) {
-            return bad(format!(
-                "MISE threshold must be positive, got {}",
-                self.threshold
-            ));
-        }
+        require_positive("MISE threshold", self.threshold)?;
         if !(t0.is_finite() && t1.is_finite() && t0 > 0.0 && t1 > t0 && t1 <= 100.0) {
             return bad(format!(
                 "duration range must satisfy 0 < min < max ≤ 100 s, got [{t0}, {t1}]"
@@ -107,13 +104,7 @@ impl FinalTimeOptions {
                 self.grid_points
             ));
         }
-        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
-            return bad(format!(
-                "tolerance must be positive, got {}",
-                self.tolerance
-            ));
-        }
-        Ok(())
+        require_positive("tolerance", self.tolerance)
     }
 }
 

@@ -61,6 +61,17 @@ impl fmt::Display for StudyError {
 
 impl std::error::Error for StudyError {}
 
+/// Ok if `value` is finite and > 0, else the error "`what` must be positive, got …".
+pub(crate) fn require_positive(what: &str, value: f64) -> StudyResult<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(StudyError::Invalid(format!(
+            "{what} must be positive, got {value}"
+        )))
+    }
+}
+
 impl From<MasterError> for StudyError {
     fn from(e: MasterError) -> Self {
         StudyError::Master(e)
@@ -707,11 +718,7 @@ impl<'a> CycleRunner<'a> {
                 "gains must be finite and ≥ 0, got kp = {kp}, ki = {ki}"
             )));
         }
-        if !(duration.is_finite() && duration > 0.0) {
-            return Err(StudyError::Invalid(format!(
-                "cycle duration must be positive, got {duration}"
-            )));
-        }
+        require_positive("cycle duration", duration)?;
         self.simulations.fetch_add(1, Ordering::Relaxed);
         let n = (duration / TARGET_STEP).round().max(1.0);
         let h = duration / n;

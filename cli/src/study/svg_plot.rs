@@ -156,37 +156,16 @@ impl Plot {
                 continue;
             }
             let x = sx(*t);
-            let _ = writeln!(
-                s,
-                "<line x1=\"{x:.2}\" y1=\"{:.2}\" x2=\"{x:.2}\" y2=\"{:.2}\" stroke=\"#e0e0e0\"/>",
-                MARGIN_TOP,
-                MARGIN_TOP + ph
-            );
-            let _ = writeln!(
-                s,
-                r#"<line x1="{x:.2}" y1="{b:.2}" x2="{x:.2}" y2="{:.2}" stroke="black"/><text x="{x:.2}" y="{:.2}" text-anchor="middle">{l}</text>"#,
-                MARGIN_TOP + ph + 5.0,
-                MARGIN_TOP + ph + 20.0,
-                b = MARGIN_TOP + ph,
-            );
+            let (b, e) = (MARGIN_TOP, MARGIN_TOP + ph);
+            let text = (x, e + 20.0);
+            write_tick(&mut s, [x, b, x, e], [x, e, x, e + 5.0], text, "middle", l);
         }
         let ytl = tick_labels(&yt);
         for (t, l) in yt.iter().zip(&ytl) {
             let y = sy(*t);
-            let _ = writeln!(
-                s,
-                "<line x1=\"{:.2}\" y1=\"{y:.2}\" x2=\"{:.2}\" y2=\"{y:.2}\" stroke=\"#e0e0e0\"/>",
-                MARGIN_LEFT,
-                MARGIN_LEFT + pw
-            );
-            let _ = writeln!(
-                s,
-                r#"<line x1="{:.2}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="black"/><text x="{:.2}" y="{:.2}" text-anchor="end">{l}</text>"#,
-                MARGIN_LEFT - 5.0,
-                MARGIN_LEFT,
-                MARGIN_LEFT - 8.0,
-                y + 4.5
-            );
+            let (b, e) = (MARGIN_LEFT, MARGIN_LEFT + pw);
+            let text = (b - 8.0, y + 4.5);
+            write_tick(&mut s, [b, y, e, y], [b - 5.0, y, b, y], text, "end", l);
         }
         if self.zero_line && y0 < 0.0 && y1 > 0.0 {
             let y = sy(0.0);
@@ -300,6 +279,29 @@ impl Plot {
         s.push_str("</svg>\n");
         s
     }
+}
+
+/// One axis tick: its light grid line across the plot (`grid`: x1, y1, x2, y2), the black
+/// tick mark (`mark`, likewise) and the label, anchored at `text`.
+fn write_tick(
+    s: &mut String,
+    grid: [f64; 4],
+    mark: [f64; 4],
+    text: (f64, f64),
+    anchor: &str,
+    label: &str,
+) {
+    let [x1, y1, x2, y2] = grid;
+    let _ = writeln!(
+        s,
+        r##"<line x1="{x1:.2}" y1="{y1:.2}" x2="{x2:.2}" y2="{y2:.2}" stroke="#e0e0e0"/>"##
+    );
+    let [x1, y1, x2, y2] = mark;
+    let (tx, ty) = text;
+    let _ = writeln!(
+        s,
+        r#"<line x1="{x1:.2}" y1="{y1:.2}" x2="{x2:.2}" y2="{y2:.2}" stroke="black"/><text x="{tx:.2}" y="{ty:.2}" text-anchor="{anchor}">{label}</text>"#
+    );
 }
 
 /// Width [px] of `text` at `font_size` px in DejaVu Sans (the plots' first font), rounded

@@ -51,8 +51,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rayon::prelude::*;
 
 use super::{
-    CostForm, CycleMetrics, CycleRunner, EvaluationCache, Fmu, ModelSettings, StudyError,
-    StudyPatient, StudyResult,
+    require_positive, CostForm, CycleMetrics, CycleRunner, EvaluationCache, Fmu, ModelSettings,
+    StudyError, StudyPatient, StudyResult,
 };
 
 /// Regularization c of the k_i axis [V/(rad·s)].
@@ -161,19 +161,8 @@ impl TuneOptions {
         if self.starts == 0 {
             return bad("at least one local start is needed".to_string());
         }
-        if !(self.x_tolerance.is_finite() && self.x_tolerance > 0.0) {
-            return bad(format!(
-                "x tolerance must be positive, got {}",
-                self.x_tolerance
-            ));
-        }
-        if !(self.duration.is_finite() && self.duration > 0.0) {
-            return bad(format!(
-                "cycle duration must be positive, got {}",
-                self.duration
-            ));
-        }
-        Ok(())
+        require_positive("x tolerance", self.x_tolerance)?;
+        require_positive("cycle duration", self.duration)
     }
 
     /// Gains of unit coordinates u (clamped to the box).

@@ -150,6 +150,25 @@ pub fn record_cycle_from<F: CoSimFmu + ?Sized>(
     record_cycle_on(fmu, patient, kp, ki, duration, periodic_start, None)
 }
 
+/// The master assignments of one gait cycle: `parameters` (Reals, in their order), then
+/// `gait.duration` and `controller.periodic_start`.
+pub fn cycle_assignments(
+    parameters: Vec<(String, f64)>,
+    duration: f64,
+    periodic_start: bool,
+) -> Vec<(String, Value)> {
+    let mut out: Vec<(String, Value)> = parameters
+        .into_iter()
+        .map(|(n, v)| (n, Value::Real(v)))
+        .collect();
+    out.push(("gait.duration".into(), Value::Real(duration)));
+    out.push((
+        "controller.periodic_start".into(),
+        Value::Boolean(periodic_start),
+    ));
+    out
+}
+
 /// [`record_cycle_from`] on a gait trial: `trial` is passed as `gait.trial_file` (an
 /// absolute path, e.g. [`super::LoadedTrial::path`]); `None` is Winter's stride.
 pub fn record_cycle_on<F: CoSimFmu + ?Sized>(
@@ -162,24 +181,12 @@ pub fn record_cycle_on<F: CoSimFmu + ?Sized>(
     trial: Option<&str>,
 ) -> StudyResult<SimulationResult> {
     patient.validate().map_err(StudyError::Invalid)?;
-    if !(duration.is_finite() && duration > 0.0) {
-        return Err(StudyError::Invalid(format!(
-            "cycle duration must be positive, got {duration}"
-        )));
-    }
+    super::require_positive("cycle duration", duration)?;
     let n = (duration / TARGET_STEP).round().max(1.0);
-    let mut parameters: Vec<(String, Value)> = patient
-        .fmu_parameters()
-        .into_iter()
-        .map(|(n, v)| (n, Value::Real(v)))
-        .collect();
-    parameters.push(("controller.kp".into(), Value::Real(kp)));
-    parameters.push(("controller.ki".into(), Value::Real(ki)));
-    parameters.push(("gait.duration".into(), Value::Real(duration)));
-    parameters.push((
-        "controller.periodic_start".into(),
-        Value::Boolean(periodic_start),
-    ));
+    let mut gains = patient.fmu_parameters();
+    gains.push(("controller.kp".into(), kp));
+    gains.push(("controller.ki".into(), ki));
+    let mut parameters = cycle_assignments(gains, duration, periodic_start);
     if let Some(t) = trial {
         parameters.push(("gait.trial_file".into(), Value::String(t.to_string())));
     }
