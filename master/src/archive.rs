@@ -112,12 +112,7 @@ impl ExtractedFmu {
             platform.folder(),
             platform.extension()
         );
-        let p = self.root().join(&rel);
-        if p.is_file() {
-            Ok(p)
-        } else {
-            Err(MasterError::Archive(format!("no {rel} in the archive")))
-        }
+        self.existing(rel)
     }
 
     /// The FMI 3.0 binary for the platform this master runs on, which must exist:
@@ -127,6 +122,11 @@ impl ExtractedFmu {
             MasterError::Archive("this host has no FMI 3.0 platform tuple".into())
         })?;
         let rel = format!("binaries/{tuple}/{model_identifier}.{ext}");
+        self.existing(rel)
+    }
+
+    /// The file `rel` of the archive, which must exist.
+    fn existing(&self, rel: String) -> Result<PathBuf> {
         let p = self.root().join(&rel);
         if p.is_file() {
             Ok(p)

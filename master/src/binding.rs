@@ -200,6 +200,22 @@ pub(crate) fn pointers(owned: &[CString]) -> Vec<*const c_char> {
     owned.iter().map(|c| c.as_ptr()).collect()
 }
 
+/// Run `f` with SetDebugLogging's (count, array) for `categories` (NULL for none) while
+/// their C copies live.
+pub(crate) fn with_categories<R>(
+    categories: &[&str],
+    f: impl FnOnce(usize, *const *const c_char) -> R,
+) -> Result<R> {
+    let owned = c_strings(categories, "log category")?;
+    let ptrs = pointers(&owned);
+    let p = if ptrs.is_empty() {
+        std::ptr::null()
+    } else {
+        ptrs.as_ptr()
+    };
+    Ok(f(ptrs.len(), p))
+}
+
 pub(crate) fn lossy(p: *const c_char) -> String {
     if p.is_null() {
         String::new()
@@ -288,6 +304,24 @@ macro_rules! instance_common {
                 let mark = self.log.len();
                 let status = f(&self.fmu.functions, self.$handle);
                 $crate::binding::check_status(status, function, &self.log, mark)
+            }
+
+            /// A get through `raw`, a buffer of the FMU's representation (one `fill` per
+            /// value reference), whose values `convert` turns into `values`.
+            fn get_converted<R: Clone, T>(
+                &mut self,
+                function: &'static str,
+                vrs: &[u32],
+                values: &mut [T],
+                fill: R,
+                get: impl FnOnce(&$functions, $handle_ty, &mut [R]) -> std::ffi::c_int,
+                convert: impl FnOnce(&[R], &mut [T]) -> Result<()>,
+            ) -> Result<Status> {
+                $crate::binding::same_len(vrs.len(), values.len(), function)?;
+                let mut raw = vec![fill; vrs.len()];
+                let status = self.call(function, |f, c| get(f, c, &mut raw))?;
+                convert(&raw, values)?;
+                Ok(status)
             }
         }
 

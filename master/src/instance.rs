@@ -11,7 +11,7 @@ use kafo_fmi2_types::*;
 
 use super::binding::{
     c_string, c_strings, copy_strings, fmu_state_methods, instance_common, lossy,
-    no_argument_calls, pointers, same_len, Loaded,
+    no_argument_calls, pointers, same_len, with_categories, Loaded,
 };
 use super::cosim::CoSimInstance;
 use super::library::{Fmi2, Fmi2Functions, Fmu};
@@ -297,17 +297,12 @@ impl Instance {
 
     /// fmi2SetDebugLogging; an empty `categories` means all categories.
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Result<Status> {
-        let owned = c_strings(categories, "log category")?;
-        let ptrs = pointers(&owned);
-        let p = if ptrs.is_empty() {
-            ptr::null()
-        } else {
-            ptrs.as_ptr()
-        };
-        self.call("fmi2SetDebugLogging", |f, c| {
-            // SAFETY: `ptrs` holds `len` valid C strings (or p is NULL with len 0).
-            unsafe { (f.fmi2SetDebugLogging)(c, to_fmi_bool(logging_on), ptrs.len(), p) }
-        })
+        with_categories(categories, |n, p| {
+            self.call("fmi2SetDebugLogging", |f, c| {
+                // SAFETY: `p` holds `n` valid C strings (or is NULL with n = 0).
+                unsafe { (f.fmi2SetDebugLogging)(c, to_fmi_bool(logging_on), n, p) }
+            })
+        })?
     }
 
     /// fmi2SetupExperiment; `None` means "not defined".
@@ -366,16 +361,23 @@ impl Instance {
         vrs: &[fmi2ValueReference],
         values: &mut [bool],
     ) -> Result<Status> {
-        same_len(vrs.len(), values.len(), "fmi2GetBoolean")?;
-        let mut raw = vec![fmi2False; vrs.len()];
-        let st = self.call("fmi2GetBoolean", |f, c| unsafe {
+        let get = |f: &Fmi2Functions, c, raw: &mut [_]| unsafe {
             // SAFETY: both buffers hold vrs.len() elements.
             (f.fmi2GetBoolean)(c, vrs.as_ptr(), vrs.len(), raw.as_mut_ptr())
-        })?;
-        for (v, r) in values.iter_mut().zip(&raw) {
-            *v = *r != fmi2False;
-        }
-        Ok(st)
+        };
+        self.get_converted(
+            "fmi2GetBoolean",
+            vrs,
+            values,
+            fmi2False,
+            get,
+            |raw, values| {
+                for (v, r) in values.iter_mut().zip(raw) {
+                    *v = *r != fmi2False;
+                }
+                Ok(())
+            },
+        )
     }
 
     /// fmi2GetString; the strings are copied before the FMU may reuse its buffers.
@@ -384,14 +386,13 @@ impl Instance {
         vrs: &[fmi2ValueReference],
         values: &mut [String],
     ) -> Result<Status> {
-        same_len(vrs.len(), values.len(), "fmi2GetString")?;
-        let mut raw: Vec<fmi2String> = vec![ptr::null(); vrs.len()];
-        let st = self.call("fmi2GetString", |f, c| unsafe {
+        let get = |f: &Fmi2Functions, c, raw: &mut [_]| unsafe {
             // SAFETY: both buffers hold vrs.len() elements.
             (f.fmi2GetString)(c, vrs.as_ptr(), vrs.len(), raw.as_mut_ptr())
-        })?;
-        copy_strings(&raw, vrs, values, "fmi2GetString")?;
-        Ok(st)
+        };
+        let copy =
+            |raw: &[_], values: &mut [String]| copy_strings(raw, vrs, values, "fmi2GetString");
+        self.get_converted("fmi2GetString", vrs, values, ptr::null(), get, copy)
     }
 
     typed!(set_real, fmi2SetReal, values: &[f64], as_ptr);

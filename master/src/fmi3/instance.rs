@@ -10,7 +10,7 @@ use kafo_fmi3_types::*;
 use super::library::{Fmi3, Fmi3Functions, Fmu3};
 use crate::binding::{
     c_string, c_strings, copy_strings, fmu_state_methods, instance_common, lossy,
-    no_argument_calls, pointers, same_len, Loaded,
+    no_argument_calls, pointers, same_len, with_categories, Loaded,
 };
 use crate::instance::{FmuState, LogCollector, LogRecord, Status};
 use crate::{MasterError, Result};
@@ -188,17 +188,12 @@ impl Instance3 {
 
     /// fmi3SetDebugLogging; an empty `categories` means all categories.
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Result<Status> {
-        let owned = c_strings(categories, "log category")?;
-        let ptrs = pointers(&owned);
-        let p = if ptrs.is_empty() {
-            ptr::null()
-        } else {
-            ptrs.as_ptr()
-        };
-        self.call("fmi3SetDebugLogging", |f, c| {
-            // SAFETY: `ptrs` holds `len` valid C strings (or p is NULL with len 0).
-            unsafe { (f.fmi3SetDebugLogging)(c, logging_on, ptrs.len(), p) }
-        })
+        with_categories(categories, |n, p| {
+            self.call("fmi3SetDebugLogging", |f, c| {
+                // SAFETY: `p` holds `n` valid C strings (or is NULL with n = 0).
+                unsafe { (f.fmi3SetDebugLogging)(c, logging_on, n, p) }
+            })
+        })?
     }
 
     /// fmi3EnterInitializationMode; `None` means "not defined".
@@ -274,16 +269,16 @@ impl Instance3 {
         vrs: &[fmi3ValueReference],
         values: &mut [bool],
     ) -> Result<Status> {
-        same_len(vrs.len(), values.len(), "fmi3GetBoolean")?;
-        let mut raw = vec![0u8; vrs.len()];
-        let st = self.call("fmi3GetBoolean", |f, c| unsafe {
+        let get = |f: &Fmi3Functions, c, raw: &mut [_]| unsafe {
             // SAFETY: both buffers hold vrs.len() elements.
             (f.fmi3GetBoolean)(c, vrs.as_ptr(), vrs.len(), raw.as_mut_ptr(), vrs.len())
-        })?;
-        for (v, r) in values.iter_mut().zip(&raw) {
-            *v = *r != 0;
-        }
-        Ok(st)
+        };
+        self.get_converted("fmi3GetBoolean", vrs, values, 0u8, get, |raw, values| {
+            for (v, r) in values.iter_mut().zip(raw) {
+                *v = *r != 0;
+            }
+            Ok(())
+        })
     }
 
     /// fmi3GetString; the strings are copied before the FMU may reuse its buffers.
@@ -292,14 +287,13 @@ impl Instance3 {
         vrs: &[fmi3ValueReference],
         values: &mut [String],
     ) -> Result<Status> {
-        same_len(vrs.len(), values.len(), "fmi3GetString")?;
-        let mut raw: Vec<fmi3String> = vec![ptr::null(); vrs.len()];
-        let st = self.call("fmi3GetString", |f, c| unsafe {
+        let get = |f: &Fmi3Functions, c, raw: &mut [_]| unsafe {
             // SAFETY: both buffers hold vrs.len() elements.
             (f.fmi3GetString)(c, vrs.as_ptr(), vrs.len(), raw.as_mut_ptr(), vrs.len())
-        })?;
-        copy_strings(&raw, vrs, values, "fmi3GetString")?;
-        Ok(st)
+        };
+        let copy =
+            |raw: &[_], values: &mut [String]| copy_strings(raw, vrs, values, "fmi3GetString");
+        self.get_converted("fmi3GetString", vrs, values, ptr::null(), get, copy)
     }
 
     pub fn set_string(&mut self, vrs: &[fmi3ValueReference], values: &[&str]) -> Result<Status> {
