@@ -61,13 +61,24 @@ macro_rules! function_table {
                 })
             }
         }
+
+        impl $crate::binding::FunctionTable for $table {
+            fn load(path: &std::path::Path) -> $crate::Result<$table> {
+                $table::load(path)
+            }
+        }
     };
 }
 pub(crate) use function_table;
 
+/// A table of resolved FMI functions (made by `function_table!`).
+pub(crate) trait FunctionTable: Sized {
+    fn load(library_path: &Path) -> Result<Self>;
+}
+
 /// What loading differs in between the FMI versions.
 pub(crate) trait FmiApi: Sized {
-    type Functions;
+    type Functions: FunctionTable;
     /// How the resources directory is handed to the FMU (FMI 2.0 a URI, 3.0 a path).
     type Resource;
     const VERSION: FmiVersion;
@@ -75,7 +86,6 @@ pub(crate) trait FmiApi: Sized {
     const SERIES: &'static str;
     /// Where to open an FMU of the other version, for the error on a version mismatch.
     const OTHER: &'static str;
-    fn load(library_path: &Path) -> Result<Self::Functions>;
     fn binary_path(extracted: &ExtractedFmu, model_identifier: &str) -> Result<PathBuf>;
     fn resource(dir: &Path) -> Result<Self::Resource>;
     /// What the loaded binary must answer before it is used (platform, version).
@@ -124,7 +134,7 @@ impl<A: FmiApi> Loaded<A> {
         extracted: Option<ExtractedFmu>,
     ) -> Result<Self> {
         let loaded = Loaded {
-            functions: A::load(library_path)?,
+            functions: A::Functions::load(library_path)?,
             model_description,
             resource: A::resource(resource_dir)?,
             library_path: library_path.to_path_buf(),

@@ -164,9 +164,6 @@ impl FmiApi for Fmi2 {
     const VERSION: FmiVersion = FmiVersion::Fmi2;
     const SERIES: &'static str = "2.";
     const OTHER: &'static str = "an FMI 3.0 FMU (Fmu3, or AnyFmu)";
-    fn load(library_path: &Path) -> Result<Fmi2Functions> {
-        Fmi2Functions::load(library_path)
-    }
     fn binary_path(extracted: &ExtractedFmu, model_identifier: &str) -> Result<PathBuf> {
         extracted.binary_path(model_identifier)
     }

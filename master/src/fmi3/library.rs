@@ -124,9 +124,6 @@ impl FmiApi for Fmi3 {
     const VERSION: FmiVersion = FmiVersion::Fmi3;
     const SERIES: &'static str = "3.";
     const OTHER: &'static str = "an FMI 2.0 FMU (Fmu, or AnyFmu)";
-    fn load(library_path: &Path) -> Result<Fmi3Functions> {
-        Fmi3Functions::load(library_path)
-    }
     fn binary_path(extracted: &ExtractedFmu, model_identifier: &str) -> Result<PathBuf> {
         extracted.fmi3_binary_path(model_identifier)
     }
