@@ -4,60 +4,34 @@
 //! full human model unless `--human-off`, default parameters (periodic start, 0.987 s cycle).
 //! Run: cargo run --release --example cost_growth [-- --human-off]
 
+#[path = "../tests/common/in_process.rs"]
+mod in_process;
+
 use std::ffi::CString;
-use std::ptr;
 use std::time::Instant;
 
+use in_process::rss_kib;
 use kafo_fmu::fmi2::exports::*;
 use kafo_fmu::fmi2::types::*;
 use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
 use kafo_fmu::fmu::slave::FmuModel;
 
-/// Resident set size in KiB (Linux /proc/self/statm).
-fn rss_kib() -> u64 {
-    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
-    let pages: u64 = statm
-        .split_whitespace()
-        .nth(1)
-        .and_then(|p| p.parse().ok())
-        .unwrap_or(0);
-    pages * 4
-}
-
 struct Factory {
     guid: CString,
-    callbacks: fmi2CallbackFunctions,
     human: bool,
 }
 
 impl Factory {
     /// An initialized instance at t = 0.
     fn new_instance(&self) -> fmi2Component {
-        unsafe {
-            let c = fmi2Instantiate(
-                c"m".as_ptr(),
-                fmi2CoSimulation,
-                self.guid.as_ptr(),
-                ptr::null(),
-                &self.callbacks,
-                fmi2False,
-                fmi2False,
-            );
-            assert!(!c.is_null());
-            assert_eq!(
-                fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-                fmi2OK
-            );
-            assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        in_process::initialized(c"m", &self.guid, |c| {
             if !self.human {
                 let (vr, _) = KafoOrthosis::table()
                     .by_name("human.enabled")
                     .expect("human.enabled");
-                assert_eq!(fmi2SetBoolean(c, &vr, 1, &fmi2False), fmi2OK);
+                assert_eq!(unsafe { fmi2SetBoolean(c, &vr, 1, &fmi2False) }, fmi2OK);
             }
-            assert!(fmi2ExitInitializationMode(c) <= fmi2Warning);
-            c
-        }
+        })
     }
 }
 
@@ -78,14 +52,7 @@ fn step_all(instances: &[fmi2Component], t0: f64, seconds: f64, h: f64) -> f64 {
 fn main() {
     let human = !std::env::args().any(|a| a == "--human-off");
     let f = Factory {
-        guid: CString::new(KafoOrthosis::model_description().1.as_str()).unwrap(),
-        callbacks: fmi2CallbackFunctions {
-            logger: None,
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: ptr::null_mut(),
-        },
+        guid: in_process::guid::<KafoOrthosis>(),
         human,
     };
     println!(

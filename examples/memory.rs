@@ -1,49 +1,17 @@
 //! Memory per KafoOrthosis instance and over 10⁶ steps, through the exported C functions.
 //! Run: cargo run --release --example memory
 
-use std::ffi::CString;
-use std::ptr;
+#[path = "../tests/common/in_process.rs"]
+mod in_process;
 
+use in_process::rss_kib;
 use kafo_fmu::fmi2::exports::*;
 use kafo_fmu::fmi2::types::*;
 use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
-use kafo_fmu::fmu::slave::FmuModel;
-
-/// Resident set size in KiB (Linux /proc/self/statm).
-fn rss_kib() -> u64 {
-    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
-    let pages: u64 = statm
-        .split_whitespace()
-        .nth(1)
-        .and_then(|p| p.parse().ok())
-        .unwrap_or(0);
-    pages * 4
-}
 
 fn main() {
-    let guid = CString::new(KafoOrthosis::model_description().1.as_str()).unwrap();
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: ptr::null_mut(),
-    };
-    let new = || unsafe {
-        let c = fmi2Instantiate(
-            c"m".as_ptr(),
-            fmi2CoSimulation,
-            guid.as_ptr(),
-            ptr::null(),
-            &callbacks,
-            fmi2False,
-            fmi2False,
-        );
-        assert!(!c.is_null());
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        assert!(fmi2ExitInitializationMode(c) <= fmi2Warning);
-        c
-    };
+    let guid = in_process::guid::<KafoOrthosis>();
+    let new = || in_process::initialized(c"m", &guid, |_| {});
     let first = new();
     let base = rss_kib();
     let n = 1000;

@@ -11,19 +11,7 @@ use kafo_master::{simulate, Fmu, SimulationOptions, Value};
 #[test]
 #[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmpy_validate_reports_no_problems() {
-    let fmu = common::kafo_fmu();
-    let out = Command::new(common::python())
-        .args(["-m", "fmpy", "validate"])
-        .arg(&fmu)
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "fmpy validate failed:\n{text}");
-    assert!(text.contains("No problems found"), "fmpy validate:\n{text}");
+    common::assert_fmpy_validates(&common::kafo_fmu());
 }
 
 const SIMULATE: &str = r#"
@@ -39,18 +27,11 @@ print(json.dumps({'mise': repr(float(r['metrics.mise'][-1])), 'angle': repr(floa
 "#;
 
 fn fmpy_run(start_values: &str) -> (f64, f64, f64) {
-    let out = Command::new(common::python())
-        .args(["-c", SIMULATE])
-        .arg(common::kafo_fmu())
-        .args(["0.987", "0.001", start_values])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "fmpy simulate_fmu failed:\n{}",
-        String::from_utf8_lossy(&out.stderr)
+    let line = common::run_python_script(
+        "fmpy simulate_fmu",
+        SIMULATE,
+        &[&common::kafo_fmu(), &"0.987", &"0.001", &start_values],
     );
-    let line = String::from_utf8_lossy(&out.stdout);
     let field = |name: &str| -> f64 {
         let at = line
             .find(&format!("\"{name}\": "))

@@ -9,6 +9,8 @@
 
 mod common;
 
+use common::load_sharing_inputs::{winter_inputs, INPUT_NAMES};
+
 use std::ffi::c_void;
 use std::ptr;
 
@@ -20,26 +22,11 @@ use kafo_fmu::fmu::load_sharing::LoadSharing;
 use kafo_fmu::fmu::slave::FmuModel;
 use kafo_fmu::fmu::state_codec::{seal, unseal, FORMAT_VERSION, MAGIC};
 use kafo_fmu::fmu::variables::Access;
-use kafo_fmu::model::gait::GaitTrajectory;
-use kafo_fmu::model::mechanics::inverse_dynamics::joint_torques;
-use kafo_fmu::model::mechanics::segments::BodyParameters;
 use kafo_master::{Fmu, FmuState, Instance, MasterError, Status};
 
 const H: f64 = 1e-3;
 const CYCLE: f64 = 0.987;
 const STEPS: usize = 987;
-
-const SHARING_INPUTS: [&str; 9] = [
-    "joint.angle[1]",
-    "joint.angle[2]",
-    "joint.angle[3]",
-    "joint.velocity[1]",
-    "joint.velocity[2]",
-    "joint.velocity[3]",
-    "joint.torque[1]",
-    "joint.torque[2]",
-    "joint.torque[3]",
-];
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Model {
@@ -56,21 +43,6 @@ fn real_names<M: FmuModel>() -> Vec<String> {
         .iter()
         .filter(|v| matches!(v.access, Access::Float64 { .. }))
         .map(|v| v.name.clone())
-        .collect()
-}
-
-fn gait_inputs() -> Vec<[f64; 9]> {
-    let gait = GaitTrajectory::winter();
-    let body = BodyParameters::default();
-    (0..=STEPS)
-        .map(|k| {
-            let t = k as f64 * H;
-            let s = gait.sample(t, CYCLE);
-            let tq = joint_torques(&gait, &body, t, CYCLE, None).torques();
-            [
-                s.hip.q, s.knee.q, s.ankle.q, s.hip.dq, s.knee.dq, s.ankle.dq, tq[0], tq[1], tq[2],
-            ]
-        })
         .collect()
 }
 
@@ -95,7 +67,7 @@ impl Driver {
             fmu: Fmu::open(path).unwrap(),
             names,
             inputs: if model == Model::Sharing {
-                gait_inputs()
+                winter_inputs(CYCLE, H, STEPS)
             } else {
                 Vec::new()
             },
@@ -125,7 +97,7 @@ impl Driver {
             i.set_boolean_by_name(n, *v).unwrap();
         }
         if self.model == Model::Sharing {
-            let vrs = self.vrs(&i, &SHARING_INPUTS);
+            let vrs = self.vrs(&i, &INPUT_NAMES);
             i.set_real(&vrs, &self.inputs[0]).unwrap();
         }
         i.exit_initialization_mode().unwrap();
@@ -143,7 +115,7 @@ impl Driver {
     /// Steps k0..k1 (step k goes from k·H), with the model's inputs, reading after each.
     fn run(&self, inst: &mut Instance, k0: usize, k1: usize) -> Vec<Row> {
         let dist = inst.value_reference("motor.voltage_disturbance").ok();
-        let ivr = (self.model == Model::Sharing).then(|| self.vrs(inst, &SHARING_INPUTS));
+        let ivr = (self.model == Model::Sharing).then(|| self.vrs(inst, &INPUT_NAMES));
         let mut rows = Vec::new();
         for k in k0..k1 {
             if let Some(d) = dist {

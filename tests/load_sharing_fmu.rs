@@ -4,17 +4,15 @@
 
 mod common;
 
+use common::load_sharing_inputs::{winter_inputs, INPUT_NAMES};
+
 use std::collections::HashMap;
-use std::process::Command;
 
 use kafo_fmu::fmi2::types::*;
 use kafo_fmu::fmu::load_sharing::LoadSharing;
 use kafo_fmu::fmu::slave::{FmuModel, ModelSlave, Slave, StepOutcome};
 use kafo_fmu::fmu::variables::{Access, Causality, SetContext};
-use kafo_fmu::model::gait::GaitTrajectory;
 use kafo_fmu::model::human::RESIDUAL_THRESHOLD;
-use kafo_fmu::model::mechanics::inverse_dynamics::joint_torques;
-use kafo_fmu::model::mechanics::segments::BodyParameters;
 use kafo_fmu::model::muscle::params::GAIT2D_MUSCLES;
 use kafo_fmu::model::passive::PassiveMoments;
 use kafo_master::{simulate, Fmu, Instance, SimulationOptions, Status, Value};
@@ -31,18 +29,6 @@ struct Inputs {
     torque: [f64; 3],
 }
 
-const INPUT_NAMES: [&str; 9] = [
-    "joint.angle[1]",
-    "joint.angle[2]",
-    "joint.angle[3]",
-    "joint.velocity[1]",
-    "joint.velocity[2]",
-    "joint.velocity[3]",
-    "joint.torque[1]",
-    "joint.torque[2]",
-    "joint.torque[3]",
-];
-
 impl Inputs {
     fn values(&self) -> [f64; 9] {
         let (a, v, t) = (self.angle, self.velocity, self.torque);
@@ -50,20 +36,14 @@ impl Inputs {
     }
 }
 
-/// Winter's stride at t_k = k·1 ms, k = 0..=STEPS: reference angles and velocities, and
-/// the net joint torques of inverse dynamics (default body mass).
+/// Winter's stride at t_k = k·1 ms, k = 0..=STEPS (tests/common/load_sharing_inputs.rs).
 fn gait_inputs() -> Vec<Inputs> {
-    let gait = GaitTrajectory::winter();
-    let body = BodyParameters::default();
-    (0..=STEPS)
-        .map(|k| {
-            let t = k as f64 * H;
-            let s = gait.sample(t, CYCLE);
-            Inputs {
-                angle: [s.hip.q, s.knee.q, s.ankle.q],
-                velocity: [s.hip.dq, s.knee.dq, s.ankle.dq],
-                torque: joint_torques(&gait, &body, t, CYCLE, None).torques(),
-            }
+    winter_inputs(CYCLE, H, STEPS)
+        .into_iter()
+        .map(|[a1, a2, a3, v1, v2, v3, t1, t2, t3]| Inputs {
+            angle: [a1, a2, a3],
+            velocity: [v1, v2, v3],
+            torque: [t1, t2, t3],
         })
         .collect()
 }
@@ -512,18 +492,7 @@ fn nan_inputs_and_bad_parameters_are_refused_with_a_reason() {
 #[test]
 #[ignore = "needs fmpy in .venv or KAFO_PYTHON (bash tests/run-all.sh installs python/requirements-test.txt)"]
 fn fmpy_validate_reports_no_problems() {
-    let out = Command::new(common::python())
-        .args(["-m", "fmpy", "validate"])
-        .arg(common::load_sharing_fmu())
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "fmpy validate failed:\n{text}");
-    assert!(text.contains("No problems found"), "fmpy validate:\n{text}");
+    common::assert_fmpy_validates(&common::load_sharing_fmu());
 }
 
 const SIMULATE: &str = r#"
@@ -551,18 +520,11 @@ fn fmpy_cosimulation_gives_the_rust_masters_muscle_power() {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let out = Command::new(common::python())
-        .args(["-c", SIMULATE])
-        .arg(common::load_sharing_fmu())
-        .arg(&json)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "fmpy simulate_fmu failed:\n{}",
-        String::from_utf8_lossy(&out.stderr)
+    let text = common::run_python_script(
+        "fmpy simulate_fmu",
+        SIMULATE,
+        &[&common::load_sharing_fmu(), &json],
     );
-    let text = String::from_utf8_lossy(&out.stdout);
     let py: Vec<f64> = text
         .trim()
         .trim_matches(['[', ']'])

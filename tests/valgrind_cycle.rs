@@ -177,28 +177,8 @@ fn cycle3(entry: &kafo_fmu::fmu::Entry, h: f64) {
     let (inputs, outputs) = fmi3_float64((entry.model_description3)());
     let (in_vr, in_v): (Vec<u32>, Vec<f64>) = inputs.into_iter().unzip();
     let token = std::ffi::CString::new((entry.token)()).unwrap();
-    let new = |name: &std::ffi::CStr| unsafe {
-        let c = fmi3InstantiateCoSimulation(
-            name.as_ptr(),
-            token.as_ptr(),
-            ptr::null(),
-            false,
-            true,
-            false,
-            false,
-            ptr::null(),
-            0,
-            ptr::null_mut(),
-            None,
-            None,
-        );
-        assert!(!c.is_null());
-        c
-    };
-    let step = |c: fmi3Instance, t: f64| unsafe {
-        let (mut e, mut term, mut early, mut last) = (false, false, false, 0.0);
-        fmi3DoStep(c, t, h, true, &mut e, &mut term, &mut early, &mut last)
-    };
+    let new = |name| common::in_process::instantiate3(name, &token, true);
+    let step = |c, t| unsafe { common::in_process::do_step3(c, t, h) };
     unsafe {
         let c = new(c"valgrind3");
         assert_eq!(

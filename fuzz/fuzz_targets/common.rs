@@ -1,41 +1,29 @@
-//! Shared by the fuzz targets: instantiate an FMU of this binary through the C ABI, and
-//! read arguments from the fuzzer's bytes.
+//! Shared by the fuzz targets: the model a fuzz input picks, and reading arguments from the
+//! fuzzer's bytes. (Instantiating it is tests/common/in_process.rs, which the targets
+//! include.)
 
 #![allow(dead_code)]
 
 use std::ffi::CString;
-use std::ptr;
 
-use kafo_fmu::fmi2::exports::*;
 use kafo_fmu::fmi2::types::*;
-use kafo_fmu::fmu::registry;
+use kafo_fmu::fmu::{registry, Entry};
 
-pub fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: ptr::null_mut(),
-    }
+/// Model `which` of the registry (modulo the number of models).
+fn entry(which: u8) -> Entry {
+    let models = registry();
+    let n = models.len();
+    models.into_iter().nth(usize::from(which) % n).unwrap()
 }
 
-/// A fresh instance of model `which` (modulo the number of models).
-pub fn instantiate(which: u8, cb: &fmi2CallbackFunctions) -> fmi2Component {
-    let models = registry();
-    let entry = &models[usize::from(which) % models.len()];
-    let guid = CString::new((entry.guid)()).expect("GUIDs have no NUL");
-    unsafe {
-        fmi2Instantiate(
-            c"fuzz".as_ptr(),
-            fmi2CoSimulation,
-            guid.as_ptr(),
-            ptr::null(),
-            cb,
-            fmi2False,
-            fmi2False,
-        )
-    }
+/// The FMI 2.0 GUID of model `which`.
+pub fn guid(which: u8) -> CString {
+    CString::new((entry(which).guid)()).expect("GUIDs have no NUL")
+}
+
+/// The FMI 3.0 instantiation token of model `which`.
+pub fn token(which: u8) -> CString {
+    CString::new((entry(which).token)()).expect("tokens have no NUL")
 }
 
 pub fn valid(status: fmi2Status) -> bool {

@@ -9,15 +9,13 @@ use kafo_fmu::fmi2::types::*;
 
 #[path = "common.rs"]
 mod common;
+#[path = "../../tests/common/in_process.rs"]
+mod in_process;
 
 fuzz_target!(|data: &[u8]| {
-    let cb = common::callbacks();
     let which = data.first().copied().unwrap_or(0);
-    let c = common::instantiate(which, &cb);
-    assert!(!c.is_null());
+    let c = in_process::initialized(c"fuzz", &common::guid(which), |_| {});
     unsafe {
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        assert!(fmi2ExitInitializationMode(c) <= fmi2Warning);
         let mut s: fmi2FMUstate = std::ptr::null_mut();
         let st = fmi2DeSerializeFMUstate(c, data.as_ptr().cast(), data.len(), &mut s);
         assert!(common::valid(st));

@@ -3,42 +3,23 @@
 //! must return a defined status and never crash, hang or leak.
 #![no_main]
 
-use std::ffi::CString;
 use std::ptr;
 
 use libfuzzer_sys::fuzz_target;
 
 use kafo_fmu::fmi3::exports::*;
 use kafo_fmu::fmi3::types::*;
-use kafo_fmu::fmu::registry;
 
 #[path = "common.rs"]
 mod common;
+#[path = "../../tests/common/in_process.rs"]
+mod in_process;
 use common::Bytes;
 
 fuzz_target!(|data: &[u8]| {
     let mut b = Bytes(data);
     let Some(which) = b.u8() else { return };
-    let models = registry();
-    let entry = &models[usize::from(which) % models.len()];
-    let token = CString::new((entry.token)()).expect("tokens have no NUL");
-    let c = unsafe {
-        fmi3InstantiateCoSimulation(
-            c"fuzz".as_ptr(),
-            token.as_ptr(),
-            ptr::null(),
-            false,
-            which & 0x80 != 0,
-            false,
-            false,
-            ptr::null(),
-            0,
-            ptr::null_mut(),
-            None,
-            None,
-        )
-    };
-    assert!(!c.is_null());
+    let c = in_process::instantiate3(c"fuzz", &common::token(which), which & 0x80 != 0);
     let mut states: Vec<fmi3FMUState> = Vec::new();
     let mut t = 0.0f64;
     for _ in 0..200 {
@@ -59,17 +40,7 @@ fuzz_target!(|data: &[u8]| {
                     } else {
                         0.0
                     };
-                    let (mut e, mut term, mut early, mut last) = (false, false, false, 0.0);
-                    let s = fmi3DoStep(
-                        c,
-                        t + skew,
-                        h,
-                        true,
-                        &mut e,
-                        &mut term,
-                        &mut early,
-                        &mut last,
-                    );
+                    let s = in_process::do_step3(c, t + skew, h);
                     if s == fmi3OK || s == fmi3Warning {
                         t += h;
                     }

@@ -10,15 +10,15 @@ use kafo_fmu::fmi2::types::*;
 
 #[path = "common.rs"]
 mod common;
+#[path = "../../tests/common/in_process.rs"]
+mod in_process;
 
 use common::Bytes;
 
 fuzz_target!(|data: &[u8]| {
     let mut b = Bytes(data);
-    let cb = common::callbacks();
     let Some(which) = b.u8() else { return };
-    let c = common::instantiate(which, &cb);
-    assert!(!c.is_null());
+    let c = in_process::instantiate(c"fuzz", &common::guid(which));
     let mut states: Vec<fmi2FMUstate> = Vec::new();
     let mut t = 0.0f64;
     let mut calls = 0;

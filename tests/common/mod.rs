@@ -5,6 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+pub mod in_process;
+pub mod load_sharing_inputs;
 mod python;
 #[allow(unused_imports)]
 pub use python::*;

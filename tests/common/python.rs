@@ -2,6 +2,7 @@
 //! the tests of every workspace member (included by path).
 #![allow(dead_code)]
 
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
@@ -54,4 +55,36 @@ pub fn fmi2_headers() -> PathBuf {
         dir
     })
     .clone()
+}
+
+/// `python -m fmpy validate <fmu>` succeeds and finds no problems.
+pub fn assert_fmpy_validates(fmu: &Path) {
+    let out = Command::new(python())
+        .args(["-m", "fmpy", "validate"])
+        .arg(fmu)
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "fmpy validate failed:\n{text}");
+    assert!(text.contains("No problems found"), "fmpy validate:\n{text}");
+}
+
+/// Runs the Python `script` with `args` as sys.argv[1:] and returns its standard output;
+/// a failing script fails the test with `what` and its standard error.
+pub fn run_python_script(what: &str, script: &str, args: &[&dyn AsRef<OsStr>]) -> String {
+    let out = Command::new(python())
+        .args(["-c", script])
+        .args(args.iter().map(|a| a.as_ref()))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{what} failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
 }
