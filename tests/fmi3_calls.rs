@@ -285,56 +285,34 @@ fn instantiation_refuses_what_the_fmu_does_not_provide_with_a_reason() {
             None,
             None,
         );
+        // Co-Simulation with intermediate variables, without a name, without a token.
         let vr = 0u32;
-        let inter = fmi3InstantiateCoSimulation(
-            c"x".as_ptr(),
-            t.as_ptr(),
-            ptr::null(),
-            false,
-            false,
-            false,
-            false,
-            &vr,
-            1,
-            env,
-            Some(logger),
-            None,
-        );
-        let unnamed = fmi3InstantiateCoSimulation(
-            ptr::null(),
-            t.as_ptr(),
-            ptr::null(),
-            false,
-            false,
-            false,
-            false,
-            ptr::null(),
-            0,
-            env,
-            Some(logger),
-            None,
-        );
-        let silent = fmi3InstantiateCoSimulation(
-            c"y".as_ptr(),
-            ptr::null(),
-            ptr::null(),
-            false,
-            false,
-            false,
-            false,
-            ptr::null(),
-            0,
-            env,
-            None,
-            None,
-        );
-        assert!(
-            me.is_null()
-                && se.is_null()
-                && inter.is_null()
-                && unnamed.is_null()
-                && silent.is_null()
-        );
+        let refused: [(*const c_char, *const c_char, &[u32], fmi3LogMessageCallback); 3] = [
+            (c"x".as_ptr(), t.as_ptr(), &[vr], Some(logger)),
+            (ptr::null(), t.as_ptr(), &[], Some(logger)),
+            (c"y".as_ptr(), ptr::null(), &[], None),
+        ];
+        let co_simulation = refused.map(|(name, token, required, log_message)| {
+            fmi3InstantiateCoSimulation(
+                name,
+                token,
+                ptr::null(),
+                false,
+                false,
+                false,
+                false,
+                if required.is_empty() {
+                    ptr::null()
+                } else {
+                    required.as_ptr()
+                },
+                required.len(),
+                env,
+                log_message,
+                None,
+            )
+        });
+        assert!(me.is_null() && se.is_null() && co_simulation.iter().all(|c| c.is_null()));
     }
     let log: Vec<String> = log.lock().unwrap().iter().map(|m| m.2.clone()).collect();
     for want in [
