@@ -78,11 +78,7 @@ fn rms(a: &[[f64; 5]], b: &[[f64; 5]], j: usize) -> f64 {
 }
 
 fn log_text(i: &Instance) -> String {
-    i.log_records()
-        .iter()
-        .map(|r| r.message.clone())
-        .collect::<Vec<_>>()
-        .join("\n")
+    common::log_messages(&i.log_records())
 }
 
 #[test]

@@ -944,13 +944,7 @@ fn instantiate_log(
     res: Option<&str>,
 ) -> Result<Instance, String> {
     fmu.instantiate_raw(name, ty, guid, res, false, false)
-        .map_err(|e| {
-            e.log()
-                .iter()
-                .map(|r| r.message.clone())
-                .collect::<Vec<_>>()
-                .join("\n")
-        })
+        .map_err(|e| common::log_messages(e.log()))
 }
 
 #[test]

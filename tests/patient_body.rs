@@ -153,11 +153,7 @@ fn start(fmu: &Fmu) -> Instance {
 }
 
 fn log_text(i: &Instance) -> String {
-    i.log_records()
-        .iter()
-        .map(|r| r.message.clone())
-        .collect::<Vec<_>>()
-        .join("\n")
+    common::log_messages(&i.log_records())
 }
 
 /// Through the C ABI: the read-backs of KafoOrthosis and PatientGait give the resolved

@@ -8,10 +8,9 @@ use kafo_fmu::model::sharing::{
     MOMENT_ARMS,
 };
 
-const F_MAX: [f64; 8] = [
-    1500.0, 1200.0, 3000.0, 3000.0, 7000.0, 3000.0, 2500.0, 4000.0,
-];
-const P_AIS_C: [f64; 8] = [1.0, 0.2, 1.0, 0.2, 0.2, 0.2, 0.2, 0.2];
+mod common;
+
+use common::sharing_frames::{empty_frame, smooth_frame, F_MAX, P_AIS_C};
 
 /// SplitMix64: small deterministic PRNG.
 struct Rng(u64);
@@ -44,13 +43,7 @@ enum Kind {
 }
 
 fn random_frame(rng: &mut Rng, kind: Kind) -> SharingProblem {
-    let mut f = SharingProblem {
-        max_force: [0.0; 8],
-        fibre_velocity: [0.0; 8],
-        joint_velocity: [0.0; 3],
-        torque: [0.0; 3],
-        orthosis_max_torque: [100.0; 3],
-    };
+    let mut f = empty_frame();
     let weak = rng.chance(0.5);
     for j in 0..8 {
         let p = if weak { P_AIS_C[j] } else { 1.0 };
@@ -359,38 +352,16 @@ fn reserve_is_exactly_zero_inside_the_orthosis_range() {
     }
 }
 
-fn smooth_frame(s: f64) -> SharingProblem {
-    use std::f64::consts::TAU;
-    let ph = TAU * s;
-    let mut f = SharingProblem {
-        max_force: [0.0; 8],
-        fibre_velocity: [0.0; 8],
-        joint_velocity: [0.0; 3],
-        torque: [0.0; 3],
-        orthosis_max_torque: [100.0; 3],
-    };
-    for j in 0..8 {
-        let jf = j as f64;
-        f.max_force[j] = F_MAX[j] * P_AIS_C[j] * (0.6 + 0.4 * (ph + jf).sin());
-        // Velocities pass through zero during the cycle.
-        f.fibre_velocity[j] = 0.8 * (ph + 0.7 * jf).sin();
-    }
-    for k in 0..3 {
-        let kf = k as f64;
-        f.joint_velocity[k] = 5.0 * (ph + 2.0 * kf).cos();
-        // Large enough to be infeasible over part of the cycle.
-        f.torque[k] = 160.0 * (ph + kf).sin() + 30.0 * (2.0 * ph).cos();
-    }
-    f
-}
-
 fn max_step(n: usize) -> (f64, usize) {
     let mut sh = sharer(SolverChoice::Structured);
     let mut prev: Option<SharingSolution> = None;
     let mut worst = 0.0f64;
     let mut with_reserve = 0;
     for i in 0..=n {
-        let s = solve(&mut sh, &smooth_frame(i as f64 / n as f64));
+        let s = solve(
+            &mut sh,
+            &smooth_frame(i as f64 / n as f64, &P_AIS_C, [160.0, 30.0]),
+        );
         if s.status == SharingStatus::ReserveActive {
             with_reserve += 1;
         }

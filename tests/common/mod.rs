@@ -8,6 +8,7 @@ use std::sync::OnceLock;
 pub mod in_process;
 pub mod load_sharing_inputs;
 mod python;
+pub mod sharing_frames;
 #[allow(unused_imports)]
 pub use python::*;
 
@@ -100,4 +101,13 @@ pub fn kafo_fmu() -> PathBuf {
 
 pub fn load_sharing_fmu() -> PathBuf {
     fmu_dir().join("LoadSharing.fmu")
+}
+
+/// The messages of an instance's (or a refused instantiation's) log, one a line.
+pub fn log_messages(records: &[kafo_master::LogRecord]) -> String {
+    records
+        .iter()
+        .map(|r| r.message.as_str())
+        .collect::<Vec<_>>()
+        .join("\n")
 }
