@@ -9,23 +9,12 @@ use std::sync::Barrier;
 use std::thread;
 
 use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
-use kafo_fmu::fmu::slave::FmuModel;
-use kafo_fmu::fmu::variables::{Access, Causality};
 use kafo_master::{Fmu, Instance};
 
 const H: f64 = 1e-3;
 const CYCLE: f64 = 0.987;
 const STEPS: usize = 987;
 const THREADS: usize = 8;
-
-fn output_names() -> Vec<String> {
-    KafoOrthosis::table()
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output && matches!(v.access, Access::Float64 { .. }))
-        .map(|v| v.name.clone())
-        .collect()
-}
 
 /// Gains of run n (16 distinct pairs).
 fn gains(n: usize) -> (f64, f64) {
@@ -41,7 +30,7 @@ struct Run {
 impl Run {
     fn start(fmu: &Fmu, n: usize) -> Run {
         let mut inst = fmu.instantiate(&format!("run{n}"), false, false).unwrap();
-        let vrs = output_names()
+        let vrs = common::real_output_names::<KafoOrthosis>()
             .iter()
             .map(|name| inst.value_reference(name).unwrap())
             .collect();

@@ -51,14 +51,7 @@ fn fmpy_cosimulation_gives_the_rust_masters_mise() {
     let fmu = Fmu::open(common::kafo_fmu()).unwrap();
     for p in &PRESETS {
         let params = p.fmu_parameters();
-        let json = format!(
-            "{{{}}}",
-            params
-                .iter()
-                .map(|(n, v)| format!("\"{n}\": {v:?}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+        let json = common::start_values_json(&params);
         let (mise_py, angle_py, wall) = fmpy_run(&json);
         let r = simulate(
             &fmu,

@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use kafo_fmu::fmi2::types::*;
 use kafo_fmu::fmu::load_sharing::LoadSharing;
 use kafo_fmu::fmu::slave::{FmuModel, ModelSlave, Slave, StepOutcome};
-use kafo_fmu::fmu::variables::{Access, Causality, SetContext};
+use kafo_fmu::fmu::variables::SetContext;
 use kafo_fmu::model::human::RESIDUAL_THRESHOLD;
 use kafo_fmu::model::muscle::params::GAIT2D_MUSCLES;
 use kafo_fmu::model::passive::PassiveMoments;
@@ -48,15 +48,6 @@ fn gait_inputs() -> Vec<Inputs> {
         .collect()
 }
 
-fn real_outputs() -> Vec<String> {
-    LoadSharing::table()
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output && matches!(v.access, Access::Float64 { .. }))
-        .map(|v| v.name.clone())
-        .collect()
-}
-
 const INTEGER_OUTPUTS: [&str; 2] = ["sharing.iterations", "sharing.solver_used"];
 
 /// Outputs read at one communication point, with the inputs the frame was shared with.
@@ -89,7 +80,7 @@ impl Run {
 }
 
 fn names() -> HashMap<String, usize> {
-    real_outputs()
+    common::real_output_names::<LoadSharing>()
         .into_iter()
         .enumerate()
         .map(|(i, n)| (n, i))
@@ -104,7 +95,7 @@ fn run_master(params: &[(&str, Value)], inputs: &[Inputs]) -> Run {
         .iter()
         .map(|n| inst.value_reference(n).unwrap())
         .collect();
-    let rvr: Vec<u32> = real_outputs()
+    let rvr: Vec<u32> = common::real_output_names::<LoadSharing>()
         .iter()
         .map(|n| inst.value_reference(n).unwrap())
         .collect();
@@ -153,7 +144,10 @@ fn run_in_process(params: &[(&str, Value)], inputs: &[Inputs]) -> Run {
     let table = LoadSharing::table();
     let vr = |n: &str| table.by_name(n).unwrap().0;
     let ivr: Vec<u32> = INPUT_NAMES.iter().map(|n| vr(n)).collect();
-    let rvr: Vec<u32> = real_outputs().iter().map(|n| vr(n)).collect();
+    let rvr: Vec<u32> = common::real_output_names::<LoadSharing>()
+        .iter()
+        .map(|n| vr(n))
+        .collect();
     let zvr: Vec<u32> = INTEGER_OUTPUTS.iter().map(|n| vr(n)).collect();
     let read = |s: &ModelSlave<LoadSharing>, used: &Inputs| Row {
         inputs: used.values(),
@@ -512,14 +506,7 @@ fn fmpy_cosimulation_gives_the_rust_masters_muscle_power() {
         .copied()
         .zip([0.3, 0.5, -0.1, 1.0, -2.0, 0.5, 20.0, -15.0, -40.0])
         .collect();
-    let json = format!(
-        "{{{}}}",
-        constant
-            .iter()
-            .map(|(n, v)| format!("\"{n}\": {v:?}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    let json = common::start_values_json(&constant);
     let text = common::run_python_script(
         "fmpy simulate_fmu",
         SIMULATE,

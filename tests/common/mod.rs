@@ -111,3 +111,14 @@ pub fn log_messages(records: &[kafo_master::LogRecord]) -> String {
         .collect::<Vec<_>>()
         .join("\n")
 }
+
+/// The names of model `M`'s Real (Float64) outputs, in table order.
+pub fn real_output_names<M: kafo_fmu::fmu::slave::FmuModel>() -> Vec<String> {
+    use kafo_fmu::fmu::variables::{Access, Causality};
+    M::table()
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && matches!(v.access, Access::Float64 { .. }))
+        .map(|v| v.name.clone())
+        .collect()
+}

@@ -88,3 +88,12 @@ pub fn run_python_script(what: &str, script: &str, args: &[&dyn AsRef<OsStr>]) -
     );
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
+
+/// Start values as the JSON object fmpy's `start_values` takes: `{"name": value, ...}`.
+pub fn start_values_json<N: std::fmt::Display>(values: &[(N, f64)]) -> String {
+    let pairs: Vec<String> = values
+        .iter()
+        .map(|(n, v)| format!("\"{n}\": {v:?}"))
+        .collect();
+    format!("{{{}}}", pairs.join(", "))
+}
