@@ -312,22 +312,28 @@ fn composed_parameters(p: &Patient) -> Vec<(String, Value)> {
         ..KafoParameters::default()
     };
     let s = periodic_start(&params, 0.0).unwrap();
-    let mut v = vec![
-        ("Controller.controller.kp".to_string(), p.kp),
-        ("Controller.controller.ki".to_string(), p.ki),
-        (
-            "Controller.controller.integral_start".to_string(),
-            s.integral,
-        ),
-        ("Motor.knee.angle_start".to_string(), s.angle),
-        ("Motor.knee.velocity_start".to_string(), s.velocity),
-        ("Patient.cost.beta".to_string(), p.beta),
-        ("Patient.patient.body_mass".to_string(), p.body_mass),
-    ];
-    for (j, w) in p.weakness.iter().enumerate() {
-        v.push((format!("Patient.patient.weakness[{}]", j + 1), *w));
-    }
-    v.into_iter().map(|(n, x)| (n, Value::Real(x))).collect()
+    // The patient's parameters on the element that has them (controller.* on the
+    // controller, cost.* and patient.* on the patient), and the periodic start.
+    let element = |name: &str| {
+        if name.starts_with("controller.") {
+            "Controller"
+        } else {
+            "Patient"
+        }
+    };
+    p.fmu_parameters()
+        .into_iter()
+        .map(|(n, x)| (format!("{}.{n}", element(&n)), x))
+        .chain([
+            (
+                "Controller.controller.integral_start".to_string(),
+                s.integral,
+            ),
+            ("Motor.knee.angle_start".to_string(), s.angle),
+            ("Motor.knee.velocity_start".to_string(), s.velocity),
+        ])
+        .map(|(n, x)| (n, Value::Real(x)))
+        .collect()
 }
 
 struct Monolithic {

@@ -66,20 +66,6 @@ fn cycle(fmu: &Fmu, reals: &[(String, f64)], inputs: impl Fn(&mut Instance, usiz
     assert!(loud.is_empty(), "{loud:?}");
 }
 
-fn preset_parameters(k: usize) -> Vec<(String, f64)> {
-    let p = &PRESETS[k];
-    let mut v = vec![
-        ("controller.kp".to_string(), p.kp),
-        ("controller.ki".to_string(), p.ki),
-        ("cost.beta".to_string(), p.beta),
-        ("patient.body_mass".to_string(), p.body_mass),
-    ];
-    for (j, w) in p.weakness.iter().enumerate() {
-        v.push((format!("patient.weakness[{}]", j + 1), *w));
-    }
-    v
-}
-
 #[test]
 fn kafo_orthosis_default_cycle_is_all_ok() {
     let fmu = Fmu::open(common::kafo_fmu()).unwrap();
@@ -89,8 +75,8 @@ fn kafo_orthosis_default_cycle_is_all_ok() {
 #[test]
 fn kafo_orthosis_presets_are_all_ok() {
     let fmu = Fmu::open(common::kafo_fmu()).unwrap();
-    for k in 0..PRESETS.len() {
-        cycle(&fmu, &preset_parameters(k), |_, _| {});
+    for p in &PRESETS {
+        cycle(&fmu, &p.fmu_parameters(), |_, _| {});
     }
 }
 
