@@ -5,7 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+pub mod in_process;
+pub mod load_sharing_inputs;
 mod python;
+pub mod sharing_frames;
 #[allow(unused_imports)]
 pub use python::*;
 
@@ -98,4 +101,24 @@ pub fn kafo_fmu() -> PathBuf {
 
 pub fn load_sharing_fmu() -> PathBuf {
     fmu_dir().join("LoadSharing.fmu")
+}
+
+/// The messages of an instance's (or a refused instantiation's) log, one a line.
+pub fn log_messages(records: &[kafo_master::LogRecord]) -> String {
+    records
+        .iter()
+        .map(|r| r.message.as_str())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The names of model `M`'s Real (Float64) outputs, in table order.
+pub fn real_output_names<M: kafo_fmu::fmu::slave::FmuModel>() -> Vec<String> {
+    use kafo_fmu::fmu::variables::{Access, Causality};
+    M::table()
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && matches!(v.access, Access::Float64 { .. }))
+        .map(|v| v.name.clone())
+        .collect()
 }
