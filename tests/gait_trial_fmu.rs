@@ -339,19 +339,7 @@ fn a_negated_knee_is_warned_under_log_status_warning_and_initialization_returns_
     let kafo = Fmu::open(common::kafo_fmu()).expect("open");
     let patient_gait =
         Fmu::open(common::fmu_dir().join("PatientGait.fmu")).expect("open PatientGait");
-    let negated: String = winter_csv()
-        .lines()
-        .map(|l| {
-            if l.starts_with('#') || l.starts_with("time") {
-                return l.to_string();
-            }
-            let mut f: Vec<String> = l.split(',').map(str::to_string).collect();
-            let knee: f64 = f[2].parse().expect("number");
-            f[2] = format!("{}", -knee);
-            f.join(",")
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
+    let negated = common::trial_text::negate_knee(&winter_csv());
     for (fmu, name, text, warned) in [
         (&kafo, "negated.csv", negated.clone(), true),
         (&kafo, "plain.csv", winter_csv(), false),

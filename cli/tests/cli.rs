@@ -3,6 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "../../tests/common/trial_text.rs"]
+mod trial_text;
+
 fn kafo(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_kafo"))
         .args(args)
@@ -312,20 +315,9 @@ fn export_trial_round_trips_through_inverse_dynamics() {
 fn negated_knee_trial(dir: &std::path::Path) -> PathBuf {
     let plain = dir.join("winter.csv");
     let text = export_trial(&plain);
-    let negated: Vec<String> = text
-        .lines()
-        .map(|l| {
-            if l.starts_with('#') || l.starts_with("time") {
-                return l.to_string();
-            }
-            let mut f: Vec<String> = l.split(',').map(str::to_string).collect();
-            let knee: f64 = f[2].parse().expect("knee");
-            f[2] = format!("{}", -knee);
-            f.join(",")
-        })
-        .collect();
+    let negated = trial_text::negate_knee(&text);
     let path = dir.join("negated.csv");
-    std::fs::write(&path, negated.join("\n")).expect("write");
+    std::fs::write(&path, negated).expect("write");
     path
 }
 

@@ -9,6 +9,7 @@ pub mod in_process;
 pub mod load_sharing_inputs;
 mod python;
 pub mod sharing_frames;
+pub mod trial_text;
 #[allow(unused_imports)]
 pub use python::*;
 
