@@ -18,65 +18,79 @@ pub struct ExtractedFmu {
     dir: TempDir,
 }
 
-impl ExtractedFmu {
-    /// Unzip `fmu_path`, rejecting entries that would land outside the directory
-    /// (absolute paths, `..`) and symbolic links (which could point anywhere).
-    pub fn extract(fmu_path: &Path) -> Result<ExtractedFmu> {
-        let file = fs::File::open(fmu_path)
-            .map_err(|e| MasterError::io(format!("opening {}", fmu_path.display()), e))?;
-        let mut zip = zip::ZipArchive::new(io::BufReader::new(file)).map_err(|e| {
-            MasterError::Archive(format!("{} is not a zip archive: {e}", fmu_path.display()))
-        })?;
-        let dir = tempfile::Builder::new()
-            .prefix("kafo-fmu-")
-            .tempdir()
-            .map_err(|e| MasterError::io("creating a temporary directory", e))?;
-        let mut budget = MAX_UNPACKED_BYTES;
-        for i in 0..zip.len() {
-            let mut entry = zip
-                .by_index(i)
-                .map_err(|e| MasterError::Archive(format!("entry #{i}: {e}")))?;
-            let raw_name = String::from_utf8_lossy(entry.name_raw()).into_owned();
-            // enclosed_name() would quietly make "/x" relative; an FMU with absolute
-            // entries is broken or hostile, so refuse it instead.
-            let absolute = raw_name.starts_with(['/', '\\']) || raw_name.get(1..2) == Some(":");
-            let rel = (!absolute)
-                .then(|| entry.enclosed_name())
-                .flatten()
-                .ok_or_else(|| {
-                    MasterError::Archive(format!(
-                        "entry '{raw_name}' has an unsafe path (absolute or leaving the archive)"
-                    ))
-                })?;
-            if entry.is_symlink() {
-                return Err(MasterError::Archive(format!(
-                    "entry '{raw_name}' is a symbolic link, which an FMU must not contain"
-                )));
-            }
-            let target = dir.path().join(&rel);
-            if entry.is_dir() {
-                fs::create_dir_all(&target)
-                    .map_err(|e| MasterError::io(format!("creating {}", target.display()), e))?;
-                continue;
-            }
-            if let Some(parent) = target.parent() {
-                fs::create_dir_all(parent)
-                    .map_err(|e| MasterError::io(format!("creating {}", parent.display()), e))?;
-            }
-            let mut out = fs::File::create(&target)
-                .map_err(|e| MasterError::io(format!("creating {}", target.display()), e))?;
-            // Read one byte past the budget so that exceeding it is detectable.
-            let written = io::copy(&mut (&mut entry).take(budget + 1), &mut out).map_err(|e| {
-                MasterError::Archive(format!("cannot unpack entry '{raw_name}': {e}"))
+/// Unzips `archive` into a new temporary directory (name starting with `prefix`), refusing
+/// entries that would land outside it (absolute paths, `..`), symbolic links (which could
+/// point anywhere) and more than [`MAX_UNPACKED_BYTES`] in all (a zip bomb): the .fmu
+/// importer and the .ssp reader both unpack through it.
+pub(crate) fn unpack(archive: &Path, prefix: &str) -> Result<TempDir> {
+    unpack_within(archive, prefix, MAX_UNPACKED_BYTES)
+}
+
+/// [`unpack`] with `max_bytes` in place of [`MAX_UNPACKED_BYTES`].
+fn unpack_within(archive: &Path, prefix: &str, max_bytes: u64) -> Result<TempDir> {
+    let file = fs::File::open(archive)
+        .map_err(|e| MasterError::io(format!("opening {}", archive.display()), e))?;
+    let mut zip = zip::ZipArchive::new(io::BufReader::new(file)).map_err(|e| {
+        MasterError::Archive(format!("{} is not a zip archive: {e}", archive.display()))
+    })?;
+    let dir = tempfile::Builder::new()
+        .prefix(prefix)
+        .tempdir()
+        .map_err(|e| MasterError::io("creating a temporary directory", e))?;
+    let mut budget = max_bytes;
+    for i in 0..zip.len() {
+        let mut entry = zip
+            .by_index(i)
+            .map_err(|e| MasterError::Archive(format!("entry #{i}: {e}")))?;
+        let raw_name = String::from_utf8_lossy(entry.name_raw()).into_owned();
+        // enclosed_name() would quietly make "/x" relative; an FMU with absolute
+        // entries is broken or hostile, so refuse it instead.
+        let absolute = raw_name.starts_with(['/', '\\']) || raw_name.get(1..2) == Some(":");
+        let rel = (!absolute)
+            .then(|| entry.enclosed_name())
+            .flatten()
+            .ok_or_else(|| {
+                MasterError::Archive(format!(
+                    "entry '{raw_name}' has an unsafe path (absolute or leaving the archive)"
+                ))
             })?;
-            if written > budget {
-                return Err(MasterError::Archive(format!(
-                    "archive unpacks to more than {MAX_UNPACKED_BYTES} bytes"
-                )));
-            }
-            budget -= written;
+        if entry.is_symlink() {
+            return Err(MasterError::Archive(format!(
+                "entry '{raw_name}' is a symbolic link, which an FMU or SSP must not contain"
+            )));
         }
-        Ok(ExtractedFmu { dir })
+        let target = dir.path().join(&rel);
+        if entry.is_dir() {
+            fs::create_dir_all(&target)
+                .map_err(|e| MasterError::io(format!("creating {}", target.display()), e))?;
+            continue;
+        }
+        if let Some(parent) = target.parent() {
+            fs::create_dir_all(parent)
+                .map_err(|e| MasterError::io(format!("creating {}", parent.display()), e))?;
+        }
+        let mut out = fs::File::create(&target)
+            .map_err(|e| MasterError::io(format!("creating {}", target.display()), e))?;
+        // Read one byte past the budget so that exceeding it is detectable.
+        let written = io::copy(&mut (&mut entry).take(budget + 1), &mut out)
+            .map_err(|e| MasterError::Archive(format!("cannot unpack entry '{raw_name}': {e}")))?;
+        if written > budget {
+            return Err(MasterError::Archive(format!(
+                "{} unpacks to more than {max_bytes} bytes",
+                archive.display()
+            )));
+        }
+        budget -= written;
+    }
+    Ok(dir)
+}
+
+impl ExtractedFmu {
+    /// Unzips `fmu_path` ([`unpack`]).
+    pub fn extract(fmu_path: &Path) -> Result<ExtractedFmu> {
+        Ok(ExtractedFmu {
+            dir: unpack(fmu_path, "kafo-fmu-")?,
+        })
     }
 
     /// The directory the archive was unpacked into.
@@ -305,6 +319,25 @@ mod tests {
         zw.finish().unwrap();
         let err = ExtractedFmu::extract(&fmu).unwrap_err().to_string();
         assert!(err.contains("symbolic link"), "{err}");
+    }
+
+    #[test]
+    fn rejects_an_archive_that_unpacks_beyond_the_budget() {
+        let tmp = tempfile::tempdir().unwrap();
+        let zip = tmp.path().join("bomb.ssp");
+        let zeros = vec![0u8; 2 << 20];
+        write_zip(&zip, &[("a.bin", &zeros[..1 << 20]), ("b.bin", &zeros)]);
+        assert!(fs::metadata(&zip).unwrap().len() < 20_000);
+        // 3 MiB in all: one byte less is refused, exactly that is unpacked.
+        let err = unpack_within(&zip, "t", (3 << 20) - 1)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("unpacks to more than 3145727 bytes"), "{err}");
+        let dir = unpack_within(&zip, "t", 3 << 20).unwrap();
+        assert_eq!(
+            fs::metadata(dir.path().join("b.bin")).unwrap().len(),
+            2 << 20
+        );
     }
 
     #[test]

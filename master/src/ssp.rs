@@ -730,6 +730,31 @@ mod tests {
     }
 
     #[test]
+    fn a_package_entry_outside_the_archive_or_a_link_is_refused() {
+        // SspPackage unpacks the whole archive (the FMUs it runs) as the FMU importer
+        // does: an entry that would land outside its directory is refused, not written.
+        let ssd = b"<ssd:SystemStructureDescription name=\"S\" version=\"1.0\">\
+                    </ssd:SystemStructureDescription>"
+            .to_vec();
+        let tmp = archive(&[
+            ("SystemStructure.ssd", ssd.clone()),
+            ("../escaped.txt", b"x".to_vec()),
+        ]);
+        let Err(e) = crate::system::SspPackage::open(tmp.path()) else {
+            panic!("an entry outside the archive was accepted");
+        };
+        assert!(e.to_string().contains("unsafe path"), "{e}");
+        let outside = tmp.path().parent().unwrap().join("escaped.txt");
+        assert!(!outside.exists());
+        let tmp = archive(&[("SystemStructure.ssd", ssd)]);
+        let package = crate::system::SspPackage::open(tmp.path());
+        assert_eq!(
+            package.ok().map(|p| p.structure.name),
+            Some("S".to_string())
+        );
+    }
+
+    #[test]
     fn an_entry_of_exactly_the_bound_is_read() {
         let text = vec![b' '; MAX_ENTRY_BYTES as usize];
         let tmp = archive(&[("a.ssv", text.clone())]);

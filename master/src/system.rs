@@ -555,14 +555,7 @@ impl SspPackage {
                 }
             }
         };
-        let dir =
-            tempfile::tempdir().map_err(|e| MasterError::io("cannot create a temp dir", e))?;
-        let f = std::fs::File::open(path)
-            .map_err(|e| MasterError::io(format!("cannot open {}", path.display()), e))?;
-        let mut z = zip::ZipArchive::new(f)
-            .map_err(|e| MasterError::Archive(format!("{}: {e}", path.display())))?;
-        z.extract(dir.path())
-            .map_err(|e| MasterError::Archive(format!("{}: {e}", path.display())))?;
+        let dir = crate::archive::unpack(path, "kafo-ssp-")?;
         let structure = ssp::read_ssd(&entry_text(path, &chosen.file)?)?;
         let mut parameter_sets = Vec::new();
         for src in &structure.parameter_bindings {
