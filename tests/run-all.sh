@@ -40,8 +40,8 @@ export KAFO_PYTHON="$PWD/.venv/bin/python"
 lap "Debian packages and .venv"
 
 # Portable binaries (cli/tests/portable.rs checks them): linux64 against glibc 2.17,
-# win64 with kafo.exe for the wine test and aarch64-linux with its kafo for the qemu test;
-# `kafo dist` installs its tools (Debian packages, python/requirements-dist.txt into .venv)
+# win64 and aarch64-linux with the test master kafo-run (master/examples/) for the wine and
+# qemu tests; `kafo dist` installs its tools (Debian packages, python/requirements-dist.txt into .venv)
 # and writes dist/*.fmu.
 cargo run --release -- dist --install-tools --windows-cli --arm-cli
 lap "kafo dist"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# cross-build.sh — portable release binaries of the FMU cdylib (and optionally a CLI bin):
+# cross-build.sh — portable release binaries of the FMU cdylib (and optionally a test master):
 #   linux64: glibc-2.17 compatible .so via cargo-zigbuild (zig + cargo-zigbuild in .venv),
 #            std rebuilt by Debian's rustc-web
-#   aarch64: glibc-2.17 compatible aarch64-linux .so (and CLI) via cargo-zigbuild, std
+#   aarch64: glibc-2.17 compatible aarch64-linux .so (and test master) via cargo-zigbuild, std
 #            rebuilt by Debian's rustc-web; run in the tests under qemu-aarch64.
 #   win64:   .dll/.exe via Debian's rustc-web/cargo-web + mingw-w64, std rebuilt for
 #            x86_64-win7-windows-gnu (imports ADVAPI32 RNG, not bcryptprimitives!ProcessPrng,
@@ -10,16 +10,16 @@
 # It installs nothing: `kafo dist` (cli/src/dist.rs) checks the tools first, says what is
 # missing and installs it with --install-tools, then runs this script. Run from the cargo
 # workspace root, e.g.
-#   tools/cross-build.sh --package kafo-fmu --lib-name kafo_fmu --bin-package kafo --bin kafo
+#   tools/cross-build.sh --package kafo-fmu --lib-name kafo_fmu --bin-package kafo-master --example kafo-run
 # Outputs: <target-dir>/x86_64-unknown-linux-gnu/<profile>/lib<lib>.so
-#          <target-dir>/aarch64-unknown-linux-gnu/<profile>/lib<lib>.so, release/<bin>
-#          <win-target-dir>/<win-triple>/<profile>/<lib>.dll, <bin>.exe
+#          <target-dir>/aarch64-unknown-linux-gnu/<profile>/lib<lib>.so, release/[examples/]<bin>
+#          <win-target-dir>/<win-triple>/<profile>/<lib>.dll, release/[examples/]<bin>.exe
 # The cargo profile is `dist` (Cargo.toml: release + fat LTO, one codegen unit, no symbol
 # table); with `cargo rustc --crate-type cdylib` (so LTO applies) and std rebuilt without
 # its backtrace symbolizer, each .fmu with both platforms stays under 1 MB.
 set -euo pipefail
 
-PKG=kafo-fmu LIB=kafo_fmu BIN_PKG="" BIN="" TARGET_DIR="" WIN_TARGET_DIR=""
+PKG=kafo-fmu LIB=kafo_fmu BIN_PKG="" BIN="" BIN_KIND=bin TARGET_DIR="" WIN_TARGET_DIR=""
 WIN_TRIPLE=x86_64-win7-windows-gnu STRIP="" PLATFORMS="linux win" PROFILE=dist
 GLIBC_MAX=2.17
 usage() {
@@ -29,6 +29,7 @@ usage: $0 [options]
   --lib-name L           lib name of that package           (default: $LIB)
   --bin-package P        package of the CLI binary          (default: same as --package)
   --bin B                also build binary B
+  --example E            also build example E of the --bin-package (instead of --bin)
   --target-dir D         target dir for the linux build     (default: cargo's, i.e. ./target;
                          zigbuild output lands in its own triple folder)
   --win-target-dir D     target dir for the windows build   (default: <target-dir>/win;
@@ -48,7 +49,8 @@ while [ $# -gt 0 ]; do
     -p|--package) PKG=$2; shift ;;
     --lib-name) LIB=$2; shift ;;
     --bin-package) BIN_PKG=$2; shift ;;
-    --bin) BIN=$2; shift ;;
+    --bin) BIN=$2; BIN_KIND=bin; shift ;;
+    --example) BIN=$2; BIN_KIND=example; shift ;;
     --target-dir) TARGET_DIR=$2; shift ;;
     --win-target-dir) WIN_TARGET_DIR=$2; shift ;;
     --win-triple) WIN_TRIPLE=$2; shift ;;
@@ -62,6 +64,9 @@ while [ $# -gt 0 ]; do
 done
 [ -f Cargo.toml ] || die "run from the cargo workspace root (no Cargo.toml in $PWD)"
 BIN_PKG=${BIN_PKG:-$PKG}
+# cargo's flag for the extra binary and the folder below <profile>/ it lands in.
+BIN_ARGS=(--"$BIN_KIND" "$BIN") BIN_SUBDIR=""
+[ "$BIN_KIND" = example ] && BIN_SUBDIR=examples/
 ROOT=$PWD
 # Absolute target dirs. Ask cargo for the default so CARGO_TARGET_DIR / config are honoured.
 if [ -z "$TARGET_DIR" ]; then
@@ -114,17 +119,18 @@ build_linux() {
     || die "linux cdylib build failed"
   local files=("$TARGET_DIR/$triple/$PROFILE/lib$LIB.so")
   if [ -n "$BIN" ]; then
-    # The CLI is a test tool, not shipped: the release profile (no LTO) builds it faster,
-    # for aarch64 without default features (no PNG rendering). rustup's std serves x86-64; for aarch64 (no rustup std here) std is rebuilt as above.
+    # The test master is not shipped: the release profile (no LTO) builds it faster, without
+    # default features. rustup's std serves x86-64; for aarch64 (no rustup std here) std is
+    # rebuilt as above.
     if [ "$triple" = x86_64-unknown-linux-gnu ]; then
       run cargo zigbuild --release --target "$triple.$GLIBC_MAX" --target-dir "$TARGET_DIR" \
-        -p "$BIN_PKG" --bin "$BIN" || die "linux bin build failed"
+        -p "$BIN_PKG" "${BIN_ARGS[@]}" || die "linux bin build failed"
     else
       run env "${envs[@]}" cargo-zigbuild build --release --target "$triple.$GLIBC_MAX" \
-        --target-dir "$TARGET_DIR" -Zbuild-std=std,panic_abort -p "$BIN_PKG" --bin "$BIN" \
+        --target-dir "$TARGET_DIR" -Zbuild-std=std,panic_abort -p "$BIN_PKG" "${BIN_ARGS[@]}" \
         --no-default-features || die "$triple bin build failed"
     fi
-    files+=("$TARGET_DIR/$triple/release/$BIN")
+    files+=("$TARGET_DIR/$triple/release/$BIN_SUBDIR$BIN")
   fi
   # Check the newest GLIBC_x.y version each file requires.
   local f max
@@ -170,11 +176,11 @@ build_win() {
     say "WARNING: $LIB.dll imports bcryptprimitives.dll (ProcessPrng): fails under Wine < 9"
   fi
   [ -n "$BIN" ] || return 0
-  # The CLI is a test tool, not shipped: the release profile (no LTO) and no default
-  # features (no PNG rendering of the report) build it faster.
-  out=$WIN_TARGET_DIR/$t/release
+  # The test master is not shipped: the release profile (no LTO) and no default features
+  # build it faster.
+  out=$WIN_TARGET_DIR/$t/release/${BIN_SUBDIR%/}
   run env "${envs[@]}" "$cargo" build --release -Zbuild-std=std,panic_abort --target "$t" \
-    --target-dir "$WIN_TARGET_DIR" -p "$BIN_PKG" --bin "$BIN" --no-default-features \
+    --target-dir "$WIN_TARGET_DIR" -p "$BIN_PKG" "${BIN_ARGS[@]}" --no-default-features \
     || die "windows bin build failed"
   [ -f "$out/$BIN.exe" ] || die "missing output $out/$BIN.exe"
   say "OK $out/$BIN.exe: $(size_of "$out/$BIN.exe")"

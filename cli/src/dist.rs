@@ -60,13 +60,13 @@ pub struct Target {
     pub script_platform: &'static str,
 }
 
-/// The win64 build with `--windows-cli` also builds the CLI (for the tests under wine):
-/// target/win/x86_64-win7-windows-gnu/release/kafo.exe.
-pub const WINDOWS_CLI: &str = "win/x86_64-win7-windows-gnu/release/kafo.exe";
+/// The win64 build with `--windows-cli` also builds the test master kafo-run
+/// (master/examples/kafo-run.rs, for the tests under wine).
+pub const WINDOWS_CLI: &str = "win/x86_64-win7-windows-gnu/release/examples/kafo-run.exe";
 
-/// The aarch64-linux build with `--arm-cli` also builds the CLI (for the tests under
-/// qemu-aarch64): target/aarch64-unknown-linux-gnu/release/kafo.
-pub const ARM_CLI: &str = "aarch64-unknown-linux-gnu/release/kafo";
+/// The aarch64-linux build with `--arm-cli` also builds the test master kafo-run (for the
+/// tests under qemu-aarch64).
+pub const ARM_CLI: &str = "aarch64-unknown-linux-gnu/release/examples/kafo-run";
 
 /// The sysroot of Debian's aarch64 C library (libc6-arm64-cross), for `qemu-aarch64 -L`.
 pub const AARCH64_SYSROOT: &str = "/usr/aarch64-linux-gnu";
@@ -269,9 +269,9 @@ pub struct DistOptions {
     /// Target names (empty: all of [`TARGETS`]).
     pub platforms: Vec<String>,
     pub install_tools: bool,
-    /// Also build kafo.exe with the win64 target ([`WINDOWS_CLI`]).
+    /// Also build the test master kafo-run.exe with the win64 target ([`WINDOWS_CLI`]).
     pub windows_cli: bool,
-    /// Also build the aarch64 kafo with the aarch64-linux target ([`ARM_CLI`]).
+    /// Also build the aarch64 kafo-run with the aarch64-linux target ([`ARM_CLI`]).
     pub arm_cli: bool,
 }
 
@@ -463,7 +463,9 @@ pub fn build_binaries(opts: &DistOptions) -> Result<Vec<(Platform, PathBuf)>, St
         if (t.platform == Platform::Win64 && opts.windows_cli)
             || (t.platform == Platform::Aarch64Linux && opts.arm_cli)
         {
-            c.args(["--bin-package", "kafo", "--bin", "kafo"]);
+            // A master of the importer alone (not the whole CLI): std is rebuilt for it,
+            // and it needs a fraction of the CLI's crates.
+            c.args(["--bin-package", "kafo-master", "--example", "kafo-run"]);
         }
         run(c).map_err(|e| format!("building {}: {e}", t.name))?;
         let lib = library(&env.target_dir, t.platform);

@@ -13,7 +13,7 @@ use kafo_fmu::model::gait;
 use kafo_fmu::model::mechanics;
 use kafo_fmu::model::patient::PRESETS;
 use kafo_master::package::{write_fmu, FmuContents, Platform};
-use kafo_master::{self as master, Fmu, SimulationOptions, Value};
+use kafo_master::{self as master, Fmu, SimulationOptions};
 use rayon::prelude::*;
 
 /// kafo — reference FMI 2.0 FMUs of a stance-control knee-ankle-foot orthosis.
@@ -108,12 +108,13 @@ struct DistArgs {
     /// PyPI packages of python/requirements-dist.txt into .venv.
     #[arg(long)]
     install_tools: bool,
-    /// With win64: also build kafo.exe (target/win/x86_64-win7-windows-gnu/release/), which
-    /// the tests run under wine.
+    /// With win64: also build the test master kafo-run.exe (master/examples/kafo-run.rs;
+    /// target/win/x86_64-win7-windows-gnu/release/examples/), which the tests run under wine.
     #[arg(long)]
     windows_cli: bool,
-    /// With aarch64-linux: also build the aarch64 kafo
-    /// (target/aarch64-unknown-linux-gnu/release/), which the tests run under qemu-aarch64.
+    /// With aarch64-linux: also build the aarch64 test master kafo-run
+    /// (target/aarch64-unknown-linux-gnu/release/examples/), which the tests run under
+    /// qemu-aarch64.
     #[arg(long)]
     arm_cli: bool,
 }
@@ -593,42 +594,16 @@ fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let (Some(fmu_path), Some(stop), Some(step)) = (&a.fmu, a.stop_time, a.step) else {
         return Err("simulate needs --fmu PATH --stop-time T --step H (or --ssp FILE.ssp)".into());
     };
-    let start = a.start_time.unwrap_or(0.0);
-    if step <= 0.0 {
-        return Err(format!("--step must be > 0, got {step}"));
-    }
-    if stop < start {
-        return Err(format!("--stop-time {stop} is before --start-time {start}"));
-    }
     // FMI 2.0 or 3.0, as its modelDescription.xml says; the same run and CSV either way.
-    let fmu = master::AnyFmu::open(fmu_path).map_err(|e| e.to_string())?;
-    let mut parameters = Vec::new();
-    for s in &a.set {
-        let (name, mut value) =
-            master::parse_assignment(s, master::CoSimFmu::model_description(&fmu))
-                .map_err(|e| e.to_string())?;
-        if name == "gait.trial_file" {
-            if let Value::String(v) = &value {
-                let p = std::path::Path::new(v);
-                if p.is_relative() && !v.is_empty() && p.is_file() {
-                    let abs =
-                        std::path::absolute(p).map_err(|e| format!("gait.trial_file {v}: {e}"))?;
-                    value = Value::String(abs.to_string_lossy().into_owned());
-                }
-            }
-        }
-        parameters.push((name, value));
-    }
-    let opts = SimulationOptions {
-        start_time: start,
+    let result = master::simulate_file(&master::FileRun {
+        fmu: fmu_path,
+        start_time: a.start_time.unwrap_or(0.0),
         stop_time: stop,
         step_size: step,
-        parameters,
-        outputs: Vec::new(),
-        logging_on: false,
-    };
-    let result = master::simulate(&fmu, &opts).map_err(|e| e.to_string())?;
-    result.write_csv(&a.out).map_err(|e| e.to_string())?;
+        set: &a.set,
+        out: &a.out,
+    })
+    .map_err(|e| e.to_string())?;
     println!(
         "{} rows of {} outputs written to {}",
         result.time.len(),

@@ -32,15 +32,14 @@ const WIN64_FMU: Artifact = (
     "win/x86_64-win7-windows-gnu/dist/kafo_fmu.dll",
     "the win64 FMU binary",
 );
-const WIN64_KAFO: Artifact = (
-    "win/x86_64-win7-windows-gnu/release/kafo.exe",
-    "the win64 kafo.exe",
-);
+/// The test master (master/examples/kafo-run.rs: `kafo simulate --fmu`'s run, the
+/// importer alone) for win64.
+const WIN64_MASTER: Artifact = (kafo::dist::WINDOWS_CLI, "the win64 kafo-run.exe");
 const AARCH64_FMU: Artifact = (
     "aarch64-unknown-linux-gnu/dist/libkafo_fmu.so",
     "the aarch64-linux FMU binary",
 );
-const AARCH64_KAFO: Artifact = ("aarch64-unknown-linux-gnu/release/kafo", "the aarch64 kafo");
+const AARCH64_MASTER: Artifact = (kafo::dist::ARM_CLI, "the aarch64 kafo-run");
 
 /// The artifact's path; fails the test when it is missing.
 fn built((path, what): Artifact) -> PathBuf {
@@ -254,7 +253,7 @@ fn linux64_needs_at_most_glibc_2_17_and_matches_the_native_build_bit_for_bit() {
 #[ignore = "needs the portable build (cargo run --release -- dist --install-tools --windows-cli) and wine64 (Debian package)"]
 fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
     let dll = built(WIN64_FMU);
-    let exe = built(WIN64_KAFO);
+    let exe = built(WIN64_MASTER);
     let wine = Path::new("/usr/lib/wine/wine64").to_path_buf();
     assert!(
         wine.is_file(),
@@ -269,14 +268,14 @@ fn win64_dll_exports_only_fmi_and_runs_under_wine_like_linux64() {
     );
 
     let dir = package_beside_host(kafo_master::package::Platform::Win64, dll);
-    std::fs::copy(&exe, dir.path().join("kafo.exe")).unwrap();
+    std::fs::copy(&exe, dir.path().join("kafo-run.exe")).unwrap();
     let prefix = tempfile::tempdir().unwrap();
     assert_cycles_match_host("win64", dir.path(), |args| {
         let mut c = Command::new(&wine);
         c.env("WINEPREFIX", prefix.path())
             .env("WINEDEBUG", "-all")
             .env("WINEDLLOVERRIDES", "mscoree,mshtml=")
-            .arg("kafo.exe")
+            .arg("kafo-run.exe")
             .args(args);
         c
     });
@@ -346,7 +345,7 @@ fn assert_cycles_match_host(label: &str, dir: &Path, foreign: impl Fn(&[String])
 #[ignore = "needs the portable build (cargo run --release -- dist --install-tools --arm-cli) and qemu-user (Debian package)"]
 fn aarch64_linux_runs_under_qemu_like_linux64() {
     let so = built(AARCH64_FMU);
-    let exe = built(AARCH64_KAFO);
+    let exe = built(AARCH64_MASTER);
     let sysroot = Path::new("/usr/aarch64-linux-gnu");
     assert!(
         sysroot.join("lib/ld-linux-aarch64.so.1").exists(),
@@ -413,8 +412,8 @@ fn every_fmu_with_linux64_and_win64_is_at_most_1_mb() {
 }
 
 /// The FMI 3.0 archives with the three shipped platforms (x86_64-linux for glibc 2.17,
-/// x86_64-windows, aarch64-linux): each at most 2 MB, and the cross-built masters (kafo.exe
-/// under wine, the aarch64 kafo under qemu) load their platform's binary from them and
+/// x86_64-windows, aarch64-linux): each at most 2 MB, and the cross-built masters (kafo-run.exe
+/// under wine, the aarch64 kafo-run under qemu) load their platform's binary from them and
 /// agree with this host's run of the same archives.
 #[test]
 #[ignore = "needs the portable build (cargo run --release -- dist --install-tools --windows-cli --arm-cli), wine64 and qemu-user (Debian packages)"]
@@ -424,8 +423,8 @@ fn fmi3_archives_with_three_platforms_run_under_wine_and_qemu_like_the_host() {
         LINUX64_FMU,
         WIN64_FMU,
         AARCH64_FMU,
-        WIN64_KAFO,
-        AARCH64_KAFO,
+        WIN64_MASTER,
+        AARCH64_MASTER,
     ]
     .map(built);
     let dir = tempfile::tempdir().unwrap();
@@ -463,14 +462,14 @@ fn fmi3_archives_with_three_platforms_run_under_wine_and_qemu_like_the_host() {
         );
     }
     eprintln!("FMI 3.0 FMU sizes with three platforms [bytes]: {sizes:?}");
-    std::fs::copy(&exe, dir.path().join("kafo.exe")).unwrap();
+    std::fs::copy(&exe, dir.path().join("kafo-run.exe")).unwrap();
     let prefix = tempfile::tempdir().unwrap();
     assert_cycles_match_host("x86_64-windows (FMI 3.0)", dir.path(), |args| {
         let mut c = Command::new("/usr/lib/wine/wine64");
         c.env("WINEPREFIX", prefix.path())
             .env("WINEDEBUG", "-all")
             .env("WINEDLLOVERRIDES", "mscoree,mshtml=")
-            .arg("kafo.exe")
+            .arg("kafo-run.exe")
             .args(args);
         c
     });

@@ -34,7 +34,7 @@ pub use model_description::{
     Causality, CoSimulation, DefaultExperiment, FmiVersion, Initial, LogCategory, ModelDescription,
     ScalarVariable, VarType, Variability,
 };
-pub use simulate::{simulate, SimulationOptions, SimulationResult};
+pub use simulate::{simulate, simulate_file, FileRun, SimulationOptions, SimulationResult};
 pub use value::{parse_assignment, Value};
 
 /// Everything that can go wrong while importing or running an FMU.

@@ -44,6 +44,62 @@ impl SimulationOptions {
     }
 }
 
+/// One run of one .fmu file as `kafo simulate --fmu` and the cross-built test master
+/// `kafo-run` take it (master/examples/kafo-run.rs): both go through [`simulate_file`].
+#[derive(Debug, Clone)]
+pub struct FileRun<'a> {
+    pub fmu: &'a Path,
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+    /// `NAME=VALUE` start values, parsed by the variable's declared type.
+    pub set: &'a [String],
+    /// The CSV written: time and every output.
+    pub out: &'a Path,
+}
+
+/// Opens `run.fmu` (FMI 2.0 or 3.0, as its modelDescription.xml says), sets the start
+/// values, simulates and writes the CSV. A relative `gait.trial_file` that exists in the
+/// working directory is passed as its absolute path (the FMU resolves relative names
+/// against its resources/).
+pub fn simulate_file(run: &FileRun) -> Result<SimulationResult> {
+    let invalid = |m: String| Err(MasterError::InvalidArgument(m));
+    if run.step_size.is_nan() || run.step_size <= 0.0 {
+        return invalid(format!("--step must be > 0, got {}", run.step_size));
+    }
+    if run.stop_time < run.start_time {
+        return invalid(format!(
+            "--stop-time {} is before --start-time {}",
+            run.stop_time, run.start_time
+        ));
+    }
+    let fmu = super::AnyFmu::open(run.fmu)?;
+    let mut parameters = Vec::new();
+    for s in run.set {
+        let (name, mut value) = super::parse_assignment(s, fmu.model_description())?;
+        if let (true, Value::String(v)) = (name == "gait.trial_file", &value) {
+            let p = Path::new(v);
+            if p.is_relative() && !v.is_empty() && p.is_file() {
+                let abs = std::path::absolute(p)
+                    .map_err(|e| MasterError::io(format!("gait.trial_file {v}"), e))?;
+                value = Value::String(abs.to_string_lossy().into_owned());
+            }
+        }
+        parameters.push((name, value));
+    }
+    let opts = SimulationOptions {
+        start_time: run.start_time,
+        stop_time: run.stop_time,
+        step_size: run.step_size,
+        parameters,
+        outputs: Vec::new(),
+        logging_on: false,
+    };
+    let result = simulate(&fmu, &opts)?;
+    result.write_csv(run.out)?;
+    Ok(result)
+}
+
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SimulationResult {
     pub names: Vec<String>,
