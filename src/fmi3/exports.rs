@@ -24,7 +24,9 @@ const NO_STRUCTURAL: &str =
     "the FMU has no structural parameters, so there is no Configuration Mode";
 
 fn refuse(c: fmi3Instance, function: &str, why: &str) -> fmi3Status {
-    // SAFETY: `checked` only dereferences `c` after recognising it as a live instance.
+    // SAFETY: `c` is what the master passed to an fmi3 function: NULL or a pointer it got
+    // from fmi3InstantiateCoSimulation ([`guard`]'s contract; it reads the instance's
+    // magic through any other non-NULL pointer, which the FMI standard does not allow).
     unsafe { calls::unsupported(c, function, state::ANY_BUT_FATAL, why).code() }
 }
 
