@@ -40,113 +40,167 @@ fn typed_var<'a>(
     Ok(var)
 }
 
-/// A Co-Simulation instance of either FMI version, in the version-neutral types of the
-/// model description (Real = Float64, Integer = Int32).
-pub trait CoSimInstance {
-    fn model_description(&self) -> &ModelDescription;
-    /// FMI 2.0: fmi2SetupExperiment then fmi2EnterInitializationMode; FMI 3.0:
-    /// fmi3EnterInitializationMode. `None` means "not defined".
-    fn initialize(
-        &mut self,
-        tolerance: Option<f64>,
-        start_time: f64,
-        stop_time: Option<f64>,
-    ) -> Result<Status>;
-    fn exit_initialization_mode(&mut self) -> Result<Status>;
-    /// One communication step from `t` (no FMU state is set back before `t`). FMI 3.0:
-    /// an event, early-return or termination request is a [`MasterError::Protocol`].
-    fn step(&mut self, t: f64, h: f64) -> Result<Status>;
-    fn terminate(&mut self) -> Result<Status>;
-    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<Status>;
-    fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<Status>;
-    fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<Status>;
-    fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<Status>;
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status>;
-    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<Status>;
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<Status>;
-    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<Status>;
-    /// Remove and return everything logged so far.
-    fn take_log(&self) -> Vec<LogRecord>;
-
-    /// The value reference of the variable called `name`.
-    fn value_reference(&self, name: &str) -> Result<u32> {
-        Ok(self.model_description().require(name)?.value_reference)
-    }
-
-    fn get_real_by_name(&mut self, name: &str) -> Result<f64> {
-        let vr = typed_var(self.model_description(), name, &[VarType::Real])?.value_reference;
-        let mut v = [0.0];
-        self.get_real(&[vr], &mut v)?;
-        Ok(v[0])
-    }
-
-    fn get_integer_by_name(&mut self, name: &str) -> Result<i32> {
-        let want = [VarType::Integer, VarType::Enumeration];
-        let vr = typed_var(self.model_description(), name, &want)?.value_reference;
-        let mut v = [0];
-        self.get_integer(&[vr], &mut v)?;
-        Ok(v[0])
-    }
-
-    fn get_boolean_by_name(&mut self, name: &str) -> Result<bool> {
-        let vr = typed_var(self.model_description(), name, &[VarType::Boolean])?.value_reference;
-        let mut v = [false];
-        self.get_boolean(&[vr], &mut v)?;
-        Ok(v[0])
-    }
-
-    fn get_string_by_name(&mut self, name: &str) -> Result<String> {
-        let vr = typed_var(self.model_description(), name, &[VarType::String])?.value_reference;
-        let mut v = [String::new()];
-        self.get_string(&[vr], &mut v)?;
-        let [s] = v;
-        Ok(s)
-    }
-
-    fn set_real_by_name(&mut self, name: &str, value: f64) -> Result<Status> {
-        let vr = typed_var(self.model_description(), name, &[VarType::Real])?.value_reference;
-        self.set_real(&[vr], &[value])
-    }
-
-    fn set_integer_by_name(&mut self, name: &str, value: i32) -> Result<Status> {
-        let want = [VarType::Integer, VarType::Enumeration];
-        let vr = typed_var(self.model_description(), name, &want)?.value_reference;
-        self.set_integer(&[vr], &[value])
-    }
-
-    fn set_boolean_by_name(&mut self, name: &str, value: bool) -> Result<Status> {
-        let vr = typed_var(self.model_description(), name, &[VarType::Boolean])?.value_reference;
-        self.set_boolean(&[vr], &[value])
-    }
-
-    fn set_string_by_name(&mut self, name: &str, value: &str) -> Result<Status> {
-        let vr = typed_var(self.model_description(), name, &[VarType::String])?.value_reference;
-        self.set_string(&[vr], &[value])
-    }
-
-    /// Set a variable from a [`Value`] of its type (an Integer may set a Real).
-    fn set_value_by_name(&mut self, name: &str, value: &Value) -> Result<Status> {
-        let var = self.model_description().require(name)?;
-        let vr = var.value_reference;
-        match coerce(value, var)? {
-            Value::Real(v) => self.set_real(&[vr], &[v]),
-            Value::Integer(v) => self.set_integer(&[vr], &[v]),
-            Value::Boolean(v) => self.set_boolean(&[vr], &[v]),
-            Value::String(v) => self.set_string(&[vr], &[&v]),
-        }
-    }
-
-    /// Read a variable as a [`Value`] of its declared type.
-    fn get_value_by_name(&mut self, name: &str) -> Result<Value> {
-        let var_type = self.model_description().require(name)?.var_type;
-        Ok(match var_type {
-            VarType::Real => Value::Real(self.get_real_by_name(name)?),
-            VarType::Integer | VarType::Enumeration => {
-                Value::Integer(self.get_integer_by_name(name)?)
+/// Declares [`CoSimInstance`] and, from the same list of required methods, the impl for
+/// [`AnyInstance`] that forwards each of them to the instance it holds; `provided` holds
+/// the provided methods, which `AnyInstance` inherits.
+macro_rules! co_sim_instance {
+    (
+        $(#[$attr:meta])*
+        pub trait CoSimInstance {
+            by_ref {
+                $($(#[$ref_attr:meta])* fn $ref_name:ident(&self) -> $ref_ret:ty;)*
             }
-            VarType::Boolean => Value::Boolean(self.get_boolean_by_name(name)?),
-            VarType::String => Value::String(self.get_string_by_name(name)?),
-        })
+            by_mut {
+                $($(#[$mut_attr:meta])*
+                fn $mut_name:ident(&mut self $(, $arg:ident: $t:ty)* $(,)?) -> $mut_ret:ty;)*
+            }
+            provided { $($provided:tt)* }
+        }
+    ) => {
+        $(#[$attr])*
+        pub trait CoSimInstance {
+            $($(#[$ref_attr])* fn $ref_name(&self) -> $ref_ret;)*
+            $($(#[$mut_attr])* fn $mut_name(&mut self $(, $arg: $t)*) -> $mut_ret;)*
+            $($provided)*
+        }
+
+        impl CoSimInstance for AnyInstance {
+            $(fn $ref_name(&self) -> $ref_ret {
+                match self {
+                    AnyInstance::Fmi2(i) => CoSimInstance::$ref_name(i),
+                    AnyInstance::Fmi3(i) => CoSimInstance::$ref_name(i),
+                }
+            })*
+            $(fn $mut_name(&mut self $(, $arg: $t)*) -> $mut_ret {
+                match self {
+                    AnyInstance::Fmi2(i) => CoSimInstance::$mut_name(i $(, $arg)*),
+                    AnyInstance::Fmi3(i) => CoSimInstance::$mut_name(i $(, $arg)*),
+                }
+            })*
+        }
+    };
+}
+
+co_sim_instance! {
+    /// A Co-Simulation instance of either FMI version, in the version-neutral types of the
+    /// model description (Real = Float64, Integer = Int32).
+    pub trait CoSimInstance {
+        by_ref {
+            fn model_description(&self) -> &ModelDescription;
+            /// Remove and return everything logged so far.
+            fn take_log(&self) -> Vec<LogRecord>;
+        }
+        by_mut {
+            /// FMI 2.0: fmi2SetupExperiment then fmi2EnterInitializationMode; FMI 3.0:
+            /// fmi3EnterInitializationMode. `None` means "not defined".
+            fn initialize(
+                &mut self,
+                tolerance: Option<f64>,
+                start_time: f64,
+                stop_time: Option<f64>,
+            ) -> Result<Status>;
+            fn exit_initialization_mode(&mut self) -> Result<Status>;
+            /// One communication step from `t` (no FMU state is set back before `t`). FMI 3.0:
+            /// an event, early-return or termination request is a [`MasterError::Protocol`].
+            fn step(&mut self, t: f64, h: f64) -> Result<Status>;
+            fn terminate(&mut self) -> Result<Status>;
+            fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<Status>;
+            fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<Status>;
+            fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<Status>;
+            fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<Status>;
+            fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status>;
+            fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<Status>;
+            fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<Status>;
+            fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<Status>;
+        }
+        provided {
+            /// The value reference of the variable called `name`.
+            fn value_reference(&self, name: &str) -> Result<u32> {
+                Ok(self.model_description().require(name)?.value_reference)
+            }
+
+            fn get_real_by_name(&mut self, name: &str) -> Result<f64> {
+                let md = self.model_description();
+                let vr = typed_var(md, name, &[VarType::Real])?.value_reference;
+                let mut v = [0.0];
+                self.get_real(&[vr], &mut v)?;
+                Ok(v[0])
+            }
+
+            fn get_integer_by_name(&mut self, name: &str) -> Result<i32> {
+                let want = [VarType::Integer, VarType::Enumeration];
+                let vr = typed_var(self.model_description(), name, &want)?.value_reference;
+                let mut v = [0];
+                self.get_integer(&[vr], &mut v)?;
+                Ok(v[0])
+            }
+
+            fn get_boolean_by_name(&mut self, name: &str) -> Result<bool> {
+                let md = self.model_description();
+                let vr = typed_var(md, name, &[VarType::Boolean])?.value_reference;
+                let mut v = [false];
+                self.get_boolean(&[vr], &mut v)?;
+                Ok(v[0])
+            }
+
+            fn get_string_by_name(&mut self, name: &str) -> Result<String> {
+                let md = self.model_description();
+                let vr = typed_var(md, name, &[VarType::String])?.value_reference;
+                let mut v = [String::new()];
+                self.get_string(&[vr], &mut v)?;
+                let [s] = v;
+                Ok(s)
+            }
+
+            fn set_real_by_name(&mut self, name: &str, value: f64) -> Result<Status> {
+                let md = self.model_description();
+                let vr = typed_var(md, name, &[VarType::Real])?.value_reference;
+                self.set_real(&[vr], &[value])
+            }
+
+            fn set_integer_by_name(&mut self, name: &str, value: i32) -> Result<Status> {
+                let want = [VarType::Integer, VarType::Enumeration];
+                let vr = typed_var(self.model_description(), name, &want)?.value_reference;
+                self.set_integer(&[vr], &[value])
+            }
+
+            fn set_boolean_by_name(&mut self, name: &str, value: bool) -> Result<Status> {
+                let md = self.model_description();
+                let vr = typed_var(md, name, &[VarType::Boolean])?.value_reference;
+                self.set_boolean(&[vr], &[value])
+            }
+
+            fn set_string_by_name(&mut self, name: &str, value: &str) -> Result<Status> {
+                let md = self.model_description();
+                let vr = typed_var(md, name, &[VarType::String])?.value_reference;
+                self.set_string(&[vr], &[value])
+            }
+
+            /// Set a variable from a [`Value`] of its type (an Integer may set a Real).
+            fn set_value_by_name(&mut self, name: &str, value: &Value) -> Result<Status> {
+                let var = self.model_description().require(name)?;
+                let vr = var.value_reference;
+                match coerce(value, var)? {
+                    Value::Real(v) => self.set_real(&[vr], &[v]),
+                    Value::Integer(v) => self.set_integer(&[vr], &[v]),
+                    Value::Boolean(v) => self.set_boolean(&[vr], &[v]),
+                    Value::String(v) => self.set_string(&[vr], &[&v]),
+                }
+            }
+
+            /// Read a variable as a [`Value`] of its declared type.
+            fn get_value_by_name(&mut self, name: &str) -> Result<Value> {
+                let var_type = self.model_description().require(name)?.var_type;
+                Ok(match var_type {
+                    VarType::Real => Value::Real(self.get_real_by_name(name)?),
+                    VarType::Integer | VarType::Enumeration => {
+                        Value::Integer(self.get_integer_by_name(name)?)
+                    }
+                    VarType::Boolean => Value::Boolean(self.get_boolean_by_name(name)?),
+                    VarType::String => Value::String(self.get_string_by_name(name)?),
+                })
+            }
+        }
     }
 }
 
@@ -335,46 +389,5 @@ impl CoSimFmu for AnyFmu {
             AnyFmu::Fmi2(f) => AnyInstance::Fmi2(f.instantiate(name, visible, logging_on)?),
             AnyFmu::Fmi3(f) => AnyInstance::Fmi3(f.instantiate(name, visible, logging_on)?),
         })
-    }
-}
-
-/// `AnyInstance` forwards each method to the instance it holds.
-macro_rules! forward {
-    ($(fn $name:ident(&mut self $(, $arg:ident: $t:ty)*) -> $ret:ty;)*) => {
-        $(fn $name(&mut self $(, $arg: $t)*) -> $ret {
-            match self {
-                AnyInstance::Fmi2(i) => CoSimInstance::$name(i $(, $arg)*),
-                AnyInstance::Fmi3(i) => CoSimInstance::$name(i $(, $arg)*),
-            }
-        })*
-    };
-}
-
-impl CoSimInstance for AnyInstance {
-    fn model_description(&self) -> &ModelDescription {
-        match self {
-            AnyInstance::Fmi2(i) => CoSimInstance::model_description(i),
-            AnyInstance::Fmi3(i) => CoSimInstance::model_description(i),
-        }
-    }
-    fn take_log(&self) -> Vec<LogRecord> {
-        match self {
-            AnyInstance::Fmi2(i) => i.take_log(),
-            AnyInstance::Fmi3(i) => i.take_log(),
-        }
-    }
-    forward! {
-        fn initialize(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<Status>;
-        fn exit_initialization_mode(&mut self) -> Result<Status>;
-        fn step(&mut self, t: f64, h: f64) -> Result<Status>;
-        fn terminate(&mut self) -> Result<Status>;
-        fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<Status>;
-        fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<Status>;
-        fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<Status>;
-        fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<Status>;
-        fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status>;
-        fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<Status>;
-        fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<Status>;
-        fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<Status>;
     }
 }
