@@ -90,6 +90,8 @@ pub(crate) trait FmiApi: Sized {
     fn resource(dir: &Path) -> Result<Self::Resource>;
     /// What the loaded binary must answer before it is used (platform, version).
     fn check(loaded: &Loaded<Self>) -> Result<()>;
+    /// fmi2GetVersion / fmi3GetVersion.
+    fn version(functions: &Self::Functions) -> Result<String>;
 }
 
 /// The loaded part of an FMU, shared (via Arc) by its handle and its instances.
@@ -428,8 +430,19 @@ pub(crate) use no_argument_calls;
 /// The methods of an FMU handle (`Fmu`, `Fmu3`: an `inner: Arc<Loaded<$api>>`) that do
 /// not depend on the FMI version.
 macro_rules! fmu_handle_common {
-    ($fmu:ident, $api:ty, $functions:ty) => {
+    ($fmu:ident, $api:ty, $functions:ty, $get_version:literal, $(#[$open_doc:meta])*) => {
         impl $fmu {
+            $(#[$open_doc])*
+            pub fn open(path: impl AsRef<Path>) -> Result<$fmu> {
+                let (extracted, md) = $crate::binding::extract(path.as_ref())?;
+                Self::from_extracted(extracted, md)
+            }
+
+            #[doc = concat!($get_version, ".")]
+            pub fn version(&self) -> Result<String> {
+                <$api as FmiApi>::version(&self.inner.functions)
+            }
+
             /// Load an unpacked archive whose description is already parsed.
             pub(crate) fn from_extracted(
                 extracted: ExtractedFmu,

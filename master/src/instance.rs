@@ -166,6 +166,27 @@ macro_rules! typed {
             })
         }
     };
+    // The input/output derivatives: one derivative order per value reference as well.
+    ($name:ident, $function:ident, orders, $values:ident: $t:ty, $ptr:ident) => {
+        pub fn $name(
+            &mut self,
+            vrs: &[fmi2ValueReference],
+            orders: &[i32],
+            $values: $t,
+        ) -> Result<Status> {
+            let function = stringify!($function);
+            same_len(
+                vrs.len(),
+                orders.len(),
+                concat!(stringify!($function), " (orders)"),
+            )?;
+            same_len(vrs.len(), $values.len(), function)?;
+            self.call(function, |f, c| unsafe {
+                // SAFETY: all buffers hold vrs.len() elements.
+                (f.$function)(c, vrs.as_ptr(), vrs.len(), orders.as_ptr(), $values.$ptr())
+            })
+        }
+    };
 }
 
 /// An instantiated FMU component. Freed exactly once, by [`Instance::free`] or drop.
@@ -510,53 +531,20 @@ impl Instance {
         })
     }
 
-    pub fn set_real_input_derivatives(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        orders: &[i32],
+    typed!(
+        set_real_input_derivatives,
+        fmi2SetRealInputDerivatives,
+        orders,
         values: &[f64],
-    ) -> Result<Status> {
-        same_len(
-            vrs.len(),
-            orders.len(),
-            "fmi2SetRealInputDerivatives (orders)",
-        )?;
-        same_len(vrs.len(), values.len(), "fmi2SetRealInputDerivatives")?;
-        self.call("fmi2SetRealInputDerivatives", |f, c| unsafe {
-            // SAFETY: all buffers hold vrs.len() elements.
-            (f.fmi2SetRealInputDerivatives)(
-                c,
-                vrs.as_ptr(),
-                vrs.len(),
-                orders.as_ptr(),
-                values.as_ptr(),
-            )
-        })
-    }
-
-    pub fn get_real_output_derivatives(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        orders: &[i32],
+        as_ptr
+    );
+    typed!(
+        get_real_output_derivatives,
+        fmi2GetRealOutputDerivatives,
+        orders,
         values: &mut [f64],
-    ) -> Result<Status> {
-        same_len(
-            vrs.len(),
-            orders.len(),
-            "fmi2GetRealOutputDerivatives (orders)",
-        )?;
-        same_len(vrs.len(), values.len(), "fmi2GetRealOutputDerivatives")?;
-        self.call("fmi2GetRealOutputDerivatives", |f, c| unsafe {
-            // SAFETY: all buffers hold vrs.len() elements.
-            (f.fmi2GetRealOutputDerivatives)(
-                c,
-                vrs.as_ptr(),
-                vrs.len(),
-                orders.as_ptr(),
-                values.as_mut_ptr(),
-            )
-        })
-    }
+        as_mut_ptr
+    );
 
     // ---- status queries ----------------------------------------------------
 

@@ -7,7 +7,7 @@ use kafo_fmi2_types::*;
 
 use super::archive::{resource_uri, ExtractedFmu};
 use super::binding::{
-    extract, fmu_handle_common, function_table, require_prefix, static_string, FmiApi, Loaded,
+    fmu_handle_common, function_table, require_prefix, static_string, FmiApi, Loaded,
 };
 use super::model_description::{FmiVersion, ModelDescription};
 use super::{MasterError, Result};
@@ -177,7 +177,15 @@ impl FmiApi for Fmi2 {
                 "fmi2GetTypesPlatform returned '{platform}', expected 'default'"
             )));
         }
-        require_prefix(version(&loaded.functions)?, Self::SERIES, "fmi2GetVersion")
+        require_prefix(
+            Self::version(&loaded.functions)?,
+            Self::SERIES,
+            "fmi2GetVersion",
+        )
+    }
+    fn version(functions: &Fmi2Functions) -> Result<String> {
+        // SAFETY: takes no arguments; allowed in every state.
+        static_string(unsafe { (functions.fmi2GetVersion)() }, "fmi2GetVersion")
     }
 }
 
@@ -189,11 +197,6 @@ fn types_platform(functions: &Fmi2Functions) -> Result<String> {
     )
 }
 
-fn version(functions: &Fmi2Functions) -> Result<String> {
-    // SAFETY: takes no arguments; allowed in every state.
-    static_string(unsafe { (functions.fmi2GetVersion)() }, "fmi2GetVersion")
-}
-
 /// An imported FMU: parsed description plus loaded binary. Cheap to share between
 /// threads; each [`super::Instance`] keeps the library loaded while it lives.
 #[derive(Clone)]
@@ -201,17 +204,17 @@ pub struct Fmu {
     pub(crate) inner: Arc<Loaded<Fmi2>>,
 }
 
-fmu_handle_common!(Fmu, Fmi2, Fmi2Functions);
-
-impl Fmu {
+fmu_handle_common! {
+    Fmu,
+    Fmi2,
+    Fmi2Functions,
+    "fmi2GetVersion",
     /// Unpack the .fmu at `path`, parse its modelDescription.xml, and load
     /// `binaries/linux64/<modelIdentifier>.so` with every FMI 2.0 CS function.
     /// An FMI 3.0 archive is refused with a pointer to [`crate::AnyFmu`].
-    pub fn open(path: impl AsRef<Path>) -> Result<Fmu> {
-        let (extracted, md) = extract(path.as_ref())?;
-        Self::from_extracted(extracted, md)
-    }
+}
 
+impl Fmu {
     /// The resource location passed to fmi2Instantiate (`file:///.../resources/`).
     pub fn resource_uri(&self) -> &str {
         &self.inner.resource
@@ -220,11 +223,6 @@ impl Fmu {
     /// fmi2GetTypesPlatform.
     pub fn types_platform(&self) -> Result<String> {
         types_platform(&self.inner.functions)
-    }
-
-    /// fmi2GetVersion.
-    pub fn version(&self) -> Result<String> {
-        version(&self.inner.functions)
     }
 }
 

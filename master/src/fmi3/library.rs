@@ -9,7 +9,7 @@ use kafo_fmi3_types::*;
 
 use crate::archive::{resource_path, ExtractedFmu};
 use crate::binding::{
-    extract, fmu_handle_common, function_table, require_prefix, static_string, FmiApi, Loaded,
+    fmu_handle_common, function_table, require_prefix, static_string, FmiApi, Loaded,
 };
 use crate::model_description::{FmiVersion, ModelDescription};
 use crate::Result;
@@ -131,13 +131,16 @@ impl FmiApi for Fmi3 {
         resource_path(dir)
     }
     fn check(loaded: &Loaded<Fmi3>) -> Result<()> {
-        require_prefix(version(&loaded.functions)?, Self::SERIES, "fmi3GetVersion")
+        require_prefix(
+            Self::version(&loaded.functions)?,
+            Self::SERIES,
+            "fmi3GetVersion",
+        )
     }
-}
-
-fn version(functions: &Fmi3Functions) -> Result<String> {
-    // SAFETY: takes no arguments; allowed in every state.
-    static_string(unsafe { (functions.fmi3GetVersion)() }, "fmi3GetVersion")
+    fn version(functions: &Fmi3Functions) -> Result<String> {
+        // SAFETY: takes no arguments; allowed in every state.
+        static_string(unsafe { (functions.fmi3GetVersion)() }, "fmi3GetVersion")
+    }
 }
 
 /// An imported FMI 3.0 Co-Simulation FMU: parsed description plus loaded binary. Cheap
@@ -147,24 +150,19 @@ pub struct Fmu3 {
     pub(crate) inner: Arc<Loaded<Fmi3>>,
 }
 
-fmu_handle_common!(Fmu3, Fmi3, Fmi3Functions);
-
-impl Fmu3 {
+fmu_handle_common! {
+    Fmu3,
+    Fmi3,
+    Fmi3Functions,
+    "fmi3GetVersion",
     /// Unpack the .fmu at `path`, parse its modelDescription.xml (fmiVersion 3.x), and
     /// load `binaries/<this platform>/<modelIdentifier>.<ext>`.
-    pub fn open(path: impl AsRef<Path>) -> Result<Fmu3> {
-        let (extracted, md) = extract(path.as_ref())?;
-        Self::from_extracted(extracted, md)
-    }
+}
 
+impl Fmu3 {
     /// The resourcePath passed to fmi3InstantiateCoSimulation (native, trailing separator).
     pub fn resource_path(&self) -> &CStr {
         &self.inner.resource
-    }
-
-    /// fmi3GetVersion.
-    pub fn version(&self) -> Result<String> {
-        version(&self.inner.functions)
     }
 }
 
