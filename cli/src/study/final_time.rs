@@ -88,6 +88,58 @@ pub struct FinalTimeResult {
     pub simulations: usize,
 }
 
+/// What a study keeps of a final-time search: its result, or why it found none.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FinalTime {
+    Found(FinalTimeResult),
+    /// No duration in the range reaches the MISE threshold: the search's message.
+    NotFound(String),
+}
+
+impl FinalTime {
+    /// [`final_time_with_cache`], where no final time in the range is a result of the study
+    /// ([`FinalTime::NotFound`]), not a failure; every other error is returned.
+    pub fn search(
+        fmu: &Fmu,
+        patient: &StudyPatient,
+        kp: f64,
+        ki: f64,
+        opts: &FinalTimeOptions,
+        cache: &EvaluationCache,
+    ) -> StudyResult<FinalTime> {
+        match final_time_with_cache(fmu, patient, kp, ki, opts, cache) {
+            Ok(r) => Ok(FinalTime::Found(r)),
+            Err(StudyError::Invalid(m)) => Ok(FinalTime::NotFound(m)),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The result, if the search found one (as `Option::as_ref`).
+    pub fn as_ref(&self) -> Option<&FinalTimeResult> {
+        match self {
+            FinalTime::Found(r) => Some(r),
+            FinalTime::NotFound(_) => None,
+        }
+    }
+
+    /// Why the search found no final time.
+    pub fn not_found(&self) -> Option<&str> {
+        match self {
+            FinalTime::Found(_) => None,
+            FinalTime::NotFound(m) => Some(m),
+        }
+    }
+
+    /// The table cell: t_f [s], "≤ t_f" when the whole range passes, "none".
+    pub fn cell(&self) -> String {
+        match self.as_ref() {
+            Some(f) if f.at_range_start => format!("≤ {:.4}", f.final_time),
+            Some(f) => format!("{:.4}", f.final_time),
+            None => "none".to_string(),
+        }
+    }
+}
+
 impl FinalTimeOptions {
     fn validate(&self) -> StudyResult<()> {
         let bad = |m: String| Err(StudyError::Invalid(m));

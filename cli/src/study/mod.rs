@@ -24,7 +24,9 @@ use kafo_fmu::model::kafo::AIS_C_WEAKNESS;
 use kafo_fmu::model::patient::Patient;
 use kafo_master::{Fmu, MasterError};
 
-pub use final_time::{final_time, final_time_with_cache, FinalTimeOptions, FinalTimeResult};
+pub use final_time::{
+    final_time, final_time_with_cache, FinalTime, FinalTimeOptions, FinalTimeResult,
+};
 pub use patient_file::{
     load_patient_file, load_patient_file_with_mass, parse_patient_json,
     parse_patient_json_with_mass,

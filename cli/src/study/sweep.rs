@@ -14,8 +14,7 @@ use rayon::prelude::*;
 
 use super::report::{record_cycle, summarize, ReportOptions};
 use super::{
-    final_time_with_cache, tune_with_cache, EvaluationCache, FinalTimeResult, Fmu, StudyError,
-    StudyPatient, StudyResult, TuneResult,
+    tune_with_cache, EvaluationCache, FinalTime, Fmu, StudyPatient, StudyResult, TuneResult,
 };
 
 /// β = 0, 0.1, …, 1 (k/10, so 0.1, 0.5 and 0.9 are the presets' values bit for bit).
@@ -28,8 +27,7 @@ pub fn default_betas() -> Vec<f64> {
 pub struct SweepRow {
     pub beta: f64,
     pub tuned: TuneResult,
-    pub final_time: Option<FinalTimeResult>,
-    pub final_time_error: Option<String>,
+    pub final_time: FinalTime,
     /// ∫|T_o,knee| / (∫|T_o,knee| + ∫|Σ d_knee,j F_j|) at the tuned gains, nominal cycle.
     pub orthosis_share: f64,
 }
@@ -80,17 +78,11 @@ pub fn beta_sweep(
         }
     }
     // MISE does not depend on β either: one final-time search per gain pair.
-    let mut final_times: HashMap<GainKey, Result<FinalTimeResult, String>> = HashMap::new();
+    let mut final_times: HashMap<GainKey, FinalTime> = HashMap::new();
     let mut final_time_simulations = 0;
     for &(kp, ki) in &distinct {
-        let r = match final_time_with_cache(fmu, patient, kp, ki, &opts.final_time, cache) {
-            Ok(r) => {
-                final_time_simulations += r.simulations;
-                Ok(r)
-            }
-            Err(StudyError::Invalid(m)) => Err(m),
-            Err(e) => return Err(e),
-        };
+        let r = FinalTime::search(fmu, patient, kp, ki, &opts.final_time, cache)?;
+        final_time_simulations += r.as_ref().map_or(0, |f| f.simulations);
         final_times.insert(gain_key(kp, ki), r);
     }
     let missing: Vec<(f64, f64)> = distinct
@@ -113,16 +105,11 @@ pub fn beta_sweep(
         .zip(tunings)
         .map(|(&beta, tuned)| {
             let key = gain_key(tuned.kp, tuned.ki);
-            let (final_time, final_time_error) = match &final_times[&key] {
-                Ok(r) => (Some(r.clone()), None),
-                Err(m) => (None, Some(m.clone())),
-            };
             SweepRow {
                 beta,
                 orthosis_share: shares[&key],
                 tuned,
-                final_time,
-                final_time_error,
+                final_time: final_times[&key].clone(),
             }
         })
         .collect();

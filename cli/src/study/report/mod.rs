@@ -30,8 +30,8 @@ use super::sensitivity::{sensitivity, Change, Sensitivity, CHANGES};
 use super::svg_plot::{Plot, Series, PALETTE};
 use super::sweep::{beta_sweep, default_betas, gain_key, BetaSweep};
 use super::{
-    final_time_with_cache, tune_with_cache, EvaluationCache, FinalTimeOptions, FinalTimeResult,
-    StudyError, StudyPatient, StudyResult, TuneOptions, TuneResult, NOMINAL_DURATION, TARGET_STEP,
+    tune_with_cache, EvaluationCache, FinalTime, FinalTimeOptions, StudyError, StudyPatient,
+    StudyResult, TuneOptions, TuneResult, NOMINAL_DURATION, TARGET_STEP,
 };
 
 pub mod png;
@@ -95,9 +95,7 @@ impl CycleSummary {
 pub struct GainRun {
     pub nominal: SimulationResult,
     pub nominal_summary: CycleSummary,
-    /// None when no duration in the range reaches the MISE threshold.
-    pub final_time: Option<FinalTimeResult>,
-    pub final_time_error: Option<String>,
+    pub final_time: FinalTime,
     pub at_final_time: Option<SimulationResult>,
 }
 
@@ -271,14 +269,8 @@ fn gain_run(
 ) -> StudyResult<GainRun> {
     let nominal = record_cycle(fmu, patient, kp, ki, opts.tune.duration)?;
     let nominal_summary = summarize(&nominal, kp, ki)?;
-    let (final_time, final_time_error) =
-        match final_time_with_cache(fmu, patient, kp, ki, &opts.final_time, cache) {
-            Ok(r) => (Some(r), None),
-            // No final time in the range is a result of the study, not a failure of the report.
-            Err(StudyError::Invalid(m)) => (None, Some(m)),
-            Err(e) => return Err(e),
-        };
-    let at_final_time = match &final_time {
+    let final_time = FinalTime::search(fmu, patient, kp, ki, &opts.final_time, cache)?;
+    let at_final_time = match final_time.as_ref() {
         Some(f) => Some(record_cycle(fmu, patient, kp, ki, f.final_time)?),
         None => None,
     };
@@ -286,7 +278,6 @@ fn gain_run(
         nominal,
         nominal_summary,
         final_time,
-        final_time_error,
         at_final_time,
     })
 }
@@ -454,17 +445,9 @@ fn run_with_cache(
 
 /// "N simulations" of a gain run's final-time search (for the progress messages).
 fn final_time_count(g: &GainRun) -> String {
-    match &g.final_time {
+    match g.final_time.as_ref() {
         Some(f) => format!("{} simulations", f.simulations),
         None => "no final time".to_string(),
-    }
-}
-
-fn fmt_tf(g: &GainRun) -> String {
-    match &g.final_time {
-        Some(f) if f.at_range_start => format!("≤ {:.4}", f.final_time),
-        Some(f) => format!("{:.4}", f.final_time),
-        None => "none".to_string(),
     }
 }
 
@@ -498,7 +481,11 @@ impl Report {
                     format!("{:.3}/{:.3}", p.tuned.kp, p.tuned.ki),
                     format!("{:.4} / {:.4}", a.cost, b.cost),
                     format!("{:.3e} / {:.3e}", a.mise, b.mise),
-                    format!("{} / {}", fmt_tf(&p.table1_run), fmt_tf(&p.tuned_run)),
+                    format!(
+                        "{} / {}",
+                        p.table1_run.final_time.cell(),
+                        p.tuned_run.final_time.cell()
+                    ),
                     format!(
                         "{:.1} / {:.1}",
                         a.peak_orthosis_knee_torque, b.peak_orthosis_knee_torque
@@ -600,7 +587,7 @@ fn knee_angle_plot(p: &PatientReport) -> StudyResult<Plot> {
             cycle_points(r, column(r, "knee.angle")?, deg),
             c_nom,
         ));
-        if let (Some(f), Some(r)) = (&g.final_time, &g.at_final_time) {
+        if let (Some(f), Some(r)) = (g.final_time.as_ref(), &g.at_final_time) {
             plot.add(
                 Series::line(
                     format!("{name}, final time t_f = {:.3} s", f.final_time),
@@ -873,7 +860,7 @@ fn markdown(report: &Report) -> String {
     }
     for p in &report.patients {
         for (g, name) in [(&p.table1_run, "Table 1"), (&p.tuned_run, "tuned")] {
-            if let Some(e) = &g.final_time_error {
+            if let Some(e) = g.final_time.not_found() {
                 s.push_str(&format!("\n{} {name} gains: no final time: {e}\n", p.label));
             }
         }
@@ -897,11 +884,7 @@ pub fn sweep_markdown(sw: &BetaSweep) -> String {
         "| β | tuned k_p | tuned k_i | J | β-term (muscle) | (1−β)-term (tracking) | MISE [rad²] | final time [s] | orthosis share |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in &sw.rows {
-        let tf = match &r.final_time {
-            Some(f) if f.at_range_start => format!("≤ {:.4}", f.final_time),
-            Some(f) => format!("{:.4}", f.final_time),
-            None => "none".to_string(),
-        };
+        let tf = r.final_time.cell();
         s.push_str(&format!(
             "| {} | {:.3} | {:.3} | {:.5} | {:.5} | {:.5} | {:.3e} | {tf} | {:.0} % |\n",
             r.beta,
