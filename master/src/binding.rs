@@ -268,10 +268,43 @@ pub(crate) fn same_len(a: usize, b: usize, what: &str) -> Result<()> {
 /// The parts of an instance type that the versions share but for names: the accessors
 /// of its name and log, freeing (once, by `free` or drop), Debug, and `call`, which runs
 /// one FMI function and turns its status into a Result carrying what it logged.
-/// `$handle` is the field holding the FMU's instance pointer of type `$handle_ty`.
+/// `$handle` is the field holding the FMU's instance pointer of type `$handle_ty`. Also
+/// get_boolean and get_string, converted from the FMU's types: `$get_array` calls one
+/// Get function (of type `$get_ty`) on a buffer, `$false` is the version's false.
 macro_rules! instance_common {
-    ($instance:ident, $handle:ident: $handle_ty:ty, $functions:ty, $free:ident) => {
+    (
+        $instance:ident,
+        $handle:ident: $handle_ty:ty,
+        $functions:ty,
+        $free:ident,
+        $get_array:path,
+        $get_ty:ident,
+        $get_boolean:ident = $false:expr,
+        $get_string:ident $(,)?
+    ) => {
         impl $instance {
+            #[doc = concat!(stringify!($get_boolean), "; non-zero is true.")]
+            pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<Status> {
+                let to_bool = |raw: &[_], values: &mut [bool]| {
+                    for (v, r) in values.iter_mut().zip(raw) {
+                        *v = *r != $false;
+                    }
+                    Ok(())
+                };
+                let function = stringify!($get_boolean);
+                self.get_converted(function, vrs, values, $false, |f| f.$get_boolean, to_bool)
+            }
+
+            #[doc = concat!(stringify!($get_string), "; the strings are copied at once.")]
+            pub fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<Status> {
+                let function = stringify!($get_string);
+                let copy = |raw: &[_], values: &mut [String]| {
+                    $crate::binding::copy_strings(raw, vrs, values, function)
+                };
+                let null = std::ptr::null();
+                self.get_converted(function, vrs, values, null, |f| f.$get_string, copy)
+            }
+
             pub fn name(&self) -> &str {
                 &self.name
             }
@@ -318,20 +351,24 @@ macro_rules! instance_common {
                 $crate::binding::check_status(status, function, &self.log, mark)
             }
 
-            /// A get through `raw`, a buffer of the FMU's representation (one `fill` per
-            /// value reference), whose values `convert` turns into `values`.
+            /// A get by the table's function that `get` picks, through `raw`, a buffer of
+            /// the FMU's representation (one `fill` per value reference), whose values
+            /// `convert` turns into `values`.
             fn get_converted<R: Clone, T>(
                 &mut self,
                 function: &'static str,
                 vrs: &[u32],
                 values: &mut [T],
                 fill: R,
-                get: impl FnOnce(&$functions, $handle_ty, &mut [R]) -> std::ffi::c_int,
+                get: impl FnOnce(&$functions) -> $get_ty<R>,
                 convert: impl FnOnce(&[R], &mut [T]) -> Result<()>,
             ) -> Result<Status> {
                 $crate::binding::same_len(vrs.len(), values.len(), function)?;
                 let mut raw = vec![fill; vrs.len()];
-                let status = self.call(function, |f, c| get(f, c, &mut raw))?;
+                let status = self.call(function, |f, c| unsafe {
+                    // SAFETY: `raw` holds vrs.len() elements; `c` is this live instance.
+                    $get_array(get(f), c, vrs, &mut raw)
+                })?;
                 convert(&raw, values)?;
                 Ok(status)
             }

@@ -10,11 +10,11 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use kafo_fmi2_types::*;
 
 use super::binding::{
-    c_string, c_strings, copy_strings, fmu_state_methods, instance_common, lossy,
-    no_argument_calls, pointers, same_len, with_categories, Loaded,
+    c_string, c_strings, fmu_state_methods, instance_common, lossy, no_argument_calls, pointers,
+    same_len, with_categories, Loaded,
 };
 use super::cosim::CoSimInstance;
-use super::library::{Fmi2, Fmi2Functions, Fmu};
+use super::library::{fmi2GetTYPE, Fmi2, Fmi2Functions, Fmu};
 use super::value::Value;
 use super::{MasterError, Result};
 
@@ -299,7 +299,30 @@ fn to_fmi_bool(b: bool) -> fmi2Boolean {
     }
 }
 
-instance_common!(Instance, component: fmi2Component, Fmi2Functions, fmi2FreeInstance);
+/// One fmi2Get{Real,Integer,Boolean,String} of `vrs` into `out`.
+///
+/// # Safety
+/// `out` holds `vrs.len()` elements; `c` is a live instance of the library `get` is from.
+unsafe fn get_array<T>(
+    get: fmi2GetTYPE<T>,
+    c: fmi2Component,
+    vrs: &[fmi2ValueReference],
+    out: &mut [T],
+) -> fmi2Status {
+    // SAFETY: as the caller guarantees.
+    unsafe { get(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
+}
+
+instance_common!(
+    Instance,
+    component: fmi2Component,
+    Fmi2Functions,
+    fmi2FreeInstance,
+    get_array,
+    fmi2GetTYPE,
+    fmi2GetBoolean = fmi2False,
+    fmi2GetString,
+);
 
 impl Instance {
     /// The FMU this instance belongs to.
@@ -376,45 +399,6 @@ impl Instance {
 
     typed!(get_real, fmi2GetReal, values: &mut [f64], as_mut_ptr);
     typed!(get_integer, fmi2GetInteger, values: &mut [i32], as_mut_ptr);
-
-    pub fn get_boolean(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &mut [bool],
-    ) -> Result<Status> {
-        let get = |f: &Fmi2Functions, c, raw: &mut [_]| unsafe {
-            // SAFETY: both buffers hold vrs.len() elements.
-            (f.fmi2GetBoolean)(c, vrs.as_ptr(), vrs.len(), raw.as_mut_ptr())
-        };
-        self.get_converted(
-            "fmi2GetBoolean",
-            vrs,
-            values,
-            fmi2False,
-            get,
-            |raw, values| {
-                for (v, r) in values.iter_mut().zip(raw) {
-                    *v = *r != fmi2False;
-                }
-                Ok(())
-            },
-        )
-    }
-
-    /// fmi2GetString; the strings are copied before the FMU may reuse its buffers.
-    pub fn get_string(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &mut [String],
-    ) -> Result<Status> {
-        let get = |f: &Fmi2Functions, c, raw: &mut [_]| unsafe {
-            // SAFETY: both buffers hold vrs.len() elements.
-            (f.fmi2GetString)(c, vrs.as_ptr(), vrs.len(), raw.as_mut_ptr())
-        };
-        let copy =
-            |raw: &[_], values: &mut [String]| copy_strings(raw, vrs, values, "fmi2GetString");
-        self.get_converted("fmi2GetString", vrs, values, ptr::null(), get, copy)
-    }
 
     typed!(set_real, fmi2SetReal, values: &[f64], as_ptr);
     typed!(set_integer, fmi2SetInteger, values: &[i32], as_ptr);

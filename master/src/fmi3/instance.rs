@@ -7,10 +7,10 @@ use std::sync::Arc;
 
 use kafo_fmi3_types::*;
 
-use super::library::{Fmi3, Fmi3Functions, Fmu3};
+use super::library::{fmi3GetTYPE, Fmi3, Fmi3Functions, Fmu3};
 use crate::binding::{
-    c_string, c_strings, copy_strings, fmu_state_methods, instance_common, lossy,
-    no_argument_calls, pointers, same_len, with_categories, Loaded,
+    c_string, c_strings, fmu_state_methods, instance_common, lossy, no_argument_calls, pointers,
+    same_len, with_categories, Loaded,
 };
 use crate::instance::{FmuState, LogCollector, LogRecord, Status};
 use crate::{MasterError, Result};
@@ -165,7 +165,30 @@ macro_rules! typed {
     };
 }
 
-instance_common!(Instance3, instance: fmi3Instance, Fmi3Functions, fmi3FreeInstance);
+/// One fmi3Get{Float64,Int32,Boolean,String,...} of `vrs` into `out` (one value each).
+///
+/// # Safety
+/// `out` holds `vrs.len()` elements; `c` is a live instance of the library `get` is from.
+unsafe fn get_array<T>(
+    get: fmi3GetTYPE<T>,
+    c: fmi3Instance,
+    vrs: &[fmi3ValueReference],
+    out: &mut [T],
+) -> fmi3Status {
+    // SAFETY: as the caller guarantees.
+    unsafe { get(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), vrs.len()) }
+}
+
+instance_common!(
+    Instance3,
+    instance: fmi3Instance,
+    Fmi3Functions,
+    fmi3FreeInstance,
+    get_array,
+    fmi3GetTYPE,
+    fmi3GetBoolean = 0u8,
+    fmi3GetString,
+);
 
 impl Instance3 {
     /// The FMU this instance belongs to.
@@ -262,39 +285,6 @@ impl Instance3 {
     typed!(set_float64, fmi3SetFloat64, values: &[f64], as_ptr);
     typed!(set_int32, fmi3SetInt32, values: &[i32], as_ptr);
     typed!(set_boolean, fmi3SetBoolean, values: &[bool], as_ptr);
-
-    /// fmi3GetBoolean; the FMU's bytes are read as "non-zero is true".
-    pub fn get_boolean(
-        &mut self,
-        vrs: &[fmi3ValueReference],
-        values: &mut [bool],
-    ) -> Result<Status> {
-        let get = |f: &Fmi3Functions, c, raw: &mut [_]| unsafe {
-            // SAFETY: both buffers hold vrs.len() elements.
-            (f.fmi3GetBoolean)(c, vrs.as_ptr(), vrs.len(), raw.as_mut_ptr(), vrs.len())
-        };
-        self.get_converted("fmi3GetBoolean", vrs, values, 0u8, get, |raw, values| {
-            for (v, r) in values.iter_mut().zip(raw) {
-                *v = *r != 0;
-            }
-            Ok(())
-        })
-    }
-
-    /// fmi3GetString; the strings are copied before the FMU may reuse its buffers.
-    pub fn get_string(
-        &mut self,
-        vrs: &[fmi3ValueReference],
-        values: &mut [String],
-    ) -> Result<Status> {
-        let get = |f: &Fmi3Functions, c, raw: &mut [_]| unsafe {
-            // SAFETY: both buffers hold vrs.len() elements.
-            (f.fmi3GetString)(c, vrs.as_ptr(), vrs.len(), raw.as_mut_ptr(), vrs.len())
-        };
-        let copy =
-            |raw: &[_], values: &mut [String]| copy_strings(raw, vrs, values, "fmi3GetString");
-        self.get_converted("fmi3GetString", vrs, values, ptr::null(), get, copy)
-    }
 
     pub fn set_string(&mut self, vrs: &[fmi3ValueReference], values: &[&str]) -> Result<Status> {
         same_len(vrs.len(), values.len(), "fmi3SetString")?;
