@@ -97,17 +97,11 @@ pub enum FinalTime {
 }
 
 impl FinalTime {
-    /// [`final_time_with_cache`], where no final time in the range is a result of the study
-    /// ([`FinalTime::NotFound`]), not a failure; every other error is returned.
-    pub fn search(
-        fmu: &Fmu,
-        patient: &StudyPatient,
-        kp: f64,
-        ki: f64,
-        opts: &FinalTimeOptions,
-        cache: &EvaluationCache,
-    ) -> StudyResult<FinalTime> {
-        match final_time_with_cache(fmu, patient, kp, ki, opts, cache) {
+    /// What a study keeps of [`final_time_with_cache`]'s answer: no final time in the range
+    /// is a result of the study ([`FinalTime::NotFound`]), not a failure; every other error
+    /// is returned.
+    pub fn from_search(search: StudyResult<FinalTimeResult>) -> StudyResult<FinalTime> {
+        match search {
             Ok(r) => Ok(FinalTime::Found(r)),
             Err(StudyError::Invalid(m)) => Ok(FinalTime::NotFound(m)),
             Err(e) => Err(e),

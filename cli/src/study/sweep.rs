@@ -14,7 +14,8 @@ use rayon::prelude::*;
 
 use super::report::{record_cycle, summarize, ReportOptions};
 use super::{
-    tune_with_cache, EvaluationCache, FinalTime, Fmu, StudyPatient, StudyResult, TuneResult,
+    final_time_with_cache, tune_with_cache, EvaluationCache, FinalTime, Fmu, StudyPatient,
+    StudyResult, TuneResult,
 };
 
 /// β = 0, 0.1, …, 1 (k/10, so 0.1, 0.5 and 0.9 are the presets' values bit for bit).
@@ -81,7 +82,8 @@ pub fn beta_sweep(
     let mut final_times: HashMap<GainKey, FinalTime> = HashMap::new();
     let mut final_time_simulations = 0;
     for &(kp, ki) in &distinct {
-        let r = FinalTime::search(fmu, patient, kp, ki, &opts.final_time, cache)?;
+        let search = final_time_with_cache(fmu, patient, kp, ki, &opts.final_time, cache);
+        let r = FinalTime::from_search(search)?;
         final_time_simulations += r.as_ref().map_or(0, |f| f.simulations);
         final_times.insert(gain_key(kp, ki), r);
     }

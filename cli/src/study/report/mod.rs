@@ -30,8 +30,8 @@ use super::sensitivity::{sensitivity, Change, Sensitivity, CHANGES};
 use super::svg_plot::{Plot, Series, PALETTE};
 use super::sweep::{beta_sweep, default_betas, gain_key, BetaSweep};
 use super::{
-    tune_with_cache, EvaluationCache, FinalTime, FinalTimeOptions, StudyError, StudyPatient,
-    StudyResult, TuneOptions, TuneResult, NOMINAL_DURATION, TARGET_STEP,
+    final_time_with_cache, tune_with_cache, EvaluationCache, FinalTime, FinalTimeOptions,
+    StudyError, StudyPatient, StudyResult, TuneOptions, TuneResult, NOMINAL_DURATION, TARGET_STEP,
 };
 
 pub mod png;
@@ -269,7 +269,8 @@ fn gain_run(
 ) -> StudyResult<GainRun> {
     let nominal = record_cycle(fmu, patient, kp, ki, opts.tune.duration)?;
     let nominal_summary = summarize(&nominal, kp, ki)?;
-    let final_time = FinalTime::search(fmu, patient, kp, ki, &opts.final_time, cache)?;
+    let search = final_time_with_cache(fmu, patient, kp, ki, &opts.final_time, cache);
+    let final_time = FinalTime::from_search(search)?;
     let at_final_time = match final_time.as_ref() {
         Some(f) => Some(record_cycle(fmu, patient, kp, ki, f.final_time)?),
         None => None,
