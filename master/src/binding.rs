@@ -88,9 +88,13 @@ pub(crate) trait FmiApi: Sized {
     const OTHER: &'static str;
     fn binary_path(extracted: &ExtractedFmu, model_identifier: &str) -> Result<PathBuf>;
     fn resource(dir: &Path) -> Result<Self::Resource>;
-    /// What the loaded binary must answer before it is used (platform, version).
-    fn check(loaded: &Loaded<Self>) -> Result<()>;
-    /// fmi2GetVersion / fmi3GetVersion.
+    /// The name of the version's GetVersion, whose answer must start with `SERIES`.
+    const GET_VERSION: &'static str;
+    /// What else the loaded binary must answer before it is used (FMI 2.0: its platform).
+    fn check(_loaded: &Loaded<Self>) -> Result<()> {
+        Ok(())
+    }
+    /// The answer of GetVersion.
     fn version(functions: &Self::Functions) -> Result<String>;
 }
 
@@ -143,6 +147,7 @@ impl<A: FmiApi> Loaded<A> {
             extracted,
         };
         A::check(&loaded)?;
+        require_prefix(A::version(&loaded.functions)?, A::SERIES, A::GET_VERSION)?;
         Ok(loaded)
     }
 

@@ -6,9 +6,7 @@ use std::sync::Arc;
 use kafo_fmi2_types::*;
 
 use super::archive::{resource_uri, ExtractedFmu};
-use super::binding::{
-    fmu_handle_common, function_table, require_prefix, static_string, FmiApi, Loaded,
-};
+use super::binding::{fmu_handle_common, function_table, static_string, FmiApi, Loaded};
 use super::model_description::{FmiVersion, ModelDescription};
 use super::{MasterError, Result};
 
@@ -86,20 +84,17 @@ mod fn_types {
         *const fmi2Real,
         *mut fmi2Real,
     ) -> fmi2Status;
-    pub type fmi2SetRealInputDerivativesTYPE = unsafe extern "C" fn(
+    /// fmi2{Set,Get}Real{Input,Output}Derivatives: one order per value reference, and
+    /// the derivatives through `P` (`*const` to set, `*mut` to get).
+    pub type fmi2RealDerivativesTYPE<P> = unsafe extern "C" fn(
         fmi2Component,
         *const fmi2ValueReference,
         usize,
         *const fmi2Integer,
-        *const fmi2Real,
+        P,
     ) -> fmi2Status;
-    pub type fmi2GetRealOutputDerivativesTYPE = unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Integer,
-        *mut fmi2Real,
-    ) -> fmi2Status;
+    pub type fmi2SetRealInputDerivativesTYPE = fmi2RealDerivativesTYPE<*const fmi2Real>;
+    pub type fmi2GetRealOutputDerivativesTYPE = fmi2RealDerivativesTYPE<*mut fmi2Real>;
     pub type fmi2DoStepTYPE =
         unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
     pub type fmi2CancelStepTYPE = fmi2NoArgTYPE;
@@ -163,6 +158,7 @@ impl FmiApi for Fmi2 {
     type Resource = String;
     const VERSION: FmiVersion = FmiVersion::Fmi2;
     const SERIES: &'static str = "2.";
+    const GET_VERSION: &'static str = "fmi2GetVersion";
     const OTHER: &'static str = "an FMI 3.0 FMU (Fmu3, or AnyFmu)";
     fn binary_path(extracted: &ExtractedFmu, model_identifier: &str) -> Result<PathBuf> {
         extracted.binary_path(model_identifier)
@@ -177,15 +173,11 @@ impl FmiApi for Fmi2 {
                 "fmi2GetTypesPlatform returned '{platform}', expected 'default'"
             )));
         }
-        require_prefix(
-            Self::version(&loaded.functions)?,
-            Self::SERIES,
-            "fmi2GetVersion",
-        )
+        Ok(())
     }
     fn version(functions: &Fmi2Functions) -> Result<String> {
         // SAFETY: takes no arguments; allowed in every state.
-        static_string(unsafe { (functions.fmi2GetVersion)() }, "fmi2GetVersion")
+        static_string(unsafe { (functions.fmi2GetVersion)() }, Self::GET_VERSION)
     }
 }
 

@@ -8,9 +8,7 @@ use std::sync::Arc;
 use kafo_fmi3_types::*;
 
 use crate::archive::{resource_path, ExtractedFmu};
-use crate::binding::{
-    fmu_handle_common, function_table, require_prefix, static_string, FmiApi, Loaded,
-};
+use crate::binding::{fmu_handle_common, function_table, static_string, FmiApi, Loaded};
 use crate::model_description::{FmiVersion, ModelDescription};
 use crate::Result;
 
@@ -123,6 +121,7 @@ impl FmiApi for Fmi3 {
     type Resource = CString;
     const VERSION: FmiVersion = FmiVersion::Fmi3;
     const SERIES: &'static str = "3.";
+    const GET_VERSION: &'static str = "fmi3GetVersion";
     const OTHER: &'static str = "an FMI 2.0 FMU (Fmu, or AnyFmu)";
     fn binary_path(extracted: &ExtractedFmu, model_identifier: &str) -> Result<PathBuf> {
         extracted.fmi3_binary_path(model_identifier)
@@ -130,16 +129,9 @@ impl FmiApi for Fmi3 {
     fn resource(dir: &Path) -> Result<CString> {
         resource_path(dir)
     }
-    fn check(loaded: &Loaded<Fmi3>) -> Result<()> {
-        require_prefix(
-            Self::version(&loaded.functions)?,
-            Self::SERIES,
-            "fmi3GetVersion",
-        )
-    }
     fn version(functions: &Fmi3Functions) -> Result<String> {
         // SAFETY: takes no arguments; allowed in every state.
-        static_string(unsafe { (functions.fmi3GetVersion)() }, "fmi3GetVersion")
+        static_string(unsafe { (functions.fmi3GetVersion)() }, Self::GET_VERSION)
     }
 }
 
