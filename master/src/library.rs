@@ -6,9 +6,7 @@ use std::sync::Arc;
 use kafo_fmi2_types::*;
 
 use super::archive::{resource_uri, ExtractedFmu};
-use super::binding::{
-    extract, fmu_handle_common, function_table, require_prefix, static_string, FmiApi, Loaded,
-};
+use super::binding::{fmu_handle_common, function_table, static_string, FmiApi, Loaded};
 use super::model_description::{FmiVersion, ModelDescription};
 use super::{MasterError, Result};
 
@@ -86,20 +84,17 @@ mod fn_types {
         *const fmi2Real,
         *mut fmi2Real,
     ) -> fmi2Status;
-    pub type fmi2SetRealInputDerivativesTYPE = unsafe extern "C" fn(
+    /// fmi2{Set,Get}Real{Input,Output}Derivatives: one order per value reference, and
+    /// the derivatives through `P` (`*const` to set, `*mut` to get).
+    pub type fmi2RealDerivativesTYPE<P> = unsafe extern "C" fn(
         fmi2Component,
         *const fmi2ValueReference,
         usize,
         *const fmi2Integer,
-        *const fmi2Real,
+        P,
     ) -> fmi2Status;
-    pub type fmi2GetRealOutputDerivativesTYPE = unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Integer,
-        *mut fmi2Real,
-    ) -> fmi2Status;
+    pub type fmi2SetRealInputDerivativesTYPE = fmi2RealDerivativesTYPE<*const fmi2Real>;
+    pub type fmi2GetRealOutputDerivativesTYPE = fmi2RealDerivativesTYPE<*mut fmi2Real>;
     pub type fmi2DoStepTYPE =
         unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
     pub type fmi2CancelStepTYPE = fmi2NoArgTYPE;
@@ -163,6 +158,7 @@ impl FmiApi for Fmi2 {
     type Resource = String;
     const VERSION: FmiVersion = FmiVersion::Fmi2;
     const SERIES: &'static str = "2.";
+    const GET_VERSION: &'static str = "fmi2GetVersion";
     const OTHER: &'static str = "an FMI 3.0 FMU (Fmu3, or AnyFmu)";
     fn binary_path(extracted: &ExtractedFmu, model_identifier: &str) -> Result<PathBuf> {
         extracted.binary_path(model_identifier)
@@ -177,7 +173,11 @@ impl FmiApi for Fmi2 {
                 "fmi2GetTypesPlatform returned '{platform}', expected 'default'"
             )));
         }
-        require_prefix(version(&loaded.functions)?, Self::SERIES, "fmi2GetVersion")
+        Ok(())
+    }
+    fn version(functions: &Fmi2Functions) -> Result<String> {
+        // SAFETY: takes no arguments; allowed in every state.
+        static_string(unsafe { (functions.fmi2GetVersion)() }, Self::GET_VERSION)
     }
 }
 
@@ -189,11 +189,6 @@ fn types_platform(functions: &Fmi2Functions) -> Result<String> {
     )
 }
 
-fn version(functions: &Fmi2Functions) -> Result<String> {
-    // SAFETY: takes no arguments; allowed in every state.
-    static_string(unsafe { (functions.fmi2GetVersion)() }, "fmi2GetVersion")
-}
-
 /// An imported FMU: parsed description plus loaded binary. Cheap to share between
 /// threads; each [`super::Instance`] keeps the library loaded while it lives.
 #[derive(Clone)]
@@ -201,17 +196,17 @@ pub struct Fmu {
     pub(crate) inner: Arc<Loaded<Fmi2>>,
 }
 
-fmu_handle_common!(Fmu, Fmi2, Fmi2Functions);
-
-impl Fmu {
+fmu_handle_common! {
+    Fmu,
+    Fmi2,
+    Fmi2Functions,
+    "fmi2GetVersion",
     /// Unpack the .fmu at `path`, parse its modelDescription.xml, and load
     /// `binaries/linux64/<modelIdentifier>.so` with every FMI 2.0 CS function.
     /// An FMI 3.0 archive is refused with a pointer to [`crate::AnyFmu`].
-    pub fn open(path: impl AsRef<Path>) -> Result<Fmu> {
-        let (extracted, md) = extract(path.as_ref())?;
-        Self::from_extracted(extracted, md)
-    }
+}
 
+impl Fmu {
     /// The resource location passed to fmi2Instantiate (`file:///.../resources/`).
     pub fn resource_uri(&self) -> &str {
         &self.inner.resource
@@ -220,11 +215,6 @@ impl Fmu {
     /// fmi2GetTypesPlatform.
     pub fn types_platform(&self) -> Result<String> {
         types_platform(&self.inner.functions)
-    }
-
-    /// fmi2GetVersion.
-    pub fn version(&self) -> Result<String> {
-        version(&self.inner.functions)
     }
 }
 
