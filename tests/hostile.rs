@@ -495,42 +495,61 @@ fn expect_error(inst: &Instance, status: fmi2Status, needle: &str, what: &str) {
     );
 }
 
+/// The arrays the get/set calls of `null_arrays_with_nvr_above_zero_are_refused` pass.
+struct Arrays {
+    vr: [u32; 1],
+    v: [f64; 1],
+    iv: [i32; 1],
+    sv: [fmi2String; 1],
+}
+
+type ArrayCall = fn(&Instance, &mut Arrays) -> fmi2Status;
+
+/// Two cases for each named get/set function: `vr` NULL with a valid value array, and a
+/// valid `vr` with the value array NULL. Getters are called in StepComplete, setters in
+/// InitializationMode; the function's name picks the value array.
+macro_rules! null_array_cases {
+    (get: $($get:ident($gbuf:ident)),+; set: $($set:ident($sbuf:ident)),+;) => {
+        [
+            $(null_array_cases!(@pair $get, $gbuf, StepComplete, as_mut_ptr, null_mut),)+
+            $(null_array_cases!(@pair $set, $sbuf, InitializationMode, as_ptr, null),)+
+        ]
+    };
+    (@pair $f:ident, $buf:ident, $state:ident, $as_ptr:ident, $null:ident) => {
+        [
+            (
+                concat!(stringify!($f), " vr NULL"),
+                $state,
+                (|i, a| unsafe { (f!(i).$f)(i.component(), ptr::null(), 1, a.$buf.$as_ptr()) })
+                    as ArrayCall,
+            ),
+            (
+                concat!(stringify!($f), " value NULL"),
+                $state,
+                (|i, a| unsafe { (f!(i).$f)(i.component(), a.vr.as_ptr(), 1, ptr::$null()) })
+                    as ArrayCall,
+            ),
+        ]
+    };
+}
+
 #[test]
 fn null_arrays_with_nvr_above_zero_are_refused() {
     for fmu in fmus() {
         let vr = [first_real(&fmu, Causality::Output)];
-        let mut v = [0.0f64; 1];
-        let mut iv = [0i32; 1];
-        let mut sv: [fmi2String; 1] = [ptr::null()];
-        type Case = fn(
-            &Instance,
-            &[u32; 1],
-            &mut [f64; 1],
-            &mut [i32; 1],
-            &mut [fmi2String; 1],
-        ) -> fmi2Status;
-        #[rustfmt::skip]
-        let cases: [(&str, St, Case); 16] = [
-            ("GetReal vr NULL", StepComplete, |i, _, v, _, _| unsafe { (f!(i).fmi2GetReal)(i.component(), ptr::null(), 1, v.as_mut_ptr()) }),
-            ("GetReal value NULL", StepComplete, |i, vr, _, _, _| unsafe { (f!(i).fmi2GetReal)(i.component(), vr.as_ptr(), 1, ptr::null_mut()) }),
-            ("GetInteger vr NULL", StepComplete, |i, _, _, iv, _| unsafe { (f!(i).fmi2GetInteger)(i.component(), ptr::null(), 1, iv.as_mut_ptr()) }),
-            ("GetInteger value NULL", StepComplete, |i, vr, _, _, _| unsafe { (f!(i).fmi2GetInteger)(i.component(), vr.as_ptr(), 1, ptr::null_mut()) }),
-            ("GetBoolean vr NULL", StepComplete, |i, _, _, iv, _| unsafe { (f!(i).fmi2GetBoolean)(i.component(), ptr::null(), 1, iv.as_mut_ptr()) }),
-            ("GetBoolean value NULL", StepComplete, |i, vr, _, _, _| unsafe { (f!(i).fmi2GetBoolean)(i.component(), vr.as_ptr(), 1, ptr::null_mut()) }),
-            ("GetString vr NULL", StepComplete, |i, _, _, _, sv| unsafe { (f!(i).fmi2GetString)(i.component(), ptr::null(), 1, sv.as_mut_ptr()) }),
-            ("GetString value NULL", StepComplete, |i, vr, _, _, _| unsafe { (f!(i).fmi2GetString)(i.component(), vr.as_ptr(), 1, ptr::null_mut()) }),
-            ("SetReal vr NULL", InitializationMode, |i, _, v, _, _| unsafe { (f!(i).fmi2SetReal)(i.component(), ptr::null(), 1, v.as_ptr()) }),
-            ("SetReal value NULL", InitializationMode, |i, vr, _, _, _| unsafe { (f!(i).fmi2SetReal)(i.component(), vr.as_ptr(), 1, ptr::null()) }),
-            ("SetInteger vr NULL", InitializationMode, |i, _, _, iv, _| unsafe { (f!(i).fmi2SetInteger)(i.component(), ptr::null(), 1, iv.as_ptr()) }),
-            ("SetInteger value NULL", InitializationMode, |i, vr, _, _, _| unsafe { (f!(i).fmi2SetInteger)(i.component(), vr.as_ptr(), 1, ptr::null()) }),
-            ("SetBoolean vr NULL", InitializationMode, |i, _, _, iv, _| unsafe { (f!(i).fmi2SetBoolean)(i.component(), ptr::null(), 1, iv.as_ptr()) }),
-            ("SetBoolean value NULL", InitializationMode, |i, vr, _, _, _| unsafe { (f!(i).fmi2SetBoolean)(i.component(), vr.as_ptr(), 1, ptr::null()) }),
-            ("SetString vr NULL", InitializationMode, |i, _, _, _, sv| unsafe { (f!(i).fmi2SetString)(i.component(), ptr::null(), 1, sv.as_ptr()) }),
-            ("SetString value NULL", InitializationMode, |i, vr, _, _, _| unsafe { (f!(i).fmi2SetString)(i.component(), vr.as_ptr(), 1, ptr::null()) }),
-        ];
-        for (what, state, call) in cases {
+        let mut arrays = Arrays {
+            vr,
+            v: [0.0],
+            iv: [0],
+            sv: [ptr::null()],
+        };
+        let cases = null_array_cases! {
+            get: fmi2GetReal(v), fmi2GetInteger(iv), fmi2GetBoolean(iv), fmi2GetString(sv);
+            set: fmi2SetReal(v), fmi2SetInteger(iv), fmi2SetBoolean(iv), fmi2SetString(sv);
+        };
+        for (what, state, call) in cases.into_iter().flatten() {
             let inst = instance_in(&fmu, state);
-            let st = call(&inst, &vr, &mut v, &mut iv, &mut sv);
+            let st = call(&inst, &mut arrays);
             expect_error(&inst, st, "NULL", &format!("{}: {what}", model(&fmu)));
         }
         // fmi2SetDebugLogging with categories NULL and nCategories > 0; a NULL category.
