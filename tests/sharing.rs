@@ -129,6 +129,24 @@ fn solve(sh: &mut LoadSharer, f: &SharingProblem) -> SharingSolution {
     sh.solve(f).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// 500 random frames of `kind` from seed `seed`, each changed by `adjust` (which may draw
+/// from the same generator), solved with `choice`; `check` gets each frame and solution.
+fn solve_500_random_frames(
+    choice: SolverChoice,
+    seed: u64,
+    kind: Kind,
+    mut adjust: impl FnMut(&mut SharingProblem, &mut Rng),
+    mut check: impl FnMut(&SharingProblem, &SharingSolution),
+) {
+    let mut sh = sharer(choice);
+    let mut rng = Rng(seed);
+    for _ in 0..500 {
+        let mut f = random_frame(&mut rng, kind);
+        adjust(&mut f, &mut rng);
+        check(&f, &solve(&mut sh, &f));
+    }
+}
+
 #[test]
 fn feasible_frames_meet_the_torques_within_bounds() {
     for choice in [SolverChoice::Structured, SolverChoice::Clarabel] {
@@ -278,36 +296,37 @@ fn kkt_checker_certifies_both_solvers() {
 
 #[test]
 fn no_orthosis_torque_without_orthosis() {
-    let mut sh = sharer(SolverChoice::Structured);
-    let mut rng = Rng(4);
-    for _ in 0..500 {
-        let mut f = random_frame(&mut rng, Kind::Mixed);
-        f.max_force = F_MAX; // p = 1
-        f.orthosis_max_torque = [0.0; 3];
-        let s = solve(&mut sh, &f);
-        assert_eq!(s.orthosis_torque, [0.0; 3]);
-        assert!(equality_error(&f, &s) <= 1e-6);
-    }
+    solve_500_random_frames(
+        SolverChoice::Structured,
+        4,
+        Kind::Mixed,
+        |f, _| {
+            f.max_force = F_MAX; // p = 1
+            f.orthosis_max_torque = [0.0; 3];
+        },
+        |f, s| {
+            assert_eq!(s.orthosis_torque, [0.0; 3]);
+            assert!(equality_error(f, s) <= 1e-6);
+        },
+    );
 }
 
 #[test]
 fn denervated_muscles_leave_everything_to_orthosis_and_reserve() {
     for choice in [SolverChoice::Structured, SolverChoice::Clarabel] {
-        let mut sh = sharer(choice);
-        let mut rng = Rng(5);
         let tol = if choice == SolverChoice::Structured {
             1e-12
         } else {
             1e-6
         };
-        for _ in 0..500 {
-            let mut f = random_frame(&mut rng, Kind::Infeasible);
+        let denervate = |f: &mut SharingProblem, rng: &mut Rng| {
             f.max_force = [0.0; 8];
             f.orthosis_max_torque = [rng.range(0.0, 150.0), 100.0, rng.range(50.0, 100.0)];
             if rng.chance(0.2) {
                 f.torque[1] = rng.range(-99.0, 99.0);
             }
-            let s = solve(&mut sh, &f);
+        };
+        solve_500_random_frames(choice, 5, Kind::Infeasible, denervate, |f, s| {
             assert_eq!(s.activation, [0.0; 8]);
             for k in 0..3 {
                 let tk = f.torque[k];
@@ -328,28 +347,32 @@ fn denervated_muscles_leave_everything_to_orthosis_and_reserve() {
                 .sum::<f64>()
                 .sqrt();
             assert!((s.residual - expect).abs() <= tol * 100.0);
-        }
+        });
     }
 }
 
 #[test]
 fn reserve_is_exactly_zero_inside_the_orthosis_range() {
-    let mut sh = sharer(SolverChoice::Structured);
-    let mut rng = Rng(6);
-    for _ in 0..500 {
-        let mut f = random_frame(&mut rng, Kind::Mixed);
+    let within_orthosis = |f: &mut SharingProblem, rng: &mut Rng| {
         f.max_force = [0.0; 8];
         f.orthosis_max_torque = [100.0; 3];
         for k in 0..3 {
             f.torque[k] = rng.range(-100.0, 100.0);
         }
-        let s = solve(&mut sh, &f);
-        assert_eq!(s.reserve, [0.0; 3]);
-        assert_eq!(s.status, SharingStatus::Solved);
-        for k in 0..3 {
-            assert!((s.orthosis_torque[k] - f.torque[k]).abs() <= 1e-12);
-        }
-    }
+    };
+    solve_500_random_frames(
+        SolverChoice::Structured,
+        6,
+        Kind::Mixed,
+        within_orthosis,
+        |f, s| {
+            assert_eq!(s.reserve, [0.0; 3]);
+            assert_eq!(s.status, SharingStatus::Solved);
+            for k in 0..3 {
+                assert!((s.orthosis_torque[k] - f.torque[k]).abs() <= 1e-12);
+            }
+        },
+    );
 }
 
 fn max_step(n: usize) -> (f64, usize) {
