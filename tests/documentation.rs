@@ -15,6 +15,7 @@ use kafo_fmu::fmu::variables::Access;
 use kafo_fmu::model::metrics;
 use kafo_master::Fmu;
 
+#[macro_use]
 mod common;
 
 fn escape(s: &str) -> String {
@@ -32,7 +33,8 @@ fn documentation(id: &str) -> String {
     (entry.documentation)()
 }
 
-fn every_variable_and_block_is_documented<M: FmuModel>(id: &str) {
+fn every_variable_and_block_is_documented<M: FmuModel>() {
+    let id = M::info().model_identifier;
     let doc = documentation(id);
     for v in &M::table().variables {
         let (ty, unit) = match &v.access {
@@ -61,9 +63,16 @@ fn every_variable_and_block_is_documented<M: FmuModel>(id: &str) {
     );
 }
 
+test_each_model! { every_variable_and_block_is_documented:
+    kafo_orthosis_documentation_lists_the_table_and_the_model_equations => KafoOrthosis,
+    load_sharing_documentation_lists_the_table_and_the_model_equations => LoadSharing,
+    knee_controller_documentation_lists_the_table_and_the_model_equations => KneeController,
+    knee_motor_documentation_lists_the_table_and_the_model_equations => KneeMotor,
+    patient_gait_documentation_lists_the_table_and_the_model_equations => PatientGait,
+}
+
 #[test]
-fn kafo_orthosis_documentation_lists_the_table_and_the_model_equations() {
-    every_variable_and_block_is_documented::<KafoOrthosis>("KafoOrthosis");
+fn kafo_orthosis_documentation_has_the_metrics_and_the_human_model() {
     let doc = documentation("KafoOrthosis");
     // The definitions of J and MISE are the metrics module's, and the human model is in.
     assert!(doc.contains(&escape(metrics::EQUATIONS)));
@@ -71,15 +80,7 @@ fn kafo_orthosis_documentation_lists_the_table_and_the_model_equations() {
 }
 
 #[test]
-fn load_sharing_documentation_lists_the_table_and_the_model_equations() {
-    every_variable_and_block_is_documented::<LoadSharing>("LoadSharing");
-}
-
-#[test]
-fn composable_fmus_documentation_lists_the_table_and_the_model_equations() {
-    every_variable_and_block_is_documented::<KneeController>("KneeController");
-    every_variable_and_block_is_documented::<KneeMotor>("KneeMotor");
-    every_variable_and_block_is_documented::<PatientGait>("PatientGait");
+fn patient_gait_documentation_has_the_metrics() {
     assert!(documentation("PatientGait").contains(&escape(metrics::EQUATIONS)));
 }
 

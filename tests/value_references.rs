@@ -7,9 +7,15 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use kafo_fmu::fmu::kafo_orthosis::KafoOrthosis;
+use kafo_fmu::fmu::knee_controller::KneeController;
+use kafo_fmu::fmu::knee_motor::KneeMotor;
 use kafo_fmu::fmu::load_sharing::LoadSharing;
+use kafo_fmu::fmu::patient_gait::PatientGait;
 use kafo_fmu::fmu::slave::FmuModel;
 use kafo_fmu::fmu::variables::{Access, Causality, Variability, Variable, VariableTable};
+
+#[macro_use]
+mod common;
 
 fn released(model: &str) -> BTreeMap<String, u32> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("modelDescription/{model}.vr"));
@@ -35,7 +41,8 @@ fn released(model: &str) -> BTreeMap<String, u32> {
     out
 }
 
-fn check<M: FmuModel>(model: &str) {
+fn check<M: FmuModel>() {
+    let model = M::info().model_identifier;
     let table = M::table();
     let committed = released(model);
     let mut problems = Vec::new();
@@ -65,14 +72,12 @@ fn check<M: FmuModel>(model: &str) {
     assert_eq!(committed.len(), table.variables.len());
 }
 
-#[test]
-fn kafo_orthosis_references_are_the_released_ones() {
-    check::<KafoOrthosis>("KafoOrthosis");
-}
-
-#[test]
-fn load_sharing_references_are_the_released_ones() {
-    check::<LoadSharing>("LoadSharing");
+test_each_model! { check:
+    kafo_orthosis_references_are_the_released_ones => KafoOrthosis,
+    load_sharing_references_are_the_released_ones => LoadSharing,
+    knee_controller_references_are_the_released_ones => KneeController,
+    knee_motor_references_are_the_released_ones => KneeMotor,
+    patient_gait_references_are_the_released_ones => PatientGait,
 }
 
 fn variable(name: &str, vr: u32) -> Variable<()> {
@@ -105,11 +110,4 @@ fn a_shared_reference_is_refused() {
     assert_eq!(t.by_reference(10).unwrap().name, "x");
     assert_eq!(t.by_name("y").unwrap().0, 2);
     assert!(t.by_reference(0).is_none() && t.by_reference(11).is_none());
-}
-
-#[test]
-fn composable_fmu_references_are_the_released_ones() {
-    check::<kafo_fmu::fmu::knee_controller::KneeController>("KneeController");
-    check::<kafo_fmu::fmu::knee_motor::KneeMotor>("KneeMotor");
-    check::<kafo_fmu::fmu::patient_gait::PatientGait>("PatientGait");
 }

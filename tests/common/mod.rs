@@ -13,6 +13,20 @@ pub mod trial_text;
 #[allow(unused_imports)]
 pub use python::*;
 
+/// One `#[test]` per model, each calling the generic check `$check::<Model>()`, so that a
+/// failure names its model: `test_each_model!(check: test_name => Model, ...)`.
+#[allow(unused_macros)]
+macro_rules! test_each_model {
+    ($check:ident: $($test:ident => $model:ty),+ $(,)?) => {
+        $(
+            #[test]
+            fn $test() {
+                $check::<$model>();
+            }
+        )+
+    };
+}
+
 /// The FMU binary of this test's cargo profile: target/<profile>/libkafo_fmu.so, beside
 /// the test executables' deps/ folder. Cargo builds a package's cdylib only for that
 /// package's own tests, so once per test binary it is brought up to date with the cargo
