@@ -83,15 +83,25 @@ impl Driver {
 
     /// Instantiated, parameters set, initialized at t = 0 with stop time one cycle.
     fn initialized(&self, params: &[(&str, f64)]) -> Instance {
-        self.initialized_with(params, &[])
+        self.initialized_with(params, &[], &[])
     }
 
-    fn initialized_with(&self, params: &[(&str, f64)], booleans: &[(&str, bool)]) -> Instance {
+    /// An instance after its initialization, with these real, integer and boolean start
+    /// values (and, for LoadSharing, the first frame of its inputs).
+    fn initialized_with(
+        &self,
+        params: &[(&str, f64)],
+        integers: &[(&str, i32)],
+        booleans: &[(&str, bool)],
+    ) -> Instance {
         let mut i = self.fmu.instantiate("state", false, false).unwrap();
         i.setup_experiment(None, 0.0, Some(CYCLE)).unwrap();
         i.enter_initialization_mode().unwrap();
         for (n, v) in params {
             i.set_real_by_name(n, *v).unwrap();
+        }
+        for (n, v) in integers {
+            i.set_integer_by_name(n, *v).unwrap();
         }
         for (n, v) in booleans {
             i.set_boolean_by_name(n, *v).unwrap();
@@ -192,20 +202,14 @@ fn kafo_orthosis_state_round_trips_bit_for_bit() {
 fn kafo_orthosis_with_clarabel_sharing_round_trips_bit_for_bit() {
     // The clarabel workspace is not part of a snapshot; the answers must not notice.
     let d = Driver::new(Model::Kafo);
-    let mut a = d.fmu.instantiate("c", false, false).unwrap();
-    a.setup_experiment(None, 0.0, Some(CYCLE)).unwrap();
-    a.enter_initialization_mode().unwrap();
-    a.set_integer_by_name("sharing.solver", 2).unwrap();
-    a.exit_initialization_mode().unwrap();
+    let mut a = d.initialized_with(&[], &[("sharing.solver", 2)], &[]);
     d.run(&mut a, 0, 100);
     let s = a.get_fmu_state().unwrap();
     let first = d.run(&mut a, 100, 200);
     a.set_fmu_state(&s).unwrap();
     assert_eq!(d.run(&mut a, 100, 200), first);
     let bytes = a.serialize_fmu_state(&s).unwrap();
-    let mut b = d.fmu.instantiate("c2", false, false).unwrap();
-    b.enter_initialization_mode().unwrap();
-    b.exit_initialization_mode().unwrap();
+    let mut b = d.initialized(&[]);
     let sb = b.deserialize_fmu_state(&bytes).unwrap();
     b.set_fmu_state(&sb).unwrap();
     assert_eq!(b.get_integer_by_name("sharing.solver").unwrap(), 2);
@@ -233,7 +237,7 @@ fn load_sharing_state_with_reserve_episode_round_trips() {
     let mut params: Vec<(&str, f64)> = names.iter().map(|n| (n.as_str(), 0.0)).collect();
     params.push(("orthosis.max_torque[2]", 5.0));
     let (k1, k2) = (600, 900);
-    let mut a = d.initialized_with(&params, &[("fmi.warning_status", true)]);
+    let mut a = d.initialized_with(&params, &[], &[("fmi.warning_status", true)]);
     let warm_up = d.run(&mut a, 0, k1);
     assert!(
         warm_up.iter().any(|r| r.0 == 1),
