@@ -153,11 +153,12 @@ fn params_a(model: Model) -> Vec<(&'static str, f64)> {
     }
 }
 
-fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, extra: &[(&str, f64)]) {
+/// Instance A (parameters A and these integer start values) saves its state at step k1
+/// and runs to k2; the state set again, serialized and deserialized, and moved into a
+/// fresh instance B, must give the same run to the bit (and B the integers).
+fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, integers: &[(&str, i32)]) {
     let d = Driver::new(model);
-    let mut params = params_a(model);
-    params.extend_from_slice(extra);
-    let mut a = d.initialized(&params);
+    let mut a = d.initialized_with(&params_a(model), integers, &[]);
     d.run(&mut a, 0, k1);
     let saved = a.get_fmu_state().unwrap();
     let at_t1 = d.read(&mut a);
@@ -167,7 +168,11 @@ fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, extra: &[(&str
     // get → run → set → run again
     a.set_fmu_state(&saved).unwrap();
     assert_eq!(d.read(&mut a), at_t1);
-    assert_eq!(d.run(&mut a, k1, k2), first, "{model:?}: get/set");
+    assert_eq!(
+        d.run(&mut a, k1, k2),
+        first,
+        "{model:?} {integers:?}: get/set"
+    );
 
     // serialize → free → deserialize → set
     let bytes = a.serialize_fmu_state(&saved).unwrap();
@@ -176,7 +181,11 @@ fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, extra: &[(&str
     let restored = a.deserialize_fmu_state(&bytes).unwrap();
     a.set_fmu_state(&restored).unwrap();
     assert_eq!(d.read(&mut a), at_t1);
-    assert_eq!(d.run(&mut a, k1, k2), first, "{model:?}: serialized");
+    assert_eq!(
+        d.run(&mut a, k1, k2),
+        first,
+        "{model:?} {integers:?}: serialized"
+    );
     // Serializing the deserialized state gives the same bytes.
     assert_eq!(a.serialize_fmu_state(&restored).unwrap(), bytes);
     a.free_fmu_state(restored).unwrap();
@@ -187,7 +196,14 @@ fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, extra: &[(&str
     let moved = b.deserialize_fmu_state(&bytes).unwrap();
     b.set_fmu_state(&moved).unwrap();
     assert_eq!(d.read(&mut b), at_t1);
-    assert_eq!(d.run(&mut b, k1, k2), first, "{model:?}: other instance");
+    for &(name, value) in integers {
+        assert_eq!(b.get_integer_by_name(name).unwrap(), value, "{name}");
+    }
+    assert_eq!(
+        d.run(&mut b, k1, k2),
+        first,
+        "{model:?} {integers:?}: other instance"
+    );
     b.free_fmu_state(moved).unwrap();
     b.terminate().unwrap();
     a.terminate().unwrap();
@@ -196,24 +212,8 @@ fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, extra: &[(&str
 #[test]
 fn kafo_orthosis_state_round_trips_bit_for_bit() {
     get_set_serialize_and_move(Model::Kafo, 300, 600, &[]);
-}
-
-#[test]
-fn kafo_orthosis_with_clarabel_sharing_round_trips_bit_for_bit() {
     // The clarabel workspace is not part of a snapshot; the answers must not notice.
-    let d = Driver::new(Model::Kafo);
-    let mut a = d.initialized_with(&[], &[("sharing.solver", 2)], &[]);
-    d.run(&mut a, 0, 100);
-    let s = a.get_fmu_state().unwrap();
-    let first = d.run(&mut a, 100, 200);
-    a.set_fmu_state(&s).unwrap();
-    assert_eq!(d.run(&mut a, 100, 200), first);
-    let bytes = a.serialize_fmu_state(&s).unwrap();
-    let mut b = d.initialized(&[]);
-    let sb = b.deserialize_fmu_state(&bytes).unwrap();
-    b.set_fmu_state(&sb).unwrap();
-    assert_eq!(b.get_integer_by_name("sharing.solver").unwrap(), 2);
-    assert_eq!(d.run(&mut b, 100, 200), first);
+    get_set_serialize_and_move(Model::Kafo, 300, 600, &[("sharing.solver", 2)]);
 }
 
 #[test]
