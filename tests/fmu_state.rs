@@ -164,28 +164,22 @@ fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, integers: &[(&
     let at_t1 = d.read(&mut a);
     let first = d.run(&mut a, k1, k2);
     assert_ne!(d.read(&mut a), at_t1, "the run must change the state");
+    // Setting a state restores the values at step k1 and the run from there, to the bit.
+    let set_and_rerun = |inst: &mut Instance, state: &FmuState, what: &str| {
+        inst.set_fmu_state(state).unwrap();
+        assert_eq!(d.read(inst), at_t1, "{model:?} {integers:?}: {what}");
+        assert_eq!(d.run(inst, k1, k2), first, "{model:?} {integers:?}: {what}");
+    };
 
     // get → run → set → run again
-    a.set_fmu_state(&saved).unwrap();
-    assert_eq!(d.read(&mut a), at_t1);
-    assert_eq!(
-        d.run(&mut a, k1, k2),
-        first,
-        "{model:?} {integers:?}: get/set"
-    );
+    set_and_rerun(&mut a, &saved, "get/set");
 
     // serialize → free → deserialize → set
     let bytes = a.serialize_fmu_state(&saved).unwrap();
     assert_eq!(bytes.len(), a.serialized_fmu_state_size(&saved).unwrap());
     a.free_fmu_state(saved).unwrap();
     let restored = a.deserialize_fmu_state(&bytes).unwrap();
-    a.set_fmu_state(&restored).unwrap();
-    assert_eq!(d.read(&mut a), at_t1);
-    assert_eq!(
-        d.run(&mut a, k1, k2),
-        first,
-        "{model:?} {integers:?}: serialized"
-    );
+    set_and_rerun(&mut a, &restored, "serialized");
     // Serializing the deserialized state gives the same bytes.
     assert_eq!(a.serialize_fmu_state(&restored).unwrap(), bytes);
     a.free_fmu_state(restored).unwrap();
@@ -194,16 +188,10 @@ fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, integers: &[(&
     let mut b = d.initialized(&[]);
     assert_ne!(d.read(&mut b), at_t1);
     let moved = b.deserialize_fmu_state(&bytes).unwrap();
-    b.set_fmu_state(&moved).unwrap();
-    assert_eq!(d.read(&mut b), at_t1);
+    set_and_rerun(&mut b, &moved, "other instance");
     for &(name, value) in integers {
         assert_eq!(b.get_integer_by_name(name).unwrap(), value, "{name}");
     }
-    assert_eq!(
-        d.run(&mut b, k1, k2),
-        first,
-        "{model:?} {integers:?}: other instance"
-    );
     b.free_fmu_state(moved).unwrap();
     b.terminate().unwrap();
     a.terminate().unwrap();
