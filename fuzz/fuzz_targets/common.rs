@@ -30,6 +30,33 @@ pub fn valid(status: fmi2Status) -> bool {
     (fmi2OK..=fmi2Pending).contains(&status)
 }
 
+/// Serializes an FMU state (when its size is below 1 MiB), corrupts one byte of the bytes
+/// now and then (an odd byte `corrupt` picks which) and deserializes them again, through
+/// one FMI version's `size`, `serialize` and `deserialize` calls; the worse status of the
+/// last two, or the size call's when it fails. `corrupt` is asked only when the bytes are.
+pub fn serialize_corrupt_deserialize<S: Ord>(
+    ok: S,
+    size: impl FnOnce(&mut usize) -> S,
+    serialize: impl FnOnce(&mut [u8]) -> S,
+    corrupt: impl FnOnce() -> Option<u8>,
+    deserialize: impl FnOnce(&[u8]) -> S,
+) -> S {
+    let mut n = 0usize;
+    let st = size(&mut n);
+    if st != ok || n > 1 << 20 {
+        return st;
+    }
+    let mut buf = vec![0u8; n];
+    let st = serialize(&mut buf);
+    if let Some(i) = corrupt() {
+        if i & 1 == 1 && n > 0 {
+            let k = usize::from(i) % n;
+            buf[k] = buf[k].wrapping_add(1);
+        }
+    }
+    st.max(deserialize(&buf))
+}
+
 /// The fuzzer's bytes, read as call arguments.
 pub struct Bytes<'a>(pub &'a [u8]);
 
@@ -46,5 +73,16 @@ impl Bytes<'_> {
         let (head, rest) = self.0.split_at(8);
         self.0 = rest;
         Some(f64::from_le_bytes(head.try_into().ok()?))
+    }
+    /// A step size (bounded: 0 … 25.5 ms, to keep a run short) and a clock skew, read when
+    /// bit 0x40 of `op` asks for a clock that is off on purpose.
+    pub fn step(&mut self, op: u8) -> (f64, f64) {
+        let h = f64::from(self.u8().unwrap_or(1)) * 1e-4;
+        let skew = if op & 0x40 != 0 {
+            self.f64().unwrap_or(0.0)
+        } else {
+            0.0
+        };
+        (h, skew)
     }
 }

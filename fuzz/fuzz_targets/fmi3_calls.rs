@@ -33,13 +33,7 @@ fuzz_target!(|data: &[u8]| {
                 }
                 1 => fmi3ExitInitializationMode(c),
                 2 => {
-                    // Bounded steps keep a run short; the clock may be off on purpose.
-                    let h = f64::from(b.u8().unwrap_or(1)) * 1e-4;
-                    let skew = if op & 0x40 != 0 {
-                        b.f64().unwrap_or(0.0)
-                    } else {
-                        0.0
-                    };
+                    let (h, skew) = b.step(op);
                     let s = in_process::do_step3(c, t + skew, h);
                     if s == fmi3OK || s == fmi3Warning {
                         t += h;
@@ -90,25 +84,20 @@ fuzz_target!(|data: &[u8]| {
                 },
                 13 => {
                     let Some(&s) = states.last() else { continue };
-                    let mut size = 0usize;
-                    let st = fmi3SerializedFMUStateSize(c, s, &mut size);
-                    if st != fmi3OK || size > 1 << 20 {
-                        st
-                    } else {
-                        let mut buf = vec![0u8; size];
-                        let st = fmi3SerializeFMUState(c, s, buf.as_mut_ptr(), size);
-                        // Corrupt one byte now and then.
-                        if vr[0] & 1 == 1 && size > 0 {
-                            let k = vr[0] as usize % size;
-                            buf[k] = buf[k].wrapping_add(1);
-                        }
-                        let mut d: fmi3FMUState = ptr::null_mut();
-                        let st2 = fmi3DeserializeFMUState(c, buf.as_ptr(), size, &mut d);
-                        if !d.is_null() {
-                            states.push(d);
-                        }
-                        st.max(st2)
-                    }
+                    common::serialize_corrupt_deserialize(
+                        fmi3OK,
+                        |size| fmi3SerializedFMUStateSize(c, s, size),
+                        |buf| fmi3SerializeFMUState(c, s, buf.as_mut_ptr(), buf.len()),
+                        || Some(vr[0] as u8),
+                        |buf| {
+                            let mut d: fmi3FMUState = ptr::null_mut();
+                            let st = fmi3DeserializeFMUState(c, buf.as_ptr(), buf.len(), &mut d);
+                            if !d.is_null() {
+                                states.push(d);
+                            }
+                            st
+                        },
+                    )
                 }
                 14 => match states.pop() {
                     Some(mut s) => fmi3FreeFMUState(c, &mut s),

@@ -36,13 +36,7 @@ fuzz_target!(|data: &[u8]| {
                 1 => fmi2EnterInitializationMode(c),
                 2 => fmi2ExitInitializationMode(c),
                 3 => {
-                    // Bounded steps keep a run short; the clock may be off on purpose.
-                    let h = f64::from(b.u8().unwrap_or(1)) * 1e-4;
-                    let skew = if op & 0x40 != 0 {
-                        b.f64().unwrap_or(0.0)
-                    } else {
-                        0.0
-                    };
+                    let (h, skew) = b.step(op);
                     let s = fmi2DoStep(c, t + skew, h, fmi2True);
                     if s == fmi2OK || s == fmi2Warning {
                         t += h;
@@ -93,27 +87,21 @@ fuzz_target!(|data: &[u8]| {
                 },
                 13 => {
                     let Some(&s) = states.last() else { continue };
-                    let mut size = 0usize;
-                    let st = fmi2SerializedFMUstateSize(c, s, &mut size);
-                    if st != fmi2OK || size > 1 << 20 {
-                        st
-                    } else {
-                        let mut buf = vec![0 as fmi2Byte; size];
-                        let st = fmi2SerializeFMUstate(c, s, buf.as_mut_ptr(), size);
-                        if let Some(i) = b.u8() {
-                            // Corrupt one byte now and then.
-                            if i & 1 == 1 && size > 0 {
-                                let k = usize::from(i) % size;
-                                buf[k] = buf[k].wrapping_add(1);
+                    common::serialize_corrupt_deserialize(
+                        fmi2OK,
+                        |size| fmi2SerializedFMUstateSize(c, s, size),
+                        |buf| fmi2SerializeFMUstate(c, s, buf.as_mut_ptr().cast(), buf.len()),
+                        || b.u8(),
+                        |buf| {
+                            let mut d: fmi2FMUstate = std::ptr::null_mut();
+                            let st =
+                                fmi2DeSerializeFMUstate(c, buf.as_ptr().cast(), buf.len(), &mut d);
+                            if !d.is_null() {
+                                states.push(d);
                             }
-                        }
-                        let mut d: fmi2FMUstate = std::ptr::null_mut();
-                        let st2 = fmi2DeSerializeFMUstate(c, buf.as_ptr(), size, &mut d);
-                        if !d.is_null() {
-                            states.push(d);
-                        }
-                        st.max(st2)
-                    }
+                            st
+                        },
+                    )
                 }
                 14 => match states.pop() {
                     Some(mut s) => fmi2FreeFMUstate(c, &mut s),
