@@ -83,15 +83,25 @@ impl Driver {
 
     /// Instantiated, parameters set, initialized at t = 0 with stop time one cycle.
     fn initialized(&self, params: &[(&str, f64)]) -> Instance {
-        self.initialized_with(params, &[])
+        self.initialized_with(params, &[], &[])
     }
 
-    fn initialized_with(&self, params: &[(&str, f64)], booleans: &[(&str, bool)]) -> Instance {
+    /// An instance after its initialization, with these real, integer and boolean start
+    /// values (and, for LoadSharing, the first frame of its inputs).
+    fn initialized_with(
+        &self,
+        params: &[(&str, f64)],
+        integers: &[(&str, i32)],
+        booleans: &[(&str, bool)],
+    ) -> Instance {
         let mut i = self.fmu.instantiate("state", false, false).unwrap();
         i.setup_experiment(None, 0.0, Some(CYCLE)).unwrap();
         i.enter_initialization_mode().unwrap();
         for (n, v) in params {
             i.set_real_by_name(n, *v).unwrap();
+        }
+        for (n, v) in integers {
+            i.set_integer_by_name(n, *v).unwrap();
         }
         for (n, v) in booleans {
             i.set_boolean_by_name(n, *v).unwrap();
@@ -143,30 +153,33 @@ fn params_a(model: Model) -> Vec<(&'static str, f64)> {
     }
 }
 
-fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, extra: &[(&str, f64)]) {
+/// Instance A (parameters A and these integer start values) saves its state at step k1
+/// and runs to k2; the state set again, serialized and deserialized, and moved into a
+/// fresh instance B, must give the same run to the bit (and B the integers).
+fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, integers: &[(&str, i32)]) {
     let d = Driver::new(model);
-    let mut params = params_a(model);
-    params.extend_from_slice(extra);
-    let mut a = d.initialized(&params);
+    let mut a = d.initialized_with(&params_a(model), integers, &[]);
     d.run(&mut a, 0, k1);
     let saved = a.get_fmu_state().unwrap();
     let at_t1 = d.read(&mut a);
     let first = d.run(&mut a, k1, k2);
     assert_ne!(d.read(&mut a), at_t1, "the run must change the state");
+    // Setting a state restores the values at step k1 and the run from there, to the bit.
+    let set_and_rerun = |inst: &mut Instance, state: &FmuState, what: &str| {
+        inst.set_fmu_state(state).unwrap();
+        assert_eq!(d.read(inst), at_t1, "{model:?} {integers:?}: {what}");
+        assert_eq!(d.run(inst, k1, k2), first, "{model:?} {integers:?}: {what}");
+    };
 
     // get → run → set → run again
-    a.set_fmu_state(&saved).unwrap();
-    assert_eq!(d.read(&mut a), at_t1);
-    assert_eq!(d.run(&mut a, k1, k2), first, "{model:?}: get/set");
+    set_and_rerun(&mut a, &saved, "get/set");
 
     // serialize → free → deserialize → set
     let bytes = a.serialize_fmu_state(&saved).unwrap();
     assert_eq!(bytes.len(), a.serialized_fmu_state_size(&saved).unwrap());
     a.free_fmu_state(saved).unwrap();
     let restored = a.deserialize_fmu_state(&bytes).unwrap();
-    a.set_fmu_state(&restored).unwrap();
-    assert_eq!(d.read(&mut a), at_t1);
-    assert_eq!(d.run(&mut a, k1, k2), first, "{model:?}: serialized");
+    set_and_rerun(&mut a, &restored, "serialized");
     // Serializing the deserialized state gives the same bytes.
     assert_eq!(a.serialize_fmu_state(&restored).unwrap(), bytes);
     a.free_fmu_state(restored).unwrap();
@@ -175,9 +188,10 @@ fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, extra: &[(&str
     let mut b = d.initialized(&[]);
     assert_ne!(d.read(&mut b), at_t1);
     let moved = b.deserialize_fmu_state(&bytes).unwrap();
-    b.set_fmu_state(&moved).unwrap();
-    assert_eq!(d.read(&mut b), at_t1);
-    assert_eq!(d.run(&mut b, k1, k2), first, "{model:?}: other instance");
+    set_and_rerun(&mut b, &moved, "other instance");
+    for &(name, value) in integers {
+        assert_eq!(b.get_integer_by_name(name).unwrap(), value, "{name}");
+    }
     b.free_fmu_state(moved).unwrap();
     b.terminate().unwrap();
     a.terminate().unwrap();
@@ -186,30 +200,8 @@ fn get_set_serialize_and_move(model: Model, k1: usize, k2: usize, extra: &[(&str
 #[test]
 fn kafo_orthosis_state_round_trips_bit_for_bit() {
     get_set_serialize_and_move(Model::Kafo, 300, 600, &[]);
-}
-
-#[test]
-fn kafo_orthosis_with_clarabel_sharing_round_trips_bit_for_bit() {
     // The clarabel workspace is not part of a snapshot; the answers must not notice.
-    let d = Driver::new(Model::Kafo);
-    let mut a = d.fmu.instantiate("c", false, false).unwrap();
-    a.setup_experiment(None, 0.0, Some(CYCLE)).unwrap();
-    a.enter_initialization_mode().unwrap();
-    a.set_integer_by_name("sharing.solver", 2).unwrap();
-    a.exit_initialization_mode().unwrap();
-    d.run(&mut a, 0, 100);
-    let s = a.get_fmu_state().unwrap();
-    let first = d.run(&mut a, 100, 200);
-    a.set_fmu_state(&s).unwrap();
-    assert_eq!(d.run(&mut a, 100, 200), first);
-    let bytes = a.serialize_fmu_state(&s).unwrap();
-    let mut b = d.fmu.instantiate("c2", false, false).unwrap();
-    b.enter_initialization_mode().unwrap();
-    b.exit_initialization_mode().unwrap();
-    let sb = b.deserialize_fmu_state(&bytes).unwrap();
-    b.set_fmu_state(&sb).unwrap();
-    assert_eq!(b.get_integer_by_name("sharing.solver").unwrap(), 2);
-    assert_eq!(d.run(&mut b, 100, 200), first);
+    get_set_serialize_and_move(Model::Kafo, 300, 600, &[("sharing.solver", 2)]);
 }
 
 #[test]
@@ -233,7 +225,7 @@ fn load_sharing_state_with_reserve_episode_round_trips() {
     let mut params: Vec<(&str, f64)> = names.iter().map(|n| (n.as_str(), 0.0)).collect();
     params.push(("orthosis.max_torque[2]", 5.0));
     let (k1, k2) = (600, 900);
-    let mut a = d.initialized_with(&params, &[("fmi.warning_status", true)]);
+    let mut a = d.initialized_with(&params, &[], &[("fmi.warning_status", true)]);
     let warm_up = d.run(&mut a, 0, k1);
     assert!(
         warm_up.iter().any(|r| r.0 == 1),
