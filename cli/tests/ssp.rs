@@ -274,18 +274,23 @@ fn python_master(args: &[&str]) -> HashMap<String, String> {
         .collect()
 }
 
-/// What every master must have given the components: `<Component>.<variable>` = value.
+/// What every master must have given the components: the preset's FMU parameters
+/// (`Patient::fmu_parameters`, what the monolithic preset sets) on their component, and the
+/// motor's periodic start.
 fn expected_patient(p: &Patient) -> Vec<(String, f64)> {
-    let start = periodic_start_of(p);
-    let mut v = vec![
-        ("Controller.controller.kp".to_string(), p.kp),
-        ("Controller.controller.ki".to_string(), p.ki),
-        ("Motor.knee.angle_start".to_string(), start.angle),
-        ("Patient.cost.beta".to_string(), p.beta),
-    ];
-    for (j, w) in p.weakness.iter().enumerate() {
-        v.push((format!("Patient.patient.weakness[{}]", j + 1), *w));
-    }
+    let on_component = |(name, value): (String, f64)| {
+        let component = if name.starts_with("controller.") {
+            "Controller"
+        } else {
+            "Patient"
+        };
+        (format!("{component}.{name}"), value)
+    };
+    let mut v: Vec<(String, f64)> = p.fmu_parameters().into_iter().map(on_component).collect();
+    v.push((
+        "Motor.knee.angle_start".to_string(),
+        periodic_start_of(p).angle,
+    ));
     v
 }
 

@@ -20,7 +20,7 @@ import zipfile
 READ_BACK = [('Controller', 'controller.kp'), ('Controller', 'controller.ki'),
              ('Motor', 'knee.angle_start')] + \
             [('Patient', 'patient.weakness[%d]' % j) for j in range(1, 9)] + \
-            [('Patient', 'cost.beta')]
+            [('Patient', 'cost.beta'), ('Patient', 'patient.body_mass')]
 METRICS = [('Patient', 'metrics.mise'), ('Patient', 'metrics.cost')]
 
 
