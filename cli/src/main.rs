@@ -274,15 +274,15 @@ fn body_options(
     segments: &[(usize, f64)],
 ) -> Result<mechanics::body_dimensions::BodyDimensions, String> {
     let [thigh, leg, hat, heel, toe, ankle] = segment_slots(segments).map(|v| v.unwrap_or(0.0));
-    let body = mechanics::body_dimensions::BodyDimensions {
-        height: height.unwrap_or(0.0),
-        thigh_length: thigh,
-        leg_length: leg,
-        hat_length: hat,
-        heel_length: heel,
-        toe_length: toe,
-        ankle_height: ankle,
-    };
+    let body = mechanics::body_dimensions::BodyDimensions::from_values([
+        height.unwrap_or(0.0),
+        thigh,
+        leg,
+        hat,
+        heel,
+        toe,
+        ankle,
+    ]);
     body.validate()?;
     Ok(body)
 }

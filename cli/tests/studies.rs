@@ -492,7 +492,7 @@ fn tune_on_a_trial_uses_its_duration_body_and_reference_in_the_summary() {
     )
     .and_then(|c| study::report::summarize(&c, kp, ki))
     .expect("trial cycle");
-    let winter = study::report::record_cycle_from(&fmu, &patient, kp, ki, duration, true)
+    let winter = study::report::record_cycle(&fmu, &patient, kp, ki, duration)
         .and_then(|c| study::report::summarize(&c, kp, ki))
         .expect("Winter cycle");
     let printed = |k: &str| t[k].as_f64().expect(k);

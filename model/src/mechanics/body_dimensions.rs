@@ -106,6 +106,7 @@ impl BodyDimensions {
         "patient.ankle_height",
     ];
 
+    /// The dimensions in [`BodyDimensions::NAMES`] order.
     pub fn values(&self) -> [f64; 7] {
         [
             self.height,
@@ -116,6 +117,21 @@ impl BodyDimensions {
             self.toe_length,
             self.ankle_height,
         ]
+    }
+
+    /// The dimensions of `values` in [`BodyDimensions::NAMES`] order (the inverse of
+    /// [`BodyDimensions::values`]).
+    pub fn from_values(values: [f64; 7]) -> Self {
+        let [height, thigh, leg, hat, heel, toe, ankle] = values;
+        BodyDimensions {
+            height,
+            thigh_length: thigh,
+            leg_length: leg,
+            hat_length: hat,
+            heel_length: heel,
+            toe_length: toe,
+            ankle_height: ankle,
+        }
     }
 
     /// Each value finite, ≥ 0 (0 = not given) and at most [`MAX_HEIGHT`] (height) or

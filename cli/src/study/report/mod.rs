@@ -132,20 +132,7 @@ pub fn record_cycle<F: CoSimFmu + ?Sized>(
     ki: f64,
     duration: f64,
 ) -> StudyResult<SimulationResult> {
-    record_cycle_from(fmu, patient, kp, ki, duration, true)
-}
-
-/// [`record_cycle`] with `controller.periodic_start` = `periodic_start` (`kafo tune` records
-/// its tuned cycle from the same start as the tuning).
-pub fn record_cycle_from<F: CoSimFmu + ?Sized>(
-    fmu: &F,
-    patient: &StudyPatient,
-    kp: f64,
-    ki: f64,
-    duration: f64,
-    periodic_start: bool,
-) -> StudyResult<SimulationResult> {
-    record_cycle_on(fmu, patient, kp, ki, duration, periodic_start, None)
+    record_cycle_on(fmu, patient, kp, ki, duration, true, None)
 }
 
 /// The master assignments of one gait cycle: `parameters` (Reals, in their order), then
@@ -167,8 +154,10 @@ pub fn cycle_assignments(
     out
 }
 
-/// [`record_cycle_from`] on a gait trial: `trial` is passed as `gait.trial_file` (an
-/// absolute path, e.g. [`super::LoadedTrial::path`]); `None` is Winter's stride.
+/// [`record_cycle`] with `controller.periodic_start` = `periodic_start` (`kafo tune` records
+/// its tuned cycle from the same start as the tuning) on a gait trial: `trial` is passed as
+/// `gait.trial_file` (an absolute path, e.g. [`super::LoadedTrial::path`]); `None` is
+/// Winter's stride.
 pub fn record_cycle_on<F: CoSimFmu + ?Sized>(
     fmu: &F,
     patient: &StudyPatient,
