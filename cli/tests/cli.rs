@@ -3,8 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-#[path = "../../tests/common/trial_text.rs"]
-mod trial_text;
+#[path = "../../tests/common/mod.rs"]
+mod common;
+use common::trial_text;
 
 fn kafo(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_kafo"))
@@ -343,10 +344,9 @@ fn trial_warnings_go_to_stderr_with_exit_0() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
 
-    let library = std::path::Path::new(env!("CARGO_BIN_EXE_kafo"))
-        .parent()
-        .expect("target/release")
-        .join("libkafo_fmu.so");
+    // The FMU binary of this profile, built first if this test runs before anything built
+    // it (`cargo test` builds the CLI, not the cdylib).
+    let library = common::host_library();
     let fmus = dir.join("fmus");
     let o = kafo(&[
         "build",
