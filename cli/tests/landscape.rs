@@ -103,7 +103,7 @@ fn beta_sweep_reuses_the_beta_free_simulations() {
     );
     let key = |t: &kafo::study::TuneResult| [t.kp, t.ki, t.cost, t.cost_muscle].map(f64::to_bits);
     assert_eq!(key(&again.rows[1].tuned), key(&sw.rows[0].tuned));
-    let tf = |r: &kafo::study::sweep::SweepRow| r.final_time.as_ref().map(|f| f.final_time);
+    let tf = |r: &kafo::study::sweep::SweepRow| r.final_time.found().map(|f| f.final_time);
     assert_eq!(tf(&again.rows[1]), tf(&sw.rows[0]));
     assert_eq!(again.rows[1].orthosis_share, sw.rows[0].orthosis_share);
 }

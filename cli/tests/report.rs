@@ -55,7 +55,7 @@ fn tuned_gains_follow_the_papers_ordering_in_beta() {
         );
         assert!(mb >= ma * (1.0 - 1e-9), "{ctx}: MISE {ma} → {mb}");
         // → longer final time.
-        let tf = |g: &report::GainRun| g.final_time.as_ref().map(|f| f.final_time);
+        let tf = |g: &report::GainRun| g.final_time.found().map(|f| f.final_time);
         let (ta, tb) = (tf(&a.tuned_run), tf(&b.tuned_run));
         let (Some(ta), Some(tb)) = (ta, tb) else {
             panic!("{ctx}: final times {ta:?}, {tb:?}");

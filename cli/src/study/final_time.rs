@@ -108,8 +108,8 @@ impl FinalTime {
         }
     }
 
-    /// The result, if the search found one (as `Option::as_ref`).
-    pub fn as_ref(&self) -> Option<&FinalTimeResult> {
+    /// The result, if the search found one.
+    pub fn found(&self) -> Option<&FinalTimeResult> {
         match self {
             FinalTime::Found(r) => Some(r),
             FinalTime::NotFound(_) => None,
@@ -126,7 +126,7 @@ impl FinalTime {
 
     /// The table cell: t_f [s], "≤ t_f" when the whole range passes, "none".
     pub fn cell(&self) -> String {
-        match self.as_ref() {
+        match self.found() {
             Some(f) if f.at_range_start => format!("≤ {:.4}", f.final_time),
             Some(f) => format!("{:.4}", f.final_time),
             None => "none".to_string(),

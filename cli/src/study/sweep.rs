@@ -84,7 +84,7 @@ pub fn beta_sweep(
     for &(kp, ki) in &distinct {
         let search = final_time_with_cache(fmu, patient, kp, ki, &opts.final_time, cache);
         let r = FinalTime::from_search(search)?;
-        final_time_simulations += r.as_ref().map_or(0, |f| f.simulations);
+        final_time_simulations += r.found().map_or(0, |f| f.simulations);
         final_times.insert(gain_key(kp, ki), r);
     }
     let missing: Vec<(f64, f64)> = distinct

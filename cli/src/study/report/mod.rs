@@ -260,7 +260,7 @@ fn gain_run(
     let nominal_summary = summarize(&nominal, kp, ki)?;
     let search = final_time_with_cache(fmu, patient, kp, ki, &opts.final_time, cache);
     let final_time = FinalTime::from_search(search)?;
-    let at_final_time = match final_time.as_ref() {
+    let at_final_time = match final_time.found() {
         Some(f) => Some(record_cycle(fmu, patient, kp, ki, f.final_time)?),
         None => None,
     };
@@ -435,7 +435,7 @@ fn run_with_cache(
 
 /// "N simulations" of a gain run's final-time search (for the progress messages).
 fn final_time_count(g: &GainRun) -> String {
-    match g.final_time.as_ref() {
+    match g.final_time.found() {
         Some(f) => format!("{} simulations", f.simulations),
         None => "no final time".to_string(),
     }
@@ -577,7 +577,7 @@ fn knee_angle_plot(p: &PatientReport) -> StudyResult<Plot> {
             cycle_points(r, column(r, "knee.angle")?, deg),
             c_nom,
         ));
-        if let (Some(f), Some(r)) = (g.final_time.as_ref(), &g.at_final_time) {
+        if let (Some(f), Some(r)) = (g.final_time.found(), &g.at_final_time) {
             plot.add(
                 Series::line(
                     format!("{name}, final time t_f = {:.3} s", f.final_time),
@@ -655,7 +655,7 @@ fn final_time_plot(report: &Report) -> Plot {
             .map(|p| {
                 (
                     p.patient.beta,
-                    f(p).final_time.as_ref().map_or(f64::NAN, |r| r.final_time),
+                    f(p).final_time.found().map_or(f64::NAN, |r| r.final_time),
                 )
             })
             .collect()
@@ -671,7 +671,7 @@ fn final_time_plot(report: &Report) -> Plot {
                     .map(|r| {
                         (
                             r.beta,
-                            r.final_time.as_ref().map_or(f64::NAN, |f| f.final_time),
+                            r.final_time.found().map_or(f64::NAN, |f| f.final_time),
                         )
                     })
                     .collect(),
